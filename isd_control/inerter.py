@@ -1,0 +1,95 @@
+"""The paper's eccentric ball-screw inerter, eq. (1)-(2).
+
+A flywheel of mass m and radius r, mounted with eccentricity e, is spun by a
+ball screw of pitch p. Its moment of inertia about the screw axis is
+I = m r²/2 + m e² (eq. 1, parallel-axis theorem) and the screw turns a
+relative velocity v into an angular velocity 2π v / p, so the inertance is
+b = I (2π/p)² (eq. 2).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import check_nonnegative, check_positive
+
+__all__ = ["EccentricInerter", "inertance", "FLYWHEEL_MASS", "FLYWHEEL_RADIUS"]
+
+#: Flywheel mass m [kg], Table 1 of the paper.
+FLYWHEEL_MASS = 0.4
+#: Flywheel radius r [m], Table 1 of the paper.
+FLYWHEEL_RADIUS = 0.1
+
+
+def inertance(e, p, m=FLYWHEEL_MASS, r=FLYWHEEL_RADIUS):
+    """Inertance of the eccentric ball-screw inerter, eq. (2) of the paper.
+
+    Parameters
+    ----------
+    e : float or array_like
+        Flywheel eccentricity [m], >= 0.
+    p : float or array_like
+        Ball-screw pitch [m per revolution], > 0.
+    m : float or array_like
+        Flywheel mass [kg], > 0 (Table 1: 0.4 kg).
+    r : float or array_like
+        Flywheel radius [m], > 0 (Table 1: 0.1 m).
+
+    Returns
+    -------
+    float or ndarray
+        b = (m r²/2 + m e²)(2π/p)² [kg], broadcast over the inputs.
+
+    Examples
+    --------
+    >>> round(float(inertance(0.046, 0.015)), 2)   # paper's Table 2 prints 492
+    499.43
+    >>> round(float(inertance(0.0, 0.01)), 2)      # a centred flywheel
+    789.57
+    """
+    e = check_nonnegative("e", e, "m")
+    p = check_positive("p", p, "m")
+    m = check_positive("m", m, "kg")
+    r = check_positive("r", r, "m")
+    b = (0.5 * m * r**2 + m * e**2) * (2.0 * np.pi / p) ** 2
+    return b if b.ndim else float(b)
+
+
+@dataclass(frozen=True)
+class EccentricInerter:
+    """An eccentric ball-screw inerter (the paper's Figure 1).
+
+    Parameters
+    ----------
+    e : float
+        Flywheel eccentricity [m].
+    p : float
+        Screw pitch [m].
+    m : float
+        Flywheel mass [kg].
+    r : float
+        Flywheel radius [m].
+
+    Examples
+    --------
+    >>> EccentricInerter(e=0.0064, p=0.026).inertance   # Table 3 prints 117
+    117.75687811056905
+    """
+
+    e: float
+    p: float
+    m: float = FLYWHEEL_MASS
+    r: float = FLYWHEEL_RADIUS
+
+    def __post_init__(self):
+        inertance(self.e, self.p, self.m, self.r)  # validates every field
+
+    @property
+    def moment_of_inertia(self):
+        """float: I = m r²/2 + m e² [kg m²], eq. (1)."""
+        return 0.5 * self.m * self.r**2 + self.m * self.e**2
+
+    @property
+    def inertance(self):
+        """float: b = I (2π/p)² [kg], eq. (2)."""
+        return inertance(self.e, self.p, self.m, self.r)

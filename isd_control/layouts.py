@@ -1,0 +1,101 @@
+"""The paper's three suspension layouts, and a registry for user layouts.
+
+* ``"passive"``: spring k in parallel with damper c (c = 1000 N s/m by
+  default, *inferred*: the paper never states it, and this value reproduces
+  its passive RMS values within 2 %).
+* ``"series"``: spring k in parallel with [inerter b in series with damper c],
+  the paper's eq. (3)-(6); defaults are the paper's Table 2 optimum
+  (e = 0.046 m, c = 1317 N s/m, p = 0.015 m).
+* ``"parallel"``: spring k, damper c and inerter b all in parallel, eq. (7)-(9);
+  defaults are Table 3 (e = 0.0064 m, c = 1959 N s/m, p = 0.026 m).
+
+In both ISD layouts b comes from the eccentric inerter's geometry by eq. (2)
+unless given directly; note that eq. (2) at the rounded e and p of Tables 2-3
+gives 499.4 kg and 117.8 kg, not the printed 492 and 117 kg.
+"""
+
+from .errors import ParameterError, ParameterTypeError
+from .network import Damper, Inerter, Network, Spring, parallel, series
+from .quarter_car import PASSIVE_DAMPING, QuarterCar
+
+__all__ = ["LAYOUTS", "register_layout", "get_layout", "as_car"]
+
+LAYOUTS = {}
+
+
+def register_layout(name, strut, defaults=None, description="", *, replace=False):
+    """Register a strut network under a name usable wherever a layout is expected.
+
+    Parameters
+    ----------
+    name : str
+        Layout name.
+    strut : Network or QuarterCar
+        The suspension network (or a complete car).
+    defaults : mapping, optional
+        Default parameter values for this layout (SI units).
+    description : str
+        One line shown in listings.
+    replace : bool
+        Allow replacing an existing registration.
+
+    Returns
+    -------
+    QuarterCar
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> car = isd.register_layout("two_dampers_demo",
+    ...     isd.parallel(isd.Spring(), isd.series(isd.Spring("k2"), isd.Damper())),
+    ...     defaults={"k2": 50000.0}, replace=True)
+    >>> car.parameter_names
+    ('ms', 'mu', 'kt', 'k', 'k2', 'c')
+    """
+    if not isinstance(name, str) or not name:
+        raise ParameterTypeError("name", name, "must be a non-empty string")
+    if name in LAYOUTS and not replace:
+        raise ParameterError("name", name, "is already registered (pass replace=True)")
+    if isinstance(strut, QuarterCar):
+        car = QuarterCar(strut.strut, {**dict(strut.defaults), **dict(defaults or {})},
+                         name, description or strut.description)
+    else:
+        car = QuarterCar(strut, defaults or {}, name, description)
+    LAYOUTS[name] = car
+    return car
+
+
+def get_layout(name):
+    """The registered :class:`QuarterCar` of a layout name.
+
+    Examples
+    --------
+    >>> get_layout("parallel").strut
+    parallel(Spring('k'), Damper('c'), Inerter('b'))
+    """
+    try:
+        return LAYOUTS[name]
+    except (KeyError, TypeError):
+        raise ParameterError("layout", name,
+                             f"unknown layout; registered: {', '.join(LAYOUTS)}") from None
+
+
+def as_car(layout):
+    """Turn a layout name, a strut network or a car into a :class:`QuarterCar`."""
+    if isinstance(layout, QuarterCar):
+        return layout
+    if isinstance(layout, Network):
+        return QuarterCar(layout)
+    if isinstance(layout, str):
+        return get_layout(layout)
+    raise ParameterTypeError("layout", layout, "must be a layout name, a Network or a QuarterCar")
+
+
+register_layout("passive", parallel(Spring("k"), Damper("c")), {"c": PASSIVE_DAMPING},
+                "conventional: spring k parallel damper c (c inferred, not in the paper)")
+register_layout("series", parallel(Spring("k"), series(Inerter("b"), Damper("c"))),
+                {"e": 0.046, "c": 1317.0, "p": 0.015},
+                "spring k parallel [inerter b series damper c], paper eq. (3)-(6), Table 2")
+register_layout("parallel", parallel(Spring("k"), Damper("c"), Inerter("b")),
+                {"e": 0.0064, "c": 1959.0, "p": 0.026},
+                "spring k, damper c and inerter b in parallel, paper eq. (7)-(9), Table 3")

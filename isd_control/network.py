@@ -1,0 +1,393 @@
+"""Mechanical networks of springs, dampers and inerters, and their admittances.
+
+The admittance Y(s) of a two-terminal mechanical element maps the relative
+velocity across it to the force through it (force-current analogy):
+
+* spring  ``Spring(k)``:  Y = k / s   [N/m]
+* damper  ``Damper(c)``:  Y = c       [N s/m]
+* inerter ``Inerter(b)``: Y = b s     [kg]
+
+Elements combine with :func:`parallel` (admittances add) and :func:`series`
+(the force is shared, so Y = 1 / (1/Y1 + 1/Y2); note this is *not*
+:func:`control.series`, which multiplies transfer functions).
+
+An element's constant is a number or the name of a parameter (a string such
+as ``"c"``) resolved when the admittance is evaluated, so that one network
+serves a whole batch of parameter values.
+"""
+
+from dataclasses import dataclass
+import numbers
+
+import numpy as np
+
+from . import _poly
+from .errors import ParameterError, ParameterTypeError, check_nonnegative, check_positive
+
+__all__ = ["Network", "Spring", "Damper", "Inerter", "Series", "Parallel", "series", "parallel"]
+
+
+class Network:
+    """Base class of every two-terminal mechanical network.
+
+    Subclasses provide ``_coefficients(values, structure, exact)`` returning
+    the numerator and denominator coefficient arrays of the admittance.
+    """
+
+    @property
+    def symbols(self):
+        """tuple of str: the parameter names the network refers to, in order of appearance."""
+        seen = []
+        for el in self.elements():
+            sym = el.symbol
+            if sym is not None and sym not in seen:
+                seen.append(sym)
+        return tuple(seen)
+
+    def elements(self):
+        """Iterate over the elementary springs, dampers and inerters."""
+        raise NotImplementedError
+
+    @property
+    def n_storage(self):
+        """int: number of energy-storing elements (springs and inerters)."""
+        return sum(1 for el in self.elements() if not isinstance(el, Damper))
+
+    def coefficients(self, values=None, *, structure=None):
+        """Admittance numerator and denominator coefficients, batched.
+
+        Parameters
+        ----------
+        values : mapping of str to array_like, optional
+            Values of the network's named parameters (SI units); arrays
+            broadcast against each other.
+        structure : int or None
+            Flattened batch index of an entry with generic parameter values;
+            only trailing zero coefficients that are zero there are cancelled
+            as structural factors of s. ``None``: those common to all entries.
+
+        Returns
+        -------
+        num, den : ndarray
+            Coefficients along the last axis, highest power of s first.
+        """
+        vals = self._check_values(values or {})
+        return self._coefficients(vals, structure, False)
+
+    def admittance(self, params=None):
+        """Admittance Y(s) [N s/m] as an exact python-control transfer function.
+
+        Common factors are cancelled at every series/parallel step, where
+        they can only arise from the factors two branches share (powers of s
+        exactly, other roots matched to 1e-8 relative), so the degree never
+        exceeds the number of energy-storing elements.
+
+        Parameters
+        ----------
+        params : mapping of str to float, optional
+            Values of the named parameters (scalars).
+
+        Returns
+        -------
+        control.TransferFunction
+            Y(s) = F(s) / V(s), force [N] over relative velocity [m/s].
+
+        Examples
+        --------
+        >>> from isd_control import Spring, Damper, parallel
+        >>> Y = parallel(Spring(22000.0), Damper(1000.0)).admittance()
+        >>> Y.num[0][0], Y.den[0][0]
+        (array([ 1000., 22000.]), array([1., 0.]))
+        """
+        import control
+        vals = self._check_values(params or {}, scalar=True)
+        num, den = self._coefficients(vals, None, True)
+        return control.tf(np.atleast_1d(num), np.atleast_1d(den))
+
+    def _check_values(self, values, scalar=False):
+        out = {}
+        for sym in self.symbols:
+            if sym not in values:
+                raise ParameterError(sym, None, f"needs a value: the network {self} uses it")
+            v = values[sym]
+            if scalar and np.ndim(v) != 0:
+                raise ParameterTypeError(sym, v, "must be a scalar here")
+            out[sym] = v
+        return out
+
+    # Combination by operators: a | b in parallel, a + b in series would be
+    # ambiguous with transfer-function algebra, so only explicit functions.
+
+    def __str__(self):
+        return self._describe()
+
+
+def _check_value(cls_name, attr, value, positive):
+    if isinstance(value, str):
+        if not value.isidentifier():
+            raise ParameterError(attr, value, "a parameter name must be a Python identifier")
+        return value
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ParameterTypeError(attr, value, f"{cls_name} takes a real number or a parameter name")
+    check = check_positive if positive else check_nonnegative
+    return float(check(attr, value))
+
+
+class _Element(Network):
+    _attr = ""
+    _positive = False
+
+    def __post_init__(self):
+        object.__setattr__(self, self._attr,
+                           _check_value(type(self).__name__, self._attr,
+                                        getattr(self, self._attr), self._positive))
+
+    @property
+    def symbol(self):
+        """str or None: the parameter name, if the element's constant is symbolic."""
+        v = getattr(self, self._attr)
+        return v if isinstance(v, str) else None
+
+    def elements(self):
+        yield self
+
+    def _value(self, values):
+        v = getattr(self, self._attr)
+        if isinstance(v, str):
+            check = check_positive if self._positive else check_nonnegative
+            return check(v, values[v])
+        return np.asarray(v)
+
+    def _describe(self):
+        return f"{type(self).__name__}({getattr(self, self._attr)!r})"
+
+
+@dataclass(frozen=True, repr=False)
+class Spring(_Element):
+    """Linear spring, admittance k/s.
+
+    Parameters
+    ----------
+    k : float or str
+        Stiffness [N/m] (> 0), or the name of the parameter holding it.
+
+    Examples
+    --------
+    >>> Y = Spring(22000.0).admittance()      # 22000 / s
+    >>> Y.num[0][0], Y.den[0][0]
+    (array([22000.]), array([1., 0.]))
+    """
+
+    k: object = "k"
+    _attr = "k"
+    _positive = True
+
+    def __repr__(self):
+        return self._describe()
+
+    def _coefficients(self, values, structure, exact):
+        k = self._value(values)
+        return k[..., None] * np.ones(1), np.broadcast_to(np.array([1.0, 0.0]), k.shape + (2,))
+
+
+@dataclass(frozen=True, repr=False)
+class Damper(_Element):
+    """Linear viscous damper, admittance c.
+
+    Parameters
+    ----------
+    c : float or str
+        Damping coefficient [N s/m] (>= 0), or the name of the parameter.
+
+    Examples
+    --------
+    >>> Y = Damper(1000.0).admittance()
+    >>> Y.num[0][0], Y.den[0][0]
+    (array([1000.]), array([1.]))
+    """
+
+    c: object = "c"
+    _attr = "c"
+
+    def __repr__(self):
+        return self._describe()
+
+    def _coefficients(self, values, structure, exact):
+        c = self._value(values)
+        return c[..., None] * np.ones(1), np.ones(c.shape + (1,))
+
+
+@dataclass(frozen=True, repr=False)
+class Inerter(_Element):
+    """Ideal inerter, admittance b s.
+
+    Parameters
+    ----------
+    b : float or str
+        Inertance [kg] (>= 0), or the name of the parameter. For the
+        paper's eccentric ball-screw inerter see :func:`isd_control.inertance`.
+
+    Examples
+    --------
+    >>> Y = Inerter(500.0).admittance()       # 500 s, improper on its own
+    >>> Y.num[0][0], Y.den[0][0]
+    (array([500.,   0.]), array([1.]))
+    """
+
+    b: object = "b"
+    _attr = "b"
+
+    def __repr__(self):
+        return self._describe()
+
+    def _coefficients(self, values, structure, exact):
+        b = self._value(values)
+        return b[..., None] * np.array([1.0, 0.0]), np.ones(b.shape + (1,))
+
+
+class _Composite(Network):
+    _joiner = ""
+
+    def __post_init__(self):
+        parts = tuple(self.parts)
+        if len(parts) < 2:
+            raise ParameterError("parts", parts, f"{type(self).__name__} needs at least two networks")
+        for p in parts:
+            if not isinstance(p, Network):
+                raise ParameterTypeError("parts", p, "each part must be a Spring, Damper, "
+                                         "Inerter or a series/parallel network of them")
+        object.__setattr__(self, "parts", parts)
+
+    def elements(self):
+        for p in self.parts:
+            yield from p.elements()
+
+    def _describe(self):
+        return f"{self._joiner}(" + ", ".join(p._describe() for p in self.parts) + ")"
+
+    def __repr__(self):
+        return self._describe()
+
+    def _coefficients(self, values, structure, exact):
+        num, den = self.parts[0]._coefficients(values, structure, exact)
+        for part in self.parts[1:]:
+            n2, d2 = part._coefficients(values, structure, exact)
+            num, den = self._combine(num, den, n2, d2, structure, exact)
+        return num, den
+
+
+def _split_common(p, q, structure, exact):
+    """Write p = g p1 and q = g q1 for their common factor g; return p1, q1.
+
+    Powers of s are split off exactly (structural zero coefficients); with
+    `exact` (scalar evaluation), other shared roots are matched numerically.
+    """
+    j = _poly.trailing_zeros([p, q], structure)
+    p, q = _poly.drop_trailing(p, j), _poly.drop_trailing(q, j)
+    if exact:
+        g = _poly.common_root_factor(p, q)
+        p, q = _poly.exact_divide(p, g), _poly.exact_divide(q, g)
+    return p, q
+
+
+@dataclass(frozen=True, repr=False)
+class Parallel(_Composite):
+    """Networks sharing both terminals: the admittances add.
+
+    Use :func:`parallel` to build one.
+    """
+
+    parts: tuple
+    _joiner = "parallel"
+
+    @staticmethod
+    def _combine(n1, d1, n2, d2, structure, exact):
+        # N1/D1 + N2/D2 over the least common denominator: only the factors
+        # shared by D1 and D2 can be common to the sum's numerator and
+        # denominator (each N_i/D_i being coprime).
+        d1r, d2r = _split_common(d1, d2, structure, exact)
+        return (_poly.polyadd(_poly.polymul(n1, d2r), _poly.polymul(n2, d1r)),
+                _poly.polymul(d1, d2r))
+
+
+@dataclass(frozen=True, repr=False)
+class Series(_Composite):
+    """Networks carrying the same force: Y = 1 / (1/Y1 + 1/Y2).
+
+    Use :func:`series` to build one.
+    """
+
+    parts: tuple
+    _joiner = "series"
+
+    @staticmethod
+    def _combine(n1, d1, n2, d2, structure, exact):
+        # Y1 Y2 / (Y1 + Y2) = N1 N2 / (N1 D2 + N2 D1): no division by an
+        # element of zero admittance. Only factors shared by N1 and N2 can be
+        # common to numerator and denominator: they are taken out first.
+        n1r, n2r = _split_common(n1, n2, structure, exact)
+        num = _poly.polymul(n1, n2r)
+        den = _poly.polyadd(_poly.polymul(n1r, d2), _poly.polymul(n2r, d1))
+        # Two open circuits (zero admittance) in series: the result is open
+        # too; 0/0 is replaced by 0/1 at those entries.
+        open_both = ~np.any(den != 0.0, axis=-1)
+        if np.any(open_both):
+            den = np.array(den, copy=True)
+            den[open_both, -1] = 1.0
+        return num, den
+
+
+def _flatten(cls, parts):
+    out = []
+    for p in parts:
+        if isinstance(p, cls):
+            out.extend(p.parts)
+        else:
+            out.append(p)
+    return tuple(out)
+
+
+def parallel(*parts):
+    """Connect networks in parallel (admittances add).
+
+    Parameters
+    ----------
+    *parts : Network
+        Two or more springs, dampers, inerters or networks of them.
+
+    Returns
+    -------
+    Parallel
+
+    Examples
+    --------
+    >>> from isd_control import Spring, Damper, Inerter, parallel
+    >>> parallel(Spring(), Damper(), Inerter()).symbols
+    ('k', 'c', 'b')
+    """
+    return Parallel(_flatten(Parallel, parts))
+
+
+def series(*parts):
+    """Connect networks in series (the same force through each).
+
+    The admittance is 1 / (1/Y1 + 1/Y2 + ...): mechanical series, not the
+    cascade of :func:`control.series`.
+
+    Parameters
+    ----------
+    *parts : Network
+        Two or more springs, dampers, inerters or networks of them.
+
+    Returns
+    -------
+    Series
+
+    Examples
+    --------
+    >>> from isd_control import Inerter, Damper, series
+    >>> Y = series(Inerter(500.0), Damper(1000.0)).admittance()
+    >>> Y.poles()
+    array([-2.+0.j])
+    """
+    return Series(_flatten(Series, parts))
