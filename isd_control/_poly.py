@@ -1,136 +1,132 @@
-"""Batched polynomial arithmetic on numpy coefficient arrays.
+"""Polynomial arithmetic on coefficient tuples whose entries are scalars or arrays.
 
-A polynomial is an array whose last axis holds its coefficients, highest
-power first (the convention of :func:`numpy.polyval` and python-control);
-leading axes are batch axes and broadcast like any numpy operation. This
-module is the single arithmetic engine behind every admittance and every
-quarter-car transfer function of the package, scalar or batched.
+A polynomial is a tuple of coefficients, highest power first (the
+convention of :func:`numpy.polyval` and python-control). Each coefficient is
+a float (one parameter set), a numpy array (a batch of parameter sets, all
+coefficients broadcasting together), or the int ``0``, which marks a
+*structural* zero: a coefficient that is zero whatever the parameter values
+(from the 1/s of a spring, say). Structural zeros are folded away by the
+arithmetic, so common factors of s can be cancelled exactly and the same
+code runs at Python-float speed for one parameter set and at numpy speed for
+a million. This is the single arithmetic engine behind every admittance and
+every quarter-car transfer function of the package.
 """
 
 import numpy as np
 
-__all__ = ["as_poly", "polyadd", "polymul", "polyscale", "shift", "trailing_zeros",
-           "drop_trailing", "strip_common_trailing_zeros", "common_root_factor",
-           "exact_divide", "effective_degree"]
+__all__ = ["Z", "is_zero", "polyadd", "polymul", "polyscale", "shift", "trailing_zeros",
+           "drop_trailing", "trim", "to_array", "from_array", "common_root_factor",
+           "exact_divide", "pad_front"]
+
+#: The structural zero coefficient.
+Z = 0
 
 
-def as_poly(coefficients):
-    """Return `coefficients` as a float array with at least one axis."""
-    return np.atleast_1d(np.asarray(coefficients, dtype=float))
+def is_zero(x):
+    """True for the structural zero (an int 0), False for any value, even 0.0."""
+    return type(x) is int
 
 
-def _pad_front(p, n):
-    """Left-pad the coefficient axis of `p` with zeros to length `n`."""
-    extra = n - p.shape[-1]
-    if extra <= 0:
-        return p
-    width = [(0, 0)] * (p.ndim - 1) + [(extra, 0)]
-    return np.pad(p, width)
+def _add(x, y):
+    if type(x) is int:
+        return y
+    if type(y) is int:
+        return x
+    return x + y
+
+
+def _mul(x, y):
+    if type(x) is int or type(y) is int:
+        return Z
+    return x * y
+
+
+def pad_front(p, n):
+    """Prepend structural zeros to length `n`."""
+    return (Z,) * (n - len(p)) + tuple(p)
 
 
 def polyadd(p, q):
-    """Sum of two batched polynomials (coefficients aligned at the constant)."""
-    p, q = as_poly(p), as_poly(q)
-    n = max(p.shape[-1], q.shape[-1])
-    return _pad_front(p, n) + _pad_front(q, n)
+    """Sum of two polynomials (aligned at the constant term)."""
+    if len(p) < len(q):
+        p, q = q, p
+    d = len(p) - len(q)
+    return tuple(p[:d]) + tuple(_add(x, y) for x, y in zip(p[d:], q))
 
 
 def polymul(p, q):
-    """Product of two batched polynomials (a convolution along the last axis)."""
-    p, q = as_poly(p), as_poly(q)
-    n, m = p.shape[-1], q.shape[-1]
-    batch = np.broadcast_shapes(p.shape[:-1], q.shape[:-1])
-    out = np.zeros(batch + (n + m - 1,))
-    # Loop over the shorter factor: orders here are small (below ~10), the
-    # batch axes are large, so each step is one vectorized multiply-add.
-    if n < m:
-        p, q, n, m = q, p, m, n
-    for j in range(m):
-        out[..., j:j + n] += p * q[..., j:j + 1]
-    return out
+    """Product of two polynomials."""
+    out = [Z] * (len(p) + len(q) - 1)
+    for i, x in enumerate(p):
+        if type(x) is int:
+            continue
+        for j, y in enumerate(q):
+            if type(y) is not int:
+                out[i + j] = _add(out[i + j], x * y)
+    return tuple(out)
 
 
 def polyscale(p, factor):
-    """Multiply a batched polynomial by a batched scalar `factor`."""
-    return as_poly(p) * np.asarray(factor, dtype=float)[..., None]
+    """Multiply every coefficient by `factor` (a scalar or a batch array)."""
+    return tuple(x if type(x) is int else x * factor for x in p)
 
 
 def shift(p, power):
-    """Multiply by s**power (append `power` zero coefficients)."""
-    p = as_poly(p)
-    width = [(0, 0)] * (p.ndim - 1) + [(0, power)]
-    return np.pad(p, width)
+    """Multiply by s**power."""
+    return tuple(p) + (Z,) * power
 
 
-def strip_common_trailing_zeros(polys, structure=None):
-    """Cancel the factor s**j common to several batched polynomials.
-
-    Parameters
-    ----------
-    polys : sequence of ndarray
-        Polynomials sharing the cancellation (numerator(s) and denominator).
-    structure : int or None
-        Flattened batch index of the entry that decides which trailing zeros
-        are structural (an entry with generic parameter values). ``None``
-        cancels the zeros common to every entry of the batch.
-
-    Returns
-    -------
-    list of ndarray
-        The polynomials divided by s**j.
-    """
-    j = trailing_zeros(polys, structure)
-    return [drop_trailing(p, j) for p in polys]
+def trim(p):
+    """Drop leading structural zeros (keeping at least one coefficient)."""
+    i = 0
+    while i < len(p) - 1 and type(p[i]) is int:
+        i += 1
+    return tuple(p[i:])
 
 
-def effective_degree(p):
-    """Degree of each polynomial of a batch, ignoring leading zeros (-1 for 0)."""
-    p = as_poly(p)
-    nonzero = p != 0.0
-    n = p.shape[-1]
-    first = np.argmax(nonzero, axis=-1)
-    return np.where(nonzero.any(axis=-1), n - 1 - first, -1)
-
-
-def trailing_zeros(polys, structure=None):
-    """Number of trailing zero coefficients common to `polys` (a factor s**j).
-
-    `structure` is as for :func:`strip_common_trailing_zeros`; at least one
-    coefficient of each polynomial is always kept.
-    """
-    polys = [as_poly(p) for p in polys]
+def trailing_zeros(polys):
+    """Number of trailing structural zeros common to all `polys` (at least one
+    coefficient of each is kept)."""
     j = 0
-    while all(p.shape[-1] > j + 1 for p in polys):
-        cols = [p[..., p.shape[-1] - 1 - j] for p in polys]
-        if structure is None:
-            zero = all(bool(np.all(c == 0.0)) for c in cols)
-        else:
-            zero = all(bool(np.reshape(c, -1)[structure] == 0.0) for c in cols)
-        if not zero:
-            break
+    while all(len(p) > j + 1 and type(p[len(p) - 1 - j]) is int for p in polys):
         j += 1
     return j
 
 
 def drop_trailing(p, j):
-    """Divide by s**j, given that the last `j` coefficients are zero."""
-    p = as_poly(p)
-    return p if j == 0 else p[..., :p.shape[-1] - j]
+    """Divide by s**j, given that the last `j` coefficients are structural zeros."""
+    return tuple(p) if j == 0 else tuple(p[:len(p) - j])
+
+
+def to_array(p, batch_shape=None):
+    """Coefficients as an ndarray with the coefficient axis last."""
+    cols = [np.asarray(0.0 if type(x) is int else x, dtype=float) for x in p]
+    shape = np.broadcast_shapes(*(c.shape for c in cols)) if batch_shape is None else batch_shape
+    return np.stack([np.broadcast_to(c, shape) for c in cols], axis=-1)
+
+
+def from_array(a):
+    """Inverse of :func:`to_array` (every coefficient becomes a value, none structural)."""
+    a = np.asarray(a, dtype=float)
+    if a.ndim == 1:
+        return tuple(float(x) for x in a)
+    return tuple(a[..., i] for i in range(a.shape[-1]))
 
 
 def common_root_factor(p, q, rtol=1e-8):
-    """Monic polynomial of the roots that two 1-D polynomials share (roots at 0 excluded).
+    """Monic polynomial of the roots two scalar polynomials share (zero roots excluded).
 
     Roots are paired when they agree within `rtol` relative to their
-    magnitude; each polynomial is assumed to have simple roots there, so
-    that its roots are accurate to about machine precision.
+    magnitude; each polynomial is assumed to have simple roots there, so that
+    its roots are accurate to about machine precision.
 
     Returns
     -------
     ndarray
         Coefficients of the common factor (``[1.0]`` when there is none).
     """
-    p, q = np.trim_zeros(as_poly(p), "f"), np.trim_zeros(as_poly(q), "f")
+    p = np.trim_zeros(to_array(p), "f")
+    q = np.trim_zeros(to_array(q), "f")
     if p.size < 2 or q.size < 2:
         return np.ones(1)
     zp, zq = np.roots(p), np.roots(q)
@@ -150,7 +146,7 @@ def common_root_factor(p, q, rtol=1e-8):
 
 
 def exact_divide(p, g):
-    """Quotient of the 1-D polynomial `p` by its factor `g` (remainder discarded)."""
+    """Quotient of the scalar polynomial `p` by its factor `g` (remainder discarded)."""
     if g.size == 1:
-        return as_poly(p)
-    return np.atleast_1d(np.polydiv(as_poly(p), g)[0])
+        return tuple(p)
+    return tuple(float(x) for x in np.atleast_1d(np.polydiv(to_array(p), g)[0]))

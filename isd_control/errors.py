@@ -3,6 +3,8 @@
 __all__ = ["ParameterError", "ParameterTypeError", "check_positive", "check_nonnegative",
            "check_finite"]
 
+import math
+
 import numpy as np
 
 
@@ -49,29 +51,38 @@ def _as_float_array(name, value):
     return arr
 
 
-def check_finite(name, value):
-    """Return `value` as a float array; raise if any entry is NaN or infinite."""
+def _checked(name, value, test, allowed):
+    """`value` as a float (scalar) or float array, every entry passing `test`."""
+    if type(value) is float or type(value) is int:
+        v = float(value)
+        if not math.isfinite(v):
+            raise ParameterError(name, value, "must be a finite number (not NaN or inf)")
+        if test is not None and not test(v):
+            raise ParameterError(name, v, allowed)
+        return v
     arr = _as_float_array(name, value)
-    if not np.all(np.isfinite(arr)):
-        bad = arr[~np.isfinite(arr)].flat[0] if arr.ndim else arr
-        raise ParameterError(name, float(bad) if arr.ndim else value,
+    finite = np.isfinite(arr)
+    if not finite.all():
+        raise ParameterError(name, float(arr[~finite].flat[0]) if arr.ndim else float(arr),
                              "must be a finite number (not NaN or inf)")
-    return arr
+    if test is not None:
+        ok = test(arr)
+        if not np.all(ok):
+            raise ParameterError(name, float(arr[~ok].flat[0]) if arr.ndim else float(arr),
+                                 allowed)
+    return arr if arr.ndim else float(arr)
+
+
+def check_finite(name, value):
+    """Return `value` as a float or float array; raise if any entry is NaN or infinite."""
+    return _checked(name, value, None, "")
 
 
 def check_positive(name, value, unit=""):
-    """Return `value` as a float array; raise unless every entry is finite and > 0."""
-    arr = check_finite(name, value)
-    if np.any(arr <= 0):
-        bad = arr[arr <= 0].flat[0] if arr.ndim else float(arr)
-        raise ParameterError(name, float(bad), f"must be > 0{(' ' + unit) if unit else ''}")
-    return arr
+    """Return `value` as a float or float array; raise unless every entry is finite and > 0."""
+    return _checked(name, value, lambda v: v > 0, f"must be > 0{(' ' + unit) if unit else ''}")
 
 
 def check_nonnegative(name, value, unit=""):
-    """Return `value` as a float array; raise unless every entry is finite and >= 0."""
-    arr = check_finite(name, value)
-    if np.any(arr < 0):
-        bad = arr[arr < 0].flat[0] if arr.ndim else float(arr)
-        raise ParameterError(name, float(bad), f"must be >= 0{(' ' + unit) if unit else ''}")
-    return arr
+    """Return `value` as a float or float array; raise unless every entry is finite and >= 0."""
+    return _checked(name, value, lambda v: v >= 0, f"must be >= 0{(' ' + unit) if unit else ''}")

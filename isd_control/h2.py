@@ -18,9 +18,11 @@ output with direct feedthrough has unbounded variance: ``inf``, never NaN.
 """
 
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
+from . import _poly
 from .errors import ParameterError, ParameterTypeError
 from .layouts import as_car
 from .quarter_car import OUTPUT_UNITS, OUTPUTS
@@ -29,6 +31,7 @@ from .road import RoadModel
 __all__ = ["RMSResult", "h2_rms", "h2_variance_statespace", "h2_variance_polynomial"]
 
 _CHUNK = 1 << 16
+_DEFAULT_ROAD = RoadModel()
 _METHODS = ("fast", "control")
 
 
@@ -140,48 +143,12 @@ def h2_variance_polynomial(den, nums):
     den = np.asarray(den, dtype=float)
     nums = np.asarray(nums, dtype=float)
     batch = np.broadcast_shapes(den.shape[:-1], nums.shape[:-2])
-    n1 = max(den.shape[-1], nums.shape[-1])
-    den = np.broadcast_to(_pad(den, n1), batch + (n1,)).reshape(-1, n1)
     K = nums.shape[-2]
-    nums = np.broadcast_to(_pad(nums, n1), batch + (K, n1)).reshape(-1, K, n1)
-    out = np.full((den.shape[0], K), np.inf)
-    nz = den != 0.0
-    lead = np.where(nz.any(axis=1), np.argmax(nz, axis=1), n1)
-    for L in np.unique(lead):
-        idx = np.nonzero(lead == L)[0]
-        if L >= n1 - 1:            # zero or constant denominator
-            ok = ~np.any(nums[idx] != 0.0, axis=-1)
-            out[idx] = np.where(ok & (L == n1 - 1), 0.0, np.inf)
-            continue
-        a = den[idx, L:]
-        b = nums[idx, :, L + 1:]
-        improper = np.any(nums[idx, :, :L + 1] != 0.0, axis=-1)
-        res = _astrom(a, b)
-        out[idx] = np.where(improper, np.inf, res)
-    return out.reshape(batch + (K,))
-
-
-def _pad(p, n):
-    extra = n - p.shape[-1]
-    if extra <= 0:
-        return p
-    return np.pad(p, [(0, 0)] * (p.ndim - 1) + [(extra, 0)])
-
-
-def _astrom(a, b):
-    """Åström's recursion for a (M, n+1) with a0 != 0 and b (M, K, n)."""
-    n = a.shape[1] - 1
-    b = b / a[:, :1, None]
-    a = a / a[:, :1]
-    # Frequency scaling s = ws s~ brings the root magnitudes near one:
-    # a~_i = a_i ws^-i, b~_j = b_j ws^-(j+1), and the integral is ws times that of a~, b~.
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        ws = np.abs(a[:, -1]) ** (1.0 / n)
-    ws = np.where(np.isfinite(ws) & (ws > 0), ws, 1.0)
-    powers = np.arange(n + 1, dtype=float)
-    a = a * ws[:, None] ** -powers[None, :]
-    b = b * ws[:, None, None] ** -(powers[None, None, :n] + 1.0)
-    return _astrom_normalized(a, b, ws)
+    cols_d = tuple(np.broadcast_to(den[..., i], batch) for i in range(den.shape[-1]))
+    cols_n = [tuple(np.broadcast_to(nums[..., k, i], batch) for i in range(nums.shape[-1]))
+              for k in range(K)]
+    out = variance_from_polynomials(cols_d, cols_n)
+    return np.stack([np.broadcast_to(np.asarray(v, dtype=float), batch) for v in out], axis=-1)
 
 
 #: Relative size below which a Routh pivot counts as zero: its sign is then
@@ -189,41 +156,135 @@ def _astrom(a, b):
 _PIVOT_RTOL = 1e-13
 
 
-def _astrom_normalized(a, b, ws):
-    M, n1 = a.shape
-    total = np.zeros(b.shape[:2])
-    stable = np.ones(M, dtype=bool)
-    # Running bound on the magnitude of the terms each coefficient was formed
-    # from, so that a pivot lost to cancellation is recognised as zero.
-    scale = np.abs(a)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for k in range(n1 - 1, 0, -1):
-            a0, a1 = a[:, 0], a[:, 1]
-            stable &= a1 > _PIVOT_RTOL * scale[:, 1]
-            alpha = a0 / a1
-            beta = b[:, :, 0] / a1[:, None]
-            total += beta**2 / (2.0 * alpha[:, None])
-            if k == 1:
-                break
-            zeros = np.zeros((M, 1))
-            apad = np.concatenate([a, zeros], axis=1)
-            spad = np.concatenate([scale, zeros], axis=1)
-            cnt = k // 2
-            new_a = apad[:, 1:k + 1].copy()
-            new_a[:, 1:2 * cnt:2] -= alpha[:, None] * apad[:, 3:3 + 2 * cnt:2]
-            new_s = spad[:, 1:k + 1].copy()
-            new_s[:, 1:2 * cnt:2] += np.abs(alpha)[:, None] * spad[:, 3:3 + 2 * cnt:2]
-            cntb = (k - 1) // 2
-            new_b = b[:, :, 1:].copy()
-            new_b[:, :, 1:1 + 2 * cntb:2] -= beta[:, :, None] * a[:, None, 3:3 + 2 * cntb:2]
-            a, b, scale = new_a, new_b, new_s
-    total = total * ws[:, None]
-    return np.where(stable[:, None] & np.isfinite(total), total, np.inf)
+def _where(cond, x, y):
+    if cond is True or cond is np.True_:
+        return x
+    if cond is False or cond is np.False_:
+        return y
+    return np.where(cond, x, y)
 
 
-def _probe(names):
-    """Generic positive values: zeros of the coefficients there are structural."""
-    return {name: 1.0 + 0.6180339887498949 * (i + 1) for i, name in enumerate(sorted(names))}
+def _value(x):
+    return 0.0 if type(x) is int else x
+
+
+def variance_from_polynomials(den, nums):
+    """Variances of B_k/A driven by unit white noise, on coefficient tuples.
+
+    Parameters
+    ----------
+    den : tuple
+        Denominator A (highest power first); entries floats, arrays (one value
+        per batch entry, broadcasting) or structural zeros.
+    nums : list of tuple
+        The numerators B_k.
+
+    Returns
+    -------
+    list
+        One variance (float or array) per numerator; ``inf`` where unbounded.
+    """
+    den = list(_poly.trim(den))
+    n1 = max([len(den)] + [len(b) for b in nums])
+    den = [_value(x) for x in _poly.pad_front(den, n1)]
+    nums = [[_value(x) for x in _poly.pad_front(b, n1)] for b in nums]
+    lead = den[0]
+    if np.ndim(lead) == 0:
+        if lead == 0:
+            return _drop_lead(den, nums)
+        return _astrom_tuples(den, nums)
+    zero = lead == 0
+    if not zero.any():
+        return _astrom_tuples(den, nums)
+    if zero.all():
+        return _drop_lead(den, nums)
+    # Entries whose leading coefficient vanishes (a parameter at zero) have a
+    # lower degree: evaluate them separately, then merge.
+    shape = np.broadcast_shapes(*(np.shape(x) for x in den + [y for b in nums for y in b]))
+    full = [np.broadcast_to(x, shape) for x in den]
+    fulln = [[np.broadcast_to(y, shape) for y in b] for b in nums]
+    out = [np.empty(shape) for _ in nums]
+    for mask in (~zero, zero):
+        mask = np.broadcast_to(mask, shape)
+        if not mask.any():
+            continue
+        sub_d = [x[mask] for x in full]
+        sub_n = [[y[mask] for y in b] for b in fulln]
+        res = variance_from_polynomials(tuple(sub_d), [tuple(b) for b in sub_n])
+        for o, r in zip(out, res):
+            o[mask] = r
+    return out
+
+
+def _drop_lead(den, nums):
+    """Leading coefficient zero: lower the degree; a numerator of full degree is unbounded."""
+    if len(den) == 1:
+        return [_where(b[0] == 0, 0.0, np.inf) for b in nums]
+    feed = [b[0] != 0 for b in nums]
+    res = variance_from_polynomials(tuple(den[1:]), [tuple(b[1:]) for b in nums])
+    return [_where(f, np.inf, r) for f, r in zip(feed, res)]
+
+
+def _astrom_tuples(a, bs):
+    """Åström's recursion; a[0] != 0 everywhere, len(b) == len(a) for each b."""
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        return _astrom_body(a, bs)
+
+
+def _astrom_body(a, bs):
+    n = len(a) - 1
+    inf = float("inf")
+    # A numerator of the denominator's degree: direct feedthrough, unbounded.
+    feed = [b[0] != 0 for b in bs]
+    bs = [b[1:] for b in bs]
+    if n == 0:
+        return [_where(f, inf, 0.0) for f in feed]
+    a0 = a[0]
+    a = [x / a0 for x in a]
+    bs = [[y / a0 for y in b] for b in bs]
+    # Frequency scaling s = ws s~ brings the root magnitudes near one:
+    # a~_i = a_i ws^-i, b~_j = b_j ws^-(j+1); the integral is ws times that of a~, b~.
+    ws = abs(a[-1]) ** (1.0 / n)
+    ws = _where(ws > 0, ws, 1.0)
+    inv = 1.0 / ws
+    f = 1.0
+    for i in range(n + 1):
+        a[i] = a[i] * f
+        if i < n:
+            for b in bs:
+                b[i] = b[i] * f * inv
+        f = f * inv
+    scale = [abs(x) for x in a]
+    stable = True
+    totals = [0.0] * len(bs)
+    for k in range(n, 0, -1):
+        a1 = a[1]
+        stable = stable & (a1 > _PIVOT_RTOL * scale[1])
+        # Once unstable, an entry's values no longer matter: keep them finite.
+        a1 = _where(stable, a1, 1.0)
+        alpha = _where(stable, a[0], 1.0) / a1
+        half_inv_alpha = 0.5 / alpha
+        betas = [b[0] / a1 for b in bs]
+        for i, beta in enumerate(betas):
+            totals[i] = totals[i] + beta * beta * half_inv_alpha
+        if k == 1:
+            break
+        new_a, new_s = [], []
+        for i in range(k):
+            if i % 2 and i + 2 <= k:
+                new_a.append(a[i + 1] - alpha * a[i + 2])
+                new_s.append(scale[i + 1] + abs(alpha) * scale[i + 2])
+            else:
+                new_a.append(a[i + 1])
+                new_s.append(scale[i + 1])
+        new_bs = []
+        for b, beta in zip(bs, betas):
+            nb = []
+            for i in range(k - 1):
+                nb.append(b[i + 1] - beta * a[i + 2] if i % 2 else b[i + 1])
+            new_bs.append(nb)
+        a, scale, bs = new_a, new_s, new_bs
+    return [_where(f, inf, _where(stable, t * ws, inf)) for t, f in zip(totals, feed)]
 
 
 def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
@@ -269,25 +330,32 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
     if method not in _METHODS:
         raise ParameterError("method", method, f"must be one of {_METHODS}")
     if road is None:
-        road = RoadModel()
+        road = _DEFAULT_ROAD
     elif not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
     values = car.resolve(params)
-    shape = np.broadcast_shapes(*(np.shape(v) for v in values.values()))
-    size = int(np.prod(shape))
-    flat = {k: np.broadcast_to(v, shape).reshape(-1) for k, v in values.items()}
+    if method == "fast" and all(type(v) is float for v in values.values()):
+        den, nums = car.polynomials(values, road)
+        var = variance_from_polynomials(den, nums)
+        return RMSResult(*[math.sqrt(v) for v in var], layout=car.name, method=method)
+    if all(type(v) is float for v in values.values()):
+        shape, size, flat = (), 1, {k: [v] for k, v in values.items()}
+    else:
+        shape = np.broadcast_shapes(*(np.shape(v) for v in values.values()))
+        size = int(np.prod(shape))
+        flat = {k: np.broadcast_to(v, shape).reshape(-1) for k, v in values.items()}
     var = np.empty((size, len(OUTPUTS)))
     if method == "control":
         for i in range(size):
             A, B, C, D = car._matrices({k: v[i] for k, v in flat.items()}, road, "noise")
             var[i] = h2_variance_statespace(A, B, C, D, lyap_method=lyap_method)
     else:
-        probe = _probe(flat)
         for start in range(0, size, _CHUNK):
             stop = min(start + _CHUNK, size)
-            chunk = {k: np.append(v[start:stop], probe[k]) for k, v in flat.items()}
-            den, nums = car.polynomials(chunk, road, structure=-1)
-            var[start:stop] = h2_variance_polynomial(den, nums)[:-1]
+            chunk = {k: v[start:stop] for k, v in flat.items()}
+            den, nums = car.polynomials(chunk, road)
+            for i, v in enumerate(variance_from_polynomials(den, nums)):
+                var[start:stop, i] = v
     rms = np.sqrt(var).reshape(shape + (len(OUTPUTS),))
     cols = [rms[..., i] if shape else float(rms[i]) for i in range(len(OUTPUTS))]
     return RMSResult(*cols, layout=car.name, method=method)

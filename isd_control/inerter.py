@@ -52,7 +52,7 @@ def inertance(e, p, m=FLYWHEEL_MASS, r=FLYWHEEL_RADIUS):
     m = check_positive("m", m, "kg")
     r = check_positive("r", r, "m")
     b = (0.5 * m * r**2 + m * e**2) * (2.0 * np.pi / p) ** 2
-    return b if b.ndim else float(b)
+    return b if np.ndim(b) else float(b)
 
 
 @dataclass(frozen=True)

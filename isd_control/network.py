@@ -17,6 +17,7 @@ serves a whole batch of parameter values.
 """
 
 from dataclasses import dataclass
+import functools
 import numbers
 
 import numpy as np
@@ -30,11 +31,12 @@ __all__ = ["Network", "Spring", "Damper", "Inerter", "Series", "Parallel", "seri
 class Network:
     """Base class of every two-terminal mechanical network.
 
-    Subclasses provide ``_coefficients(values, structure, exact)`` returning
-    the numerator and denominator coefficient arrays of the admittance.
+    Subclasses provide ``_coefficients(values, exact)`` returning the
+    numerator and denominator of the admittance as coefficient tuples of
+    :mod:`isd_control._poly` (structural zeros kept as such).
     """
 
-    @property
+    @functools.cached_property
     def symbols(self):
         """tuple of str: the parameter names the network refers to, in order of appearance."""
         seen = []
@@ -53,7 +55,7 @@ class Network:
         """int: number of energy-storing elements (springs and inerters)."""
         return sum(1 for el in self.elements() if not isinstance(el, Damper))
 
-    def coefficients(self, values=None, *, structure=None):
+    def coefficients(self, values=None):
         """Admittance numerator and denominator coefficients, batched.
 
         Parameters
@@ -61,10 +63,6 @@ class Network:
         values : mapping of str to array_like, optional
             Values of the network's named parameters (SI units); arrays
             broadcast against each other.
-        structure : int or None
-            Flattened batch index of an entry with generic parameter values;
-            only trailing zero coefficients that are zero there are cancelled
-            as structural factors of s. ``None``: those common to all entries.
 
         Returns
         -------
@@ -72,7 +70,9 @@ class Network:
             Coefficients along the last axis, highest power of s first.
         """
         vals = self._check_values(values or {})
-        return self._coefficients(vals, structure, False)
+        num, den = self._coefficients(vals, False)
+        shape = np.broadcast_shapes(*(np.shape(v) for v in vals.values()))
+        return _poly.to_array(num, shape), _poly.to_array(den, shape)
 
     def admittance(self, params=None):
         """Admittance Y(s) [N s/m] as an exact python-control transfer function.
@@ -101,8 +101,8 @@ class Network:
         """
         import control
         vals = self._check_values(params or {}, scalar=True)
-        num, den = self._coefficients(vals, None, True)
-        return control.tf(np.atleast_1d(num), np.atleast_1d(den))
+        num, den = self._coefficients(vals, True)
+        return control.tf(_poly.to_array(num), _poly.to_array(den))
 
     def _check_values(self, values, scalar=False):
         out = {}
@@ -156,7 +156,7 @@ class _Element(Network):
         if isinstance(v, str):
             check = check_positive if self._positive else check_nonnegative
             return check(v, values[v])
-        return np.asarray(v)
+        return v
 
     def _describe(self):
         return f"{type(self).__name__}({getattr(self, self._attr)!r})"
@@ -185,9 +185,8 @@ class Spring(_Element):
     def __repr__(self):
         return self._describe()
 
-    def _coefficients(self, values, structure, exact):
-        k = self._value(values)
-        return k[..., None] * np.ones(1), np.broadcast_to(np.array([1.0, 0.0]), k.shape + (2,))
+    def _coefficients(self, values, exact):
+        return (self._value(values),), (1.0, _poly.Z)
 
 
 @dataclass(frozen=True, repr=False)
@@ -212,9 +211,8 @@ class Damper(_Element):
     def __repr__(self):
         return self._describe()
 
-    def _coefficients(self, values, structure, exact):
-        c = self._value(values)
-        return c[..., None] * np.ones(1), np.ones(c.shape + (1,))
+    def _coefficients(self, values, exact):
+        return (self._value(values),), (1.0,)
 
 
 @dataclass(frozen=True, repr=False)
@@ -240,9 +238,8 @@ class Inerter(_Element):
     def __repr__(self):
         return self._describe()
 
-    def _coefficients(self, values, structure, exact):
-        b = self._value(values)
-        return b[..., None] * np.array([1.0, 0.0]), np.ones(b.shape + (1,))
+    def _coefficients(self, values, exact):
+        return (self._value(values), _poly.Z), (1.0,)
 
 
 class _Composite(Network):
@@ -268,21 +265,21 @@ class _Composite(Network):
     def __repr__(self):
         return self._describe()
 
-    def _coefficients(self, values, structure, exact):
-        num, den = self.parts[0]._coefficients(values, structure, exact)
+    def _coefficients(self, values, exact):
+        num, den = self.parts[0]._coefficients(values, exact)
         for part in self.parts[1:]:
-            n2, d2 = part._coefficients(values, structure, exact)
-            num, den = self._combine(num, den, n2, d2, structure, exact)
+            n2, d2 = part._coefficients(values, exact)
+            num, den = self._combine(num, den, n2, d2, exact)
         return num, den
 
 
-def _split_common(p, q, structure, exact):
+def _split_common(p, q, exact):
     """Write p = g p1 and q = g q1 for their common factor g; return p1, q1.
 
     Powers of s are split off exactly (structural zero coefficients); with
     `exact` (scalar evaluation), other shared roots are matched numerically.
     """
-    j = _poly.trailing_zeros([p, q], structure)
+    j = _poly.trailing_zeros([p, q])
     p, q = _poly.drop_trailing(p, j), _poly.drop_trailing(q, j)
     if exact:
         g = _poly.common_root_factor(p, q)
@@ -301,11 +298,11 @@ class Parallel(_Composite):
     _joiner = "parallel"
 
     @staticmethod
-    def _combine(n1, d1, n2, d2, structure, exact):
+    def _combine(n1, d1, n2, d2, exact):
         # N1/D1 + N2/D2 over the least common denominator: only the factors
         # shared by D1 and D2 can be common to the sum's numerator and
         # denominator (each N_i/D_i being coprime).
-        d1r, d2r = _split_common(d1, d2, structure, exact)
+        d1r, d2r = _split_common(d1, d2, exact)
         return (_poly.polyadd(_poly.polymul(n1, d2r), _poly.polymul(n2, d1r)),
                 _poly.polymul(d1, d2r))
 
@@ -321,19 +318,21 @@ class Series(_Composite):
     _joiner = "series"
 
     @staticmethod
-    def _combine(n1, d1, n2, d2, structure, exact):
+    def _combine(n1, d1, n2, d2, exact):
         # Y1 Y2 / (Y1 + Y2) = N1 N2 / (N1 D2 + N2 D1): no division by an
         # element of zero admittance. Only factors shared by N1 and N2 can be
         # common to numerator and denominator: they are taken out first.
-        n1r, n2r = _split_common(n1, n2, structure, exact)
+        n1r, n2r = _split_common(n1, n2, exact)
         num = _poly.polymul(n1, n2r)
-        den = _poly.polyadd(_poly.polymul(n1r, d2), _poly.polymul(n2r, d1))
-        # Two open circuits (zero admittance) in series: the result is open
-        # too; 0/0 is replaced by 0/1 at those entries.
-        open_both = ~np.any(den != 0.0, axis=-1)
-        if np.any(open_both):
-            den = np.array(den, copy=True)
-            den[open_both, -1] = 1.0
+        den = _poly.trim(_poly.polyadd(_poly.polymul(n1r, d2), _poly.polymul(n2r, d1)))
+        # Two open circuits (zero admittance values) in series are open too:
+        # where the denominator vanishes identically, 0/0 becomes 0/1*s^m.
+        values = [x for x in den if not _poly.is_zero(x)]
+        dead = values[0] == 0
+        for x in values[1:]:
+            dead = dead & (x == 0)
+        if np.any(dead):
+            den = (np.where(dead, 1.0, den[0]),) + den[1:]
         return num, den
 
 

@@ -65,32 +65,30 @@ _UNITS = {"ms": "kg", "mu": "kg", "kt": "N/m", "k": "N/m", "c": "N s/m", "b": "k
           "e": "m", "p": "m", "m": "kg", "r": "m"}
 
 
-def car_polynomials(num, den, ms, mu, kt, structure=None):
-    """Road-displacement transfer polynomials of the quarter car, batched.
+def car_polynomials(num, den, ms, mu, kt):
+    """Road-displacement transfer polynomials of the quarter car.
 
     Parameters
     ----------
-    num, den : ndarray
-        Strut admittance coefficients (highest power first, batch axes leading).
-    ms, mu : array_like
+    num, den : tuple
+        Strut admittance coefficients (highest power first), as coefficient
+        tuples of :mod:`isd_control._poly` (floats or batch arrays).
+    ms, mu : float or ndarray
         Sprung and unsprung mass [kg].
-    kt : array_like
+    kt : float or ndarray
         Tyre stiffness [N/m].
-    structure : int or None
-        See :meth:`isd_control.Network.coefficients`.
 
     Returns
     -------
-    P : ndarray
+    P : tuple
         Common denominator.
-    nums : ndarray
-        Numerators stacked on axis -2 in the order of :data:`OUTPUTS`
-        (body acceleration [m/s² per m], working space [m/m], tyre load [N/m]).
+    nums : list of tuple
+        Numerators in the order of :data:`OUTPUTS` (body acceleration
+        [m/s² per m], working space [m/m], tyre load [N/m]).
     """
-    ms, mu, kt = (np.asarray(x, dtype=float) for x in (ms, mu, kt))
-    zero = np.zeros(np.broadcast_shapes(ms.shape, mu.shape, kt.shape))
-    quartic = np.stack([ms * mu + zero, zero, kt * ms + zero, zero, zero], axis=-1)
-    tyre = np.stack([ms + mu + zero, zero, kt + zero], axis=-1)
+    Z = _poly.Z
+    quartic = (ms * mu, Z, kt * ms, Z, Z)
+    tyre = (ms + mu, Z, kt)
     sN = _poly.shift(num, 1)
     P = _poly.polyadd(_poly.polymul(quartic, den), _poly.polymul(sN, tyre))
     n_ba = _poly.polyscale(_poly.shift(num, 3), kt)
@@ -98,23 +96,21 @@ def car_polynomials(num, den, ms, mu, kt, structure=None):
     inner = _poly.polyadd(_poly.polyscale(_poly.shift(den, 2), ms * mu),
                           _poly.polyscale(sN, ms + mu))
     n_dtl = _poly.polyscale(_poly.shift(inner, 2), -kt)
-    P, n_ba, n_sws, n_dtl = _poly.strip_common_trailing_zeros([P, n_ba, n_sws, n_dtl], structure)
-    return P, _stack(n_ba, n_sws, n_dtl)
+    return _cancel_s(P, [n_ba, n_sws, n_dtl])
 
 
-def _stack(*polys):
-    n = max(p.shape[-1] for p in polys)
-    shape = np.broadcast_shapes(*(p.shape[:-1] for p in polys))
-    return np.stack([np.broadcast_to(_poly._pad_front(p, n), shape + (n,)) for p in polys], axis=-2)
+def _cancel_s(P, nums):
+    """Cancel the power of s common to the denominator and every numerator."""
+    j = _poly.trailing_zeros([P] + nums)
+    return _poly.drop_trailing(P, j), [_poly.drop_trailing(n, j) for n in nums]
 
 
-def _with_road(P, nums, road, structure=None):
+def _with_road(P, nums, road):
     """Append the shaping filter q/(s + a): white noise in, outputs out."""
-    P = _poly.polymul(P, np.array([1.0, road.pole]))
-    nums = nums * road.noise_gain
-    parts = _poly.strip_common_trailing_zeros([P] + [nums[..., i, :] for i in range(nums.shape[-2])],
-                                              structure)
-    return parts[0], _stack(*parts[1:])
+    a = road.pole
+    P = _poly.polymul(P, (1.0, _poly.Z if a == 0 else a))
+    q = road.noise_gain
+    return _cancel_s(P, [_poly.polyscale(n, q) for n in nums])
 
 
 def simo_statespace(den, nums):
@@ -136,14 +132,15 @@ def simo_statespace(den, nums):
     A, B, C, D : ndarray
     """
     den = np.trim_zeros(np.asarray(den, dtype=float), "f")
-    nums = np.atleast_2d(np.asarray(nums, dtype=float))
+    nums = np.asarray(nums, dtype=float)
+    nums = nums.reshape(-1, nums.shape[-1])
     n = den.size - 1
     if nums.shape[1] > n + 1:
         extra = nums[:, : nums.shape[1] - n - 1]
         if np.any(extra != 0):
             raise ValueError("a numerator has a higher degree than the denominator (improper)")
         nums = nums[:, nums.shape[1] - n - 1:]
-    nums = _poly._pad_front(nums, n + 1) / den[0]
+    nums = np.concatenate([np.zeros((nums.shape[0], n + 1 - nums.shape[1])), nums], axis=1) / den[0]
     p = den / den[0]
     D = nums[:, :1].copy()
     C = nums[:, 1:] - D * p[1:]
@@ -265,8 +262,8 @@ class QuarterCar:
                     raise ParameterError(missing[0], None,
                                          "needed to compute the inertance b by eq. (2); "
                                          "give e and p, or b directly")
-                values["b"] = np.asarray(inertance(merged["e"], merged["p"],
-                                                   merged["m"], merged["r"]))
+                values["b"] = inertance(merged["e"], merged["p"],
+                                        merged["m"], merged["r"])
             elif sym in merged:
                 values[sym] = check_finite(sym, merged[sym])
             else:
@@ -275,37 +272,35 @@ class QuarterCar:
         return values
 
     # -- model --------------------------------------------------------------
-    def polynomials(self, values, road=None, *, input="noise", structure=None, exact=False):
+    def polynomials(self, values, road=None, *, input="noise", exact=False):
         """Common denominator and the three numerators, from resolved values.
 
         Parameters
         ----------
         values : mapping
-            Output of :meth:`resolve` (arrays broadcast as a batch).
+            Output of :meth:`resolve` (floats, or arrays that broadcast as a batch).
         road : RoadModel, optional
             Used when ``input="noise"`` (default: class C at 20 m/s).
         input : {"noise", "displacement"}
             Unit-intensity white noise through the road filter, or the road
             displacement z_r [m] itself.
-        structure : int or None
-            See :meth:`isd_control.Network.coefficients`.
         exact : bool
             Also cancel non-structural common factors of the admittance
-            numerically (scalar values only).
+            (identical branches), numerically (scalar values only).
 
         Returns
         -------
-        den : ndarray
-        nums : ndarray
-            Axis -2 in the order of :data:`OUTPUTS`.
+        den : tuple
+        nums : list of tuple
+            Coefficient tuples of :mod:`isd_control._poly`, in the order of
+            :data:`OUTPUTS`.
         """
         if input not in ("noise", "displacement"):
             raise ParameterError("input", input, "must be 'noise' or 'displacement'")
-        strut_vals = {s: values[s] for s in self.strut.symbols}
-        num, den = self.strut._coefficients(strut_vals, None if exact else structure, exact)
-        P, nums = car_polynomials(num, den, values["ms"], values["mu"], values["kt"], structure)
+        num, den = self.strut._coefficients(values, exact)
+        P, nums = car_polynomials(num, den, values["ms"], values["mu"], values["kt"])
         if input == "noise":
-            P, nums = _with_road(P, nums, road if road is not None else RoadModel(), structure)
+            P, nums = _with_road(P, nums, road if road is not None else RoadModel())
         return P, nums
 
     def _scalar_values(self, params):
@@ -351,7 +346,9 @@ class QuarterCar:
 
     def _matrices(self, values, road, input):
         den, nums = self.polynomials(values, road, input=input, exact=True)
-        return simo_statespace(den, nums)
+        n = len(den)
+        return simo_statespace(_poly.to_array(den), [_poly.to_array(_poly.pad_front(x, n))
+                                                     for x in nums])
 
     def transfer_functions(self, params=None, road=None, *, input="displacement"):
         """Each output as a coprime python-control transfer function.
@@ -379,7 +376,8 @@ class QuarterCar:
         den, nums = self.polynomials(values, road, input=input, exact=True)
         out = {}
         for name, num in zip(OUTPUTS, nums):
-            n, d = _poly.strip_common_trailing_zeros([np.trim_zeros(num, "f"), den])
-            out[name] = control.tf(n, d, inputs="w" if input == "noise" else "zr",
-                                   outputs=name)
+            j = _poly.trailing_zeros([num, den])
+            n, d = _poly.drop_trailing(_poly.trim(num), j), _poly.drop_trailing(den, j)
+            out[name] = control.tf(_poly.to_array(n), _poly.to_array(d),
+                                   inputs="w" if input == "noise" else "zr", outputs=name)
         return out

@@ -1,0 +1,70 @@
+"""The batched fast path against the python-control reference path."""
+
+import numpy as np
+import pytest
+
+import isd_control as isd
+from isd_control import Damper, Inerter, Spring, parallel, series
+
+# A user-defined layout: spring k parallel [inerter b series (damper c parallel spring k2)]
+USER = isd.QuarterCar(parallel(Spring(), series(Inerter(), parallel(Damper(), Spring("k2")))),
+                      {"k2": 30000.0, "e": 0.03, "p": 0.01}, name="user")
+
+
+def _random_params(layout, n, rng):
+    # the paper's bounds: e in [0, 0.1] m, c in (0, 4000] N s/m, p in [0.005, 0.03] m
+    p = {"c": 4000.0 * (1.0 - rng.random(n))}
+    if layout != "passive":
+        p["e"] = rng.uniform(0.0, 0.1, n)
+        p["p"] = rng.uniform(0.005, 0.03, n)
+    return p
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("layout", ["passive", "series", "parallel", USER])
+def test_fast_equals_control_on_1000_random_designs(layout):
+    rng = np.random.default_rng(2024)
+    params = _random_params(layout, 1000, rng)
+    fast = isd.h2_rms(layout, params, method="fast").as_array()
+    ref = isd.h2_rms(layout, params, method="control").as_array()
+    assert np.all(np.isfinite(ref))
+    np.testing.assert_allclose(fast, ref, rtol=1e-9, atol=0)
+
+
+def test_fast_scalar_equals_fast_batch_to_rounding():
+    # Python floats for one set, numpy arrays for a batch: the same operations,
+    # up to the last bit of pow() in the frequency scaling.
+    params = _random_params("series", 50, np.random.default_rng(5))
+    batch = isd.h2_rms("series", params).as_array()
+    for i in range(0, 50, 7):
+        one = isd.h2_rms("series", {k: float(v[i]) for k, v in params.items()}).as_array()
+        np.testing.assert_allclose(one, batch[i], rtol=4e-16, atol=0)
+
+
+def test_chunked_batch_equals_unchunked(monkeypatch):
+    params = _random_params("parallel", 3000, np.random.default_rng(9))
+    whole = isd.h2_rms("parallel", params).as_array()
+    import isd_control.h2 as h2mod
+    monkeypatch.setattr(h2mod, "_CHUNK", 512)
+    np.testing.assert_array_equal(isd.h2_rms("parallel", params).as_array(), whole)
+
+
+def test_unbounded_entries_in_a_batch():
+    c = np.array([0.0, 800.0, 0.0, 2500.0])
+    for layout in ("passive", "series", "parallel", USER):
+        r = isd.h2_rms(layout, {"c": c}).as_array()
+        assert np.all(np.isposinf(r[[0, 2]])) and np.all(np.isfinite(r[[1, 3]]))
+        ref = isd.h2_rms(layout, {"c": c}, method="control").as_array()
+        np.testing.assert_allclose(r[[1, 3]], ref[[1, 3]], rtol=1e-9)
+        assert np.all(np.isposinf(ref[[0, 2]]))
+
+
+def test_degenerate_entries_lower_the_degree():
+    # series layout with b = 0 at one entry: the leading coefficient vanishes there
+    r = isd.h2_rms("series", {"b": np.array([0.0, 300.0]), "c": 1200.0}).as_array()
+    assert np.all(np.isposinf(r[0]))
+    np.testing.assert_allclose(r[1], isd.h2_rms("series", {"b": 300.0, "c": 1200.0},
+                                                method="control").as_array(), rtol=1e-10)
+    # parallel layout with b = 0 is exactly the passive car, also inside a batch
+    r = isd.h2_rms("parallel", {"b": np.array([0.0, 50.0]), "c": 1500.0}).as_array()
+    np.testing.assert_allclose(r[0], isd.h2_rms("passive", {"c": 1500.0}).as_array(), rtol=1e-12)
