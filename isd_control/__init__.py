@@ -20,7 +20,11 @@ from .quarter_car import (CAR_KEYS, INERTER_KEYS, OUTPUT_UNITS, OUTPUTS, PASSIVE
                           TABLE1, QuarterCar, car_polynomials)
 from .layouts import LAYOUTS, as_car, get_layout, register_layout
 from .h2 import RMSResult, h2_rms, h2_variance_polynomial, h2_variance_statespace
-from .paper import PAPER_DESIGNS, PAPER_INERTANCE, PAPER_TABLE4, format_table4, table4_comparison
+from .frequency import (GAIN_UNITS, FrequencyResponse, Peak, PeakPair, frequency_peaks,
+                        frequency_response, natural_frequencies)
+from .paper import (PAPER_DESIGNS, PAPER_INERTANCE, PAPER_TABLE4, PAPER_TABLE5, format_table4,
+                    format_table5, table4_comparison, table5_comparison)
+from .plotting import EXTRA_ECCENTRICITIES, eccentricity_gain_plot, gain_plot
 
 __version__ = "0.1.0"
 
@@ -33,5 +37,9 @@ __all__ = [
     "CAR_KEYS", "INERTER_KEYS",
     "LAYOUTS", "register_layout", "get_layout", "as_car",
     "RMSResult", "h2_rms", "h2_variance_polynomial", "h2_variance_statespace",
-    "PAPER_DESIGNS", "PAPER_INERTANCE", "PAPER_TABLE4", "table4_comparison", "format_table4",
+    "FrequencyResponse", "frequency_response", "Peak", "PeakPair", "frequency_peaks",
+    "natural_frequencies", "GAIN_UNITS",
+    "PAPER_DESIGNS", "PAPER_INERTANCE", "PAPER_TABLE4", "PAPER_TABLE5", "table4_comparison",
+    "format_table4", "table5_comparison", "format_table5",
+    "gain_plot", "eccentricity_gain_plot", "EXTRA_ECCENTRICITIES",
 ]

@@ -10,8 +10,8 @@ from .h2 import h2_rms
 from .inerter import inertance
 from .quarter_car import OUTPUT_UNITS, OUTPUTS
 
-__all__ = ["PAPER_DESIGNS", "PAPER_TABLE4", "PAPER_INERTANCE", "table4_comparison",
-           "format_table4"]
+__all__ = ["PAPER_DESIGNS", "PAPER_TABLE4", "PAPER_TABLE5", "PAPER_INERTANCE",
+           "table4_comparison", "format_table4", "table5_comparison", "format_table5"]
 
 #: Design parameters: Table 2 (series), Table 3 (parallel); passive c inferred.
 PAPER_DESIGNS = MappingProxyType({
@@ -32,6 +32,75 @@ PAPER_TABLE4 = MappingProxyType({
     "parallel": MappingProxyType({"body_acceleration": 3.0559, "suspension_working_space": 0.0093,
                                   "dynamic_tire_load": 1459.12}),
 })
+
+
+#: Table 5: (low, high) peak gains per unit road displacement, conventional and
+#: series ISD, and the printed improvement [%].
+PAPER_TABLE5 = MappingProxyType({
+    "body_acceleration": MappingProxyType({"passive": (200.709, 611.320),
+                                           "series": (143.170, 596.701),
+                                           "improvement_percent": (28.7, 2.4)}),
+    "suspension_working_space": MappingProxyType({"passive": (2.725, 2.765),
+                                                  "series": (2.176, 2.166),
+                                                  "improvement_percent": (20.1, 21.7)}),
+    "dynamic_tire_load": MappingProxyType({"passive": (66565.7, 554541.0),
+                                           "series": (48330.8, 450385.0),
+                                           "improvement_percent": (27.4, 18.8)}),
+})
+
+
+def table5_comparison():
+    """Rows for Table 5: the peak gains, conventional vs series ISD, paper vs ours.
+
+    Returns
+    -------
+    list of dict
+        Keys ``response``, ``peak`` ("low"/"high"), ``frequency_hz_passive``,
+        ``frequency_hz_series``, ``passive_paper``, ``passive_ours``,
+        ``series_paper``, ``series_ours``, ``improvement_paper``,
+        ``improvement_ours`` (percent reduction of the peak).
+
+    Examples
+    --------
+    >>> rows = table5_comparison()
+    >>> r = rows[0]; r["response"], r["peak"], round(r["improvement_ours"], 1)
+    ('body_acceleration', 'low', 29.5)
+    """
+    from .frequency import frequency_peaks
+    ours = {lay: frequency_peaks(lay, dict(PAPER_DESIGNS[lay])) for lay in ("passive", "series")}
+    rows = []
+    for name, published in PAPER_TABLE5.items():
+        for i, which in enumerate(("low", "high")):
+            p_ours = getattr(ours["passive"][name], which)
+            s_ours = getattr(ours["series"][name], which)
+            rows.append({
+                "response": name, "peak": which,
+                "frequency_hz_passive": p_ours.frequency_hz,
+                "frequency_hz_series": s_ours.frequency_hz,
+                "passive_paper": published["passive"][i], "passive_ours": p_ours.gain,
+                "series_paper": published["series"][i], "series_ours": s_ours.gain,
+                "improvement_paper": published["improvement_percent"][i],
+                "improvement_ours": 100.0 * (1.0 - s_ours.gain / p_ours.gain),
+            })
+    return rows
+
+
+def format_table5():
+    """Table 5 as fixed-width text, with the note on the paper's low-frequency peaks."""
+    head = (f"{'response':25s} {'peak':4s} {'f [Hz]':>7s} {'passive paper':>13s} {'ours':>10s} "
+            f"{'series paper':>12s} {'ours':>10s} {'impr. paper':>11s} {'ours':>6s}")
+    lines = [head]
+    for r in table5_comparison():
+        lines.append(f"{r['response']:25s} {r['peak']:4s} {r['frequency_hz_passive']:7.3f} "
+                     f"{r['passive_paper']:13.6g} {r['passive_ours']:10.6g} "
+                     f"{r['series_paper']:12.6g} {r['series_ours']:10.6g} "
+                     f"{r['improvement_paper']:10.1f}% {r['improvement_ours']:5.1f}%")
+    lines += ["",
+              "Gains per unit road displacement: (m/s^2)/m, m/m, N/m. Our peaks are exact maxima",
+              "of |G(j w)|; the paper's low-frequency peaks sit 2-7 % below them (its high ones",
+              "within 1 %), likely read from a coarse or estimated response; the improvements",
+              "agree within 2 percentage points."]
+    return "\n".join(lines)
 
 
 def table4_comparison(road=None):

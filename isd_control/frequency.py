@@ -1,0 +1,250 @@
+"""Frequency responses per unit road displacement, and their peaks (Figures 7-9, Table 5).
+
+The gains are |G(jω)| of the three outputs for the road displacement z_r as
+input: body acceleration [(m/s²)/m], suspension working space [m/m] and
+dynamic tire load [N/m]. They are evaluated from the same polynomials as the
+H2 values (:meth:`QuarterCar.polynomials`), vectorized over frequency and
+over parameter batches.
+"""
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+import scipy.optimize
+
+from . import _poly
+from .errors import ParameterError, check_positive
+from .layouts import as_car
+from .network import Damper, Network, Parallel, Series
+from .quarter_car import OUTPUT_UNITS, OUTPUTS
+
+__all__ = ["FrequencyResponse", "frequency_response", "Peak", "PeakPair", "frequency_peaks",
+           "natural_frequencies", "GAIN_UNITS"]
+
+#: Unit of each gain per unit road displacement.
+GAIN_UNITS = {"body_acceleration": "(m/s^2)/m", "suspension_working_space": "m/m",
+              "dynamic_tire_load": "N/m"}
+
+
+@dataclass(frozen=True)
+class FrequencyResponse:
+    """Complex responses of the three outputs per unit road displacement.
+
+    Attributes
+    ----------
+    omega : ndarray
+        Angular frequencies [rad/s].
+    response : dict of str to ndarray
+        Complex G(jω) per output (keys :data:`OUTPUTS`); the last axis is
+        frequency, leading axes follow the parameter batch.
+    layout : str
+        Layout name.
+    """
+
+    omega: np.ndarray
+    response: dict
+    layout: str = ""
+
+    @property
+    def frequency_hz(self):
+        """ndarray: frequencies [Hz]."""
+        return self.omega / (2.0 * np.pi)
+
+    @property
+    def gain(self):
+        """dict of str to ndarray: |G(jω)| per output, units in :data:`GAIN_UNITS`."""
+        return {k: np.abs(v) for k, v in self.response.items()}
+
+    def to_frd(self):
+        """The response as a python-control ``FrequencyResponseData`` (3 outputs, 1 input).
+
+        Only for a single parameter set (no batch axes).
+        """
+        import control
+        data = np.stack([self.response[k] for k in OUTPUTS])
+        if data.ndim != 2:
+            raise ParameterError("params", "batch", "to_frd needs a single parameter set")
+        return control.frd(data[:, None, :], self.omega, inputs="zr", outputs=list(OUTPUTS))
+
+
+def _omega_grid(omega, hz):
+    if omega is None:
+        return 2 * np.pi * np.logspace(-1, 2, 1000)
+    w = check_positive("omega", omega, "Hz" if hz else "rad/s")
+    w = np.atleast_1d(np.asarray(w, dtype=float))
+    return 2 * np.pi * w if hz else w
+
+
+def frequency_response(layout, params=None, omega=None, *, hz=False):
+    """Frequency response of the three outputs to the road displacement.
+
+    Parameters
+    ----------
+    layout : str, Network or QuarterCar
+        See :func:`isd_control.h2_rms`.
+    params : mapping, optional
+        Parameters in the paper's symbols (arrays broadcast; the response then
+        has the batch shape before the frequency axis).
+    omega : array_like, optional
+        Frequencies, in rad/s (default) or in Hz with ``hz=True``. Default:
+        1000 points log-spaced from 0.1 to 100 Hz.
+    hz : bool
+        Interpret `omega` as frequencies in Hz.
+
+    Returns
+    -------
+    FrequencyResponse
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> fr = isd.frequency_response("passive", omega=[1.0, 10.0], hz=True)
+    >>> fr.gain["suspension_working_space"].round(3)
+    array([1.297, 2.677])
+    """
+    car = as_car(layout)
+    values = car.resolve(params)
+    w = _omega_grid(omega, hz)
+    den, nums = car.polynomials(values, input="displacement")
+    s = 1j * w
+    d = _polyval(den, s)
+    return FrequencyResponse(w, {k: _polyval(n, s) / d for k, n in zip(OUTPUTS, nums)}, car.name)
+
+
+def _polyval(p, s):
+    """Horner evaluation of a coefficient tuple at s (batch axes first, frequency last)."""
+    out = 0.0
+    for c in p:
+        c = 0.0 if _poly.is_zero(c) else np.asarray(c)[..., None]
+        out = out * s + c
+    return out
+
+
+def _without_dampers(net):
+    if isinstance(net, Damper):
+        return Damper(0.0)
+    if isinstance(net, (Series, Parallel)):
+        return type(net)(tuple(_without_dampers(p) for p in net.parts))
+    return net
+
+
+def natural_frequencies(layout, params=None):
+    """Undamped natural frequencies [Hz] of the car: every damper of the strut removed.
+
+    Parameters
+    ----------
+    layout : str, Network or QuarterCar
+    params : mapping, optional
+        Scalar parameters.
+
+    Returns
+    -------
+    ndarray
+        Sorted frequencies [Hz] of the lossless car's modes.
+
+    Examples
+    --------
+    >>> natural_frequencies("passive").round(3)   # body and wheel-hop modes
+    array([ 1.248, 10.932])
+    """
+    car = as_car(layout)
+    values = car._scalar_values(params)
+    from .quarter_car import QuarterCar
+    lossless = QuarterCar(_without_dampers(car.strut), car.defaults, car.name)
+    den, _ = lossless.polynomials(values, input="displacement")
+    roots = np.roots(np.trim_zeros(_poly.to_array(den), "f"))
+    scale = np.max(np.abs(roots))
+    w = np.sort(roots[(roots.imag > 0) & (np.abs(roots) > 1e-9 * scale)].imag)
+    return w / (2 * np.pi)
+
+
+class Peak(NamedTuple):
+    """One resonance peak of a gain curve."""
+
+    frequency_hz: float
+    gain: float
+    is_local_maximum: bool = True
+
+    @property
+    def omega(self):
+        """float: the peak's angular frequency [rad/s]."""
+        return 2 * np.pi * self.frequency_hz
+
+
+class PeakPair(NamedTuple):
+    """The body-mode (low) and wheel-hop (high) peaks of one response."""
+
+    low: Peak
+    high: Peak
+
+
+def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000):
+    """Body-mode and wheel-hop peaks of the three gains, located to machine precision.
+
+    The gain on a log grid is split at the geometric mean of the lowest and the
+    highest undamped natural frequency (:func:`natural_frequencies`); in each
+    band the largest local maximum of the grid is refined by a bounded Brent
+    search of -|G|² over log-frequency between its grid neighbours.
+
+    Parameters
+    ----------
+    layout : str, Network or QuarterCar
+    params : mapping, optional
+        Scalar parameters.
+    f_min, f_max : float
+        Search range [Hz].
+    n_grid : int
+        Points of the initial log grid.
+
+    Returns
+    -------
+    dict of str to PeakPair
+        Keyed by :data:`OUTPUTS`; each pair has ``.low`` and ``.high`` peaks
+        with ``.frequency_hz`` [Hz] and ``.gain`` (units :data:`GAIN_UNITS`).
+        A band with no local maximum (no resonance there) gives its largest
+        value, flagged ``is_local_maximum=False``.
+
+    Examples
+    --------
+    >>> pk = frequency_peaks("passive")
+    >>> round(pk["body_acceleration"].low.frequency_hz, 3), round(pk["body_acceleration"].low.gain, 2)
+    (1.295, 212.99)
+    """
+    car = as_car(layout)
+    values = car._scalar_values(params)
+    den, nums = car.polynomials(values, input="displacement")
+    fn = natural_frequencies(car, params)
+    split = np.sqrt(fn[0] * fn[-1]) if fn.size >= 2 else np.sqrt(f_min * f_max)
+    logf = np.linspace(np.log10(f_min), np.log10(f_max), int(n_grid))
+    d_arr = _poly.to_array(den)
+    out = {}
+    for name, num in zip(OUTPUTS, nums):
+        n_arr = _poly.to_array(num)
+
+        def gain2(lf, n_arr=n_arr):
+            s = 2j * np.pi * 10.0 ** lf
+            return np.abs(np.polyval(n_arr, s) / np.polyval(d_arr, s)) ** 2
+
+        g = gain2(logf)
+        is_max = np.zeros(g.size, bool)
+        is_max[1:-1] = (g[1:-1] > g[:-2]) & (g[1:-1] >= g[2:])
+        peaks = []
+        for band in (logf < np.log10(split), logf >= np.log10(split)):
+            idx = np.nonzero(band & is_max)[0]
+            interior = idx.size > 0
+            if not interior:
+                idx = np.nonzero(band)[0]
+            i = idx[np.argmax(g[idx])]
+            if interior:
+                res = scipy.optimize.minimize_scalar(lambda x: -gain2(x), method="bounded",
+                                                     bounds=(logf[i - 1], logf[i + 1]),
+                                                     options={"xatol": 1e-13})
+                lf, g2 = float(res.x), float(-res.fun)
+                if g2 < g[i]:
+                    lf, g2 = float(logf[i]), float(g[i])
+            else:
+                lf, g2 = float(logf[i]), float(g[i])
+            peaks.append(Peak(10.0 ** lf, float(np.sqrt(g2)), bool(interior)))
+        out[name] = PeakPair(*peaks)
+    return out
