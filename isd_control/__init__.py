@@ -24,7 +24,9 @@ from .frequency import (GAIN_UNITS, FrequencyResponse, Peak, PeakPair, frequency
                         frequency_response, natural_frequencies)
 from .paper import (PAPER_DESIGNS, PAPER_INERTANCE, PAPER_TABLE4, PAPER_TABLE5, format_table4,
                     format_table5, table4_comparison, table5_comparison)
-from .plotting import EXTRA_ECCENTRICITIES, eccentricity_gain_plot, gain_plot
+from .timedomain import MonteCarloRMS, Simulation, monte_carlo_rms, road_response, simulate
+from .plotting import (EXTRA_ECCENTRICITIES, eccentricity_gain_plot, gain_plot,
+                       paper_time_figures, time_response_plot)
 
 __version__ = "0.1.0"
 
@@ -41,5 +43,7 @@ __all__ = [
     "natural_frequencies", "GAIN_UNITS",
     "PAPER_DESIGNS", "PAPER_INERTANCE", "PAPER_TABLE4", "PAPER_TABLE5", "table4_comparison",
     "format_table4", "table5_comparison", "format_table5",
-    "gain_plot", "eccentricity_gain_plot", "EXTRA_ECCENTRICITIES",
+    "Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS",
+    "gain_plot", "eccentricity_gain_plot", "EXTRA_ECCENTRICITIES", "time_response_plot",
+    "paper_time_figures",
 ]

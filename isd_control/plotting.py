@@ -12,7 +12,8 @@ from .frequency import GAIN_UNITS, frequency_response
 from .paper import PAPER_DESIGNS
 from .quarter_car import OUTPUTS
 
-__all__ = ["gain_plot", "eccentricity_gain_plot", "EXTRA_ECCENTRICITIES", "TITLES"]
+__all__ = ["gain_plot", "eccentricity_gain_plot", "time_response_plot", "paper_time_figures",
+           "EXTRA_ECCENTRICITIES", "TITLES"]
 
 #: Axis titles of the three responses.
 TITLES = {"body_acceleration": "Body acceleration", "suspension_working_space":
@@ -145,3 +146,113 @@ def eccentricity_gain_plot(layout="series", eccentricities=EXTRA_ECCENTRICITIES,
     fig.suptitle(f"{layout} layout: gain per unit road displacement", fontsize="medium")
     fig.tight_layout()
     return fig, axes
+
+
+def time_response_plot(sim, labels=None, *, responses=OUTPUTS, axes=None, **line_kwargs):
+    """Time histories of a :class:`isd_control.Simulation`, designs overlaid.
+
+    Parameters
+    ----------
+    sim : Simulation
+        From :func:`isd_control.simulate` (a single replicate).
+    labels : sequence of str, optional
+        Designs to draw (default all).
+    responses : sequence of str
+        Which of :data:`isd_control.OUTPUTS` to draw, one axes each.
+    axes : sequence of Axes, optional
+    **line_kwargs
+        Passed to ``Axes.plot``.
+
+    Returns
+    -------
+    fig, axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from isd_control import simulate
+    >>> fig, axes = time_response_plot(simulate(["passive", "series"], duration=5.0, seed=0))
+    >>> len(axes), len(axes[0].lines)
+    (3, 2)
+    """
+    import matplotlib.pyplot as plt
+    labels = list(sim.outputs) if labels is None else list(labels)
+    for lab in labels:
+        if lab not in sim.outputs:
+            raise ParameterError("labels", lab, f"must be among {list(sim.outputs)}")
+    if np.ndim(sim.zr) != 1:
+        raise ParameterError("sim", "replicates", "draw a single replicate (n_replicates=None)")
+    if axes is None:
+        fig, axes = plt.subplots(len(responses), 1, figsize=(7, 2.4 * len(responses)),
+                                 sharex=True, squeeze=False)
+        axes = axes[:, 0]
+    else:
+        axes = np.atleast_1d(np.asarray(axes, dtype=object))
+        fig = axes[0].figure
+    for lab in labels:
+        for ax, name in zip(axes, responses):
+            ax.plot(sim.t, sim.outputs[lab][name], label=lab, **line_kwargs)
+    for ax, name in zip(axes, responses):
+        ax.set_ylabel(f"{TITLES[name].lower()} [{_UNITS[name]}]", fontsize="small")
+        ax.grid(True, alpha=0.3)
+    axes[-1].set_xlabel("time [s]")
+    axes[0].legend(loc="upper right", fontsize="small")
+    fig.tight_layout()
+    return fig, axes
+
+
+_UNITS = {"body_acceleration": "m/s²", "suspension_working_space": "m", "dynamic_tire_load": "N"}
+
+
+def paper_time_figures(duration=10.0, dt=0.005, *, seed=0, road=None):
+    """The paper's Figures 4-6: time responses, (a) passive vs series, (b) passive vs parallel.
+
+    All three designs (Tables 2-3, passive c = 1000 N s/m) run on the same
+    road realization.
+
+    Parameters
+    ----------
+    duration : float
+        Record length [s].
+    dt : float
+        Sample interval [s].
+    seed : int
+        Seed of the road realization.
+    road : RoadModel, optional
+
+    Returns
+    -------
+    dict
+        ``{"figure_4": (fig, axes), "figure_5": ..., "figure_6": ...}`` for body
+        acceleration, working space and tyre load; ``axes`` has panels (a), (b).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> figs = paper_time_figures(duration=5.0)
+    >>> sorted(figs)
+    ['figure_4', 'figure_5', 'figure_6']
+    """
+    import matplotlib.pyplot as plt
+    from .timedomain import simulate
+    designs = [("conventional", "passive", dict(PAPER_DESIGNS["passive"])),
+               ("series ISD", "series", dict(PAPER_DESIGNS["series"])),
+               ("parallel ISD", "parallel", dict(PAPER_DESIGNS["parallel"]))]
+    sim = simulate(designs, road, duration, dt, seed=seed)
+    out = {}
+    for num, name in zip((4, 5, 6), OUTPUTS):
+        fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+        for ax, other, tag in zip(axes, ("series ISD", "parallel ISD"), ("(a)", "(b)")):
+            for lab in ("conventional", other):
+                ax.plot(sim.t, sim.outputs[lab][name], label=lab, lw=0.8)
+            ax.set_title(f"{tag} conventional vs {other}", fontsize="small")
+            ax.set_ylabel(f"[{_UNITS[name]}]")
+            ax.grid(True, alpha=0.3)
+            ax.legend(loc="upper right", fontsize="small")
+        axes[-1].set_xlabel("time [s]")
+        fig.suptitle(f"Figure {num}: {TITLES[name].lower()} in the time domain", fontsize="medium")
+        fig.tight_layout()
+        out[f"figure_{num}"] = (fig, axes)
+    return out

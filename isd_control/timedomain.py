@@ -1,0 +1,355 @@
+"""Time domain: exact random-road simulation, time responses and Monte Carlo RMS.
+
+The car (any layout) driven by the shaping-filter road is a linear system
+driven by white noise. :func:`simulate` stacks the road filter and the
+displacement-input state spaces of several designs into one system driven by
+the *same* noise, and samples it exactly: x[k+1] = Φ x[k] + η[k] with
+Φ = exp(A dt) and η ~ N(0, Q_d), Q_d = ∫₀^dt e^{Aτ} B Bᵀ e^{Aᵀτ} dτ (Van Loan's
+method), started from the stationary distribution. Every design therefore
+sees the same road realization, and the samples are exact in distribution at
+any step dt; no zero-order hold or Euler step on white noise is involved.
+
+For a road profile given as samples, :func:`road_response` computes the
+response to the piecewise-linear road through them (first-order hold, exact
+for that input).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from .errors import ParameterError, ParameterTypeError, check_finite, check_positive
+from .h2 import RMSResult, h2_rms
+from .layouts import as_car
+from .quarter_car import OUTPUTS
+from .road import RoadModel
+
+__all__ = ["Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS"]
+
+_DEFAULT_ROAD = RoadModel()
+
+
+def _design_list(designs):
+    if isinstance(designs, dict):
+        designs = list(designs.items())
+    out = []
+    for d in designs:
+        if isinstance(d, str):
+            out.append((d, d, None))
+        elif isinstance(d, (tuple, list)) and len(d) in (2, 3):
+            label, layout, params = (tuple(d) + (None,))[:3]
+            if len(d) == 2 and isinstance(layout, dict):       # dict form: label -> (layout, params)
+                raise ParameterTypeError("designs", d, "use (label, layout, params)")
+            out.append((str(label), layout, params))
+        else:
+            raise ParameterTypeError("designs", d, "each design is a layout name or "
+                                     "(label, layout[, params])")
+    if not out:
+        raise ParameterError("designs", designs, "needs at least one design")
+    return out
+
+
+def _joint_system(designs, road):
+    """Road filter and all designs in one state space driven by the road noise w."""
+    a, q = road.pole, road.noise_gain
+    if a <= 0:
+        raise ParameterError("road", road, "needs cutoff > 0 (a stationary road) to simulate")
+    blocks = []
+    for label, layout, params in designs:
+        car = as_car(layout)
+        A, B, C, D = car._matrices(car._scalar_values(params), None, "displacement")
+        blocks.append((A, B, C, D))
+    n = 1 + sum(b[0].shape[0] for b in blocks)
+    A_j = np.zeros((n, n))
+    A_j[0, 0] = -a
+    B_j = np.zeros((n, 1))
+    B_j[0, 0] = q
+    C_j = np.zeros((3 * len(blocks), n))
+    i = 1
+    for d, (A, B, C, D) in enumerate(blocks):
+        m = A.shape[0]
+        A_j[i:i + m, i:i + m] = A
+        A_j[i:i + m, 0] = B[:, 0]
+        C_j[3 * d:3 * d + 3, i:i + m] = C
+        C_j[3 * d:3 * d + 3, 0] = D[:, 0]
+        i += m
+    return A_j, B_j, C_j
+
+
+def _discretize(A, B, dt):
+    """Exact transition Φ and noise covariance Q_d (Van Loan, 1978)."""
+    n = A.shape[0]
+    M = np.zeros((2 * n, 2 * n))
+    M[:n, :n] = -A
+    M[:n, n:] = B @ B.T
+    M[n:, n:] = A.T
+    E = scipy.linalg.expm(M * dt)
+    Phi = E[n:, n:].T
+    Qd = Phi @ E[:n, n:]
+    return Phi, 0.5 * (Qd + Qd.T)
+
+
+def _sqrt_psd(Q):
+    lam, V = np.linalg.eigh(Q)
+    return V * np.sqrt(np.clip(lam, 0.0, None))
+
+
+def _check_timing(duration, dt, A):
+    duration = float(check_positive("duration", duration, "s"))
+    dt = float(check_positive("dt", dt, "s"))
+    lam = np.linalg.eigvals(A)
+    if np.any(lam.real >= -1e-12 * np.maximum(np.abs(lam), 1.0)):
+        raise ParameterError("params", "unstable", "the car is not asymptotically stable "
+                             "(for example c = 0): its random response has no stationary RMS")
+    tau = 1.0 / np.min(-lam.real)
+    if duration < 5 * tau:
+        raise ParameterError("duration", duration,
+                             f"must be at least 5 time constants of the slowest mode "
+                             f"(5 x {tau:.3g} s = {5 * tau:.3g} s)")
+    if dt > duration / 10:
+        raise ParameterError("dt", dt, f"must be at most duration/10 = {duration / 10:.3g} s")
+    return duration, dt
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """Sampled random-road responses of several designs on one road realization.
+
+    Attributes
+    ----------
+    t : ndarray
+        Sample times [s].
+    zr : ndarray
+        Road displacement [m], shape ``(n_t,)`` or ``(n_replicates, n_t)``.
+    outputs : dict of str to dict of str to ndarray
+        ``outputs[label][name]``: body acceleration [m/s²], suspension working
+        space [m], dynamic tire load [N], shaped like `zr`.
+    """
+
+    t: np.ndarray
+    zr: np.ndarray
+    outputs: dict
+
+    @property
+    def labels(self):
+        """list of str: the design labels, in order."""
+        return list(self.outputs)
+
+
+def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replicates=None):
+    """Exact simulation of several designs on the same random road.
+
+    Parameters
+    ----------
+    designs : sequence
+        Layout names, or ``(label, layout[, params])`` tuples.
+    road : RoadModel, optional
+        Default ISO 8608 class C at 20 m/s.
+    duration : float
+        Length of each record [s]; at least five time constants of the slowest mode.
+    dt : float
+        Sample interval [s] (any value is exact at the sample times).
+    seed : int or numpy.random.Generator, optional
+        Passed to :func:`numpy.random.default_rng`.
+    n_replicates : int, optional
+        Independent realizations along a leading axis.
+
+    Returns
+    -------
+    Simulation
+
+    Examples
+    --------
+    >>> sim = simulate(["passive", "series"], duration=5.0, seed=1)
+    >>> sim.labels, sim.outputs["series"]["body_acceleration"].shape
+    (['passive', 'series'], (1001,))
+    """
+    designs = _design_list(designs)
+    road = road if road is not None else _DEFAULT_ROAD
+    if not isinstance(road, RoadModel):
+        raise ParameterTypeError("road", road, "must be a RoadModel")
+    A, B, C = _joint_system(designs, road)
+    duration, dt = _check_timing(duration, dt, A)
+    x, t = _sample_states(A, B, duration, dt, seed, n_replicates)
+    y = x @ C.T                       # (..., n_t, 3 * n_designs)
+    zr = x[..., 0]
+    outputs = {}
+    for d, (label, _, _) in enumerate(designs):
+        outputs[label] = {name: y[..., 3 * d + i] for i, name in enumerate(OUTPUTS)}
+    return Simulation(t, zr, outputs)
+
+
+def _sample_states(A, B, duration, dt, seed, n_replicates):
+    import control
+    n_t = int(np.floor(duration / dt + 1e-9)) + 1
+    reps = 1 if n_replicates is None else int(n_replicates)
+    if reps < 1:
+        raise ParameterError("n_replicates", n_replicates, "must be >= 1")
+    Phi, Qd = _discretize(A, B, dt)
+    L = _sqrt_psd(Qd)
+    P = control.lyap(A, B @ B.T)
+    L0 = _sqrt_psd(0.5 * (P + P.T))
+    rng = np.random.default_rng(seed)
+    n = A.shape[0]
+    eps = rng.standard_normal((n_t, reps, n))
+    x = np.empty((n_t, reps, n))
+    x[0] = eps[0] @ L0.T
+    noise = eps[1:] @ L.T
+    PhiT = Phi.T
+    for k in range(1, n_t):
+        x[k] = x[k - 1] @ PhiT + noise[k - 1]
+    x = np.moveaxis(x, 0, 1)           # (reps, n_t, n)
+    if n_replicates is None:
+        x = x[0]
+    return x, np.arange(n_t) * dt
+
+
+def road_response(layout, params, t, zr):
+    """Response of one design to a road profile given as samples.
+
+    The road between samples is taken as linear (first-order hold), for which
+    the discretization is exact; the car starts at rest on the first sample.
+
+    Parameters
+    ----------
+    layout : str, Network or QuarterCar
+    params : mapping or None
+    t : array_like
+        Equally spaced sample times [s].
+    zr : array_like
+        Road displacement [m] at `t`.
+
+    Returns
+    -------
+    dict of str to ndarray
+        Body acceleration [m/s²], suspension working space [m], dynamic tire
+        load [N] at `t`.
+
+    Examples
+    --------
+    >>> t = np.linspace(0, 2, 201)
+    >>> y = road_response("passive", None, t, 0.01 * (t > 0.5))   # a 1 cm step
+    >>> bool(abs(y["suspension_working_space"][-1]) < 1e-3)
+    True
+    """
+    import control
+    t = check_finite("t", t)
+    zr = check_finite("zr", zr)
+    if np.ndim(t) != 1 or np.shape(zr) != np.shape(t) or len(t) < 2:
+        raise ParameterError("zr", np.shape(zr), f"must be 1-D and match t ({np.shape(t)})")
+    dts = np.diff(t)
+    if np.any(dts <= 0) or np.ptp(dts) > 1e-9 * max(dts[0], 1e-300) * len(t):
+        raise ParameterError("t", "spacing", "must be strictly increasing and equally spaced")
+    car = as_car(layout)
+    sys = car.system(params, input="displacement")
+    dsys = control.c2d(sys, float(dts.mean()), method="foh")
+    x0 = _static_state(sys, float(zr[0]))
+    resp = control.forced_response(dsys, U=zr, X0=x0)
+    y = np.atleast_2d(resp.outputs)
+    return {name: y[i] for i, name in enumerate(OUTPUTS)}
+
+
+def _static_state(sys, z0):
+    """Equilibrium state for a constant road height z0 (the car at rest on it)."""
+    A, B = sys.A, sys.B
+    try:
+        return np.linalg.solve(A, -B[:, 0] * z0)
+    except np.linalg.LinAlgError:
+        return np.zeros(A.shape[0])
+
+
+@dataclass(frozen=True)
+class MonteCarloRMS:
+    """Monte Carlo RMS estimates with their standard errors.
+
+    Attributes
+    ----------
+    body_acceleration, suspension_working_space, dynamic_tire_load : float
+        RMS estimates [m/s², m, N], as in :class:`isd_control.RMSResult`.
+    standard_error : RMSResult
+        Standard error of each estimate (same units), from the spread of the
+        independent replicates.
+    duration : float
+        Simulated time per replicate [s].
+    n_replicates : int
+    """
+
+    body_acceleration: float
+    suspension_working_space: float
+    dynamic_tire_load: float
+    standard_error: RMSResult
+    duration: float
+    n_replicates: int
+    layout: str = ""
+
+    def as_dict(self):
+        """The three RMS estimates keyed by :data:`isd_control.OUTPUTS`."""
+        return {name: getattr(self, name) for name in OUTPUTS}
+
+    def as_array(self):
+        """The three RMS estimates as an array."""
+        return np.array([getattr(self, n) for n in OUTPUTS])
+
+    def z_scores(self, reference):
+        """(estimate - reference) / standard error, per response.
+
+        Parameters
+        ----------
+        reference : RMSResult
+            For example :func:`isd_control.h2_rms` of the same design.
+        """
+        return (self.as_array() - reference.as_array()) / self.standard_error.as_array()
+
+
+def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, seed=None,
+                    n_replicates=20):
+    """RMS responses estimated by simulation, with standard errors.
+
+    The estimate of each RMS is the square root of the mean square over all
+    samples of `n_replicates` independent records (vectorized), each started
+    in the stationary distribution; its standard error comes from the spread
+    of the replicates' mean squares (delta method).
+
+    Parameters
+    ----------
+    layout : str, Network or QuarterCar
+    params : mapping, optional
+        Scalar parameters.
+    road : RoadModel, optional
+    duration : float
+        Simulated time per replicate [s].
+    dt : float
+        Sample interval [s].
+    seed : int or numpy.random.Generator, optional
+        The same seed gives the same result.
+    n_replicates : int
+        Number of independent replicates (>= 2).
+
+    Returns
+    -------
+    MonteCarloRMS
+
+    Examples
+    --------
+    >>> mc = monte_carlo_rms("passive", duration=100.0, seed=0)
+    >>> ref = h2_rms("passive")
+    >>> bool(abs(mc.body_acceleration / ref.body_acceleration - 1) < 0.05)
+    True
+    """
+    n_replicates = int(n_replicates)
+    if n_replicates < 2:
+        raise ParameterError("n_replicates", n_replicates, "must be >= 2 for a standard error")
+    car = as_car(layout)
+    sim = simulate([(car.name, car, params)], road, duration, dt, seed=seed,
+                   n_replicates=n_replicates)
+    out = sim.outputs[car.name]
+    est, se = [], []
+    for name in OUTPUTS:
+        ms = np.mean(out[name] ** 2, axis=-1)          # per replicate
+        m = float(ms.mean())
+        rms = np.sqrt(m)
+        est.append(rms)
+        se.append(float(ms.std(ddof=1) / np.sqrt(n_replicates) / (2 * rms)))
+    return MonteCarloRMS(*est, standard_error=RMSResult(*se, layout=car.name, method="monte carlo"),
+                         duration=float(duration), n_replicates=n_replicates, layout=car.name)
