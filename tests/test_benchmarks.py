@@ -17,6 +17,13 @@ def test_benchmark_runner_quick_mode_prints_the_table():
     assert "tf-algebra" in out.stdout
 
 
+@pytest.mark.slow
+def test_monte_carlo_benchmark_quick_mode():
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", "montecarlo.py"),
+                          "--quick"], capture_output=True, text=True, check=True, timeout=300)
+    assert "MC time for 1 % SE" in out.stdout
+
+
 def test_tf_algebra_baseline_computes_the_same_quantity():
     sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
     try:
