@@ -23,10 +23,13 @@ from .h2 import RMSResult, h2_rms, h2_variance_polynomial, h2_variance_statespac
 from .frequency import (GAIN_UNITS, FrequencyResponse, Peak, PeakPair, frequency_peaks,
                         frequency_response, natural_frequencies)
 from .paper import (PAPER_DESIGNS, PAPER_INERTANCE, PAPER_TABLE4, PAPER_TABLE5, format_table4,
-                    format_table5, table4_comparison, table5_comparison)
+                    format_table5, table4_comparison, table5_comparison, paper_objective,
+                    optimization_tables, format_optimization_tables)
+from .optimize import (PAPER_BOUNDS, PUNISHMENT, Certificate, OptimizationResult, ParetoFront,
+                       UnifiedObjective, certify, equivalent_geometries, optimize, pareto_front)
 from .timedomain import MonteCarloRMS, Simulation, monte_carlo_rms, road_response, simulate
 from .plotting import (EXTRA_ECCENTRICITIES, eccentricity_gain_plot, gain_plot,
-                       paper_time_figures, time_response_plot)
+                       paper_time_figures, pareto_plot, time_response_plot)
 
 __version__ = "0.1.0"
 
@@ -42,8 +45,11 @@ __all__ = [
     "FrequencyResponse", "frequency_response", "Peak", "PeakPair", "frequency_peaks",
     "natural_frequencies", "GAIN_UNITS",
     "PAPER_DESIGNS", "PAPER_INERTANCE", "PAPER_TABLE4", "PAPER_TABLE5", "table4_comparison",
-    "format_table4", "table5_comparison", "format_table5",
+    "format_table4", "table5_comparison", "format_table5", "paper_objective",
+    "optimization_tables", "format_optimization_tables",
+    "PAPER_BOUNDS", "PUNISHMENT", "UnifiedObjective", "OptimizationResult", "Certificate",
+    "optimize", "certify", "equivalent_geometries", "ParetoFront", "pareto_front",
     "Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS",
     "gain_plot", "eccentricity_gain_plot", "EXTRA_ECCENTRICITIES", "time_response_plot",
-    "paper_time_figures",
+    "paper_time_figures", "pareto_plot",
 ]

@@ -11,7 +11,8 @@ from .inerter import inertance
 from .quarter_car import OUTPUT_UNITS, OUTPUTS
 
 __all__ = ["PAPER_DESIGNS", "PAPER_TABLE4", "PAPER_TABLE5", "PAPER_INERTANCE",
-           "table4_comparison", "format_table4", "table5_comparison", "format_table5"]
+           "table4_comparison", "format_table4", "table5_comparison", "format_table5",
+           "paper_objective", "optimization_tables", "format_optimization_tables"]
 
 #: Design parameters: Table 2 (series), Table 3 (parallel); passive c inferred.
 PAPER_DESIGNS = MappingProxyType({
@@ -148,3 +149,67 @@ def format_table4(road=None):
                                 inertance(0.0064, 0.026), PAPER_INERTANCE["parallel"]),
     ]
     return "\n".join(lines + notes)
+
+
+def paper_objective(layout):
+    """J implied by the paper's own Table 4 for a layout (eq. 11 with its printed RMS values)."""
+    import numpy as np
+    ratios = np.array([PAPER_TABLE4[layout][n] / PAPER_TABLE4["passive"][n] for n in OUTPUTS])
+    return float(ratios.sum() + 100.0 * np.any(ratios > 1.0))
+
+
+def optimization_tables(seed=0, progress=False):
+    """Tables 2-3 re-derived: the paper's optimum, ours (GA) and the certified one.
+
+    Parameters
+    ----------
+    seed : int
+        Seed of the GA runs.
+    progress : bool
+        Progress lines on stderr.
+
+    Returns
+    -------
+    dict of str to dict
+        Per layout (``"series"``, ``"parallel"``): ``paper`` (e, c, p, b as
+        printed, b by eq. (2), J implied by Table 4, J of the paper's design in
+        our model), ``ga`` (an :class:`OptimizationResult`), ``certificate``.
+    """
+    from .optimize import UnifiedObjective, optimize
+    out = {}
+    for layout in ("series", "parallel"):
+        d = PAPER_DESIGNS[layout]
+        J_ours = float(UnifiedObjective(layout)([d["e"], d["c"], d["p"]]))
+        res = optimize(layout, seed=seed, progress=progress)
+        out[layout] = {
+            "paper": {"e": d["e"], "c": d["c"], "p": d["p"], "b_printed": PAPER_INERTANCE[layout],
+                      "b_eq2": inertance(d["e"], d["p"]), "J_table4": paper_objective(layout),
+                      "J_our_model": J_ours},
+            "ga": res, "certificate": res.certificate}
+    return out
+
+
+def format_optimization_tables(tables):
+    """Tables 2-3 as text: paper, paper's design in our model, our GA, certified."""
+    lines = [f"{'layout':9s} {'source':27s} {'e [m]':>8s} {'c [N s/m]':>10s} {'p [m]':>7s} "
+             f"{'b [kg]':>8s} {'J':>9s}  feasible"]
+    for layout, t in tables.items():
+        p, ga, cert = t["paper"], t["ga"], t["certificate"]
+        lines.append(f"{layout:9s} {'paper (printed)':27s} {p['e']:8.4g} {p['c']:10.5g} "
+                     f"{p['p']:7.4g} {p['b_printed']:8.4g} {p['J_table4']:9.5g}  "
+                     f"{'yes' if p['J_table4'] < 100 else 'no'}  (J from Table 4)")
+        lines.append(f"{'':9s} {'paper design, our model':27s} {p['e']:8.4g} {p['c']:10.5g} "
+                     f"{p['p']:7.4g} {p['b_eq2']:8.4g} {p['J_our_model']:9.5g}  "
+                     f"{'yes' if p['J_our_model'] < 100 else 'no'}")
+        x = ga.x
+        lines.append(f"{'':9s} {'our GA (pymoo, seed %s)' % ga.seed:27s} {x['e']:8.4g} {x['c']:10.5g} "
+                     f"{x['p']:7.4g} {x['b']:8.4g} {ga.objective:9.5g}  "
+                     f"{'yes' if ga.feasible else 'no'}")
+        if cert is not None:
+            lines.append(f"{'':9s} {'certified (grid + polish)':27s} {'':>8s} {cert.c:10.5g} "
+                         f"{'':>7s} {cert.b:8.4g} {cert.objective:9.5g}  "
+                         f"{'yes' if cert.feasible else 'no'}")
+    lines += ["",
+              "Only b enters the dynamics: every (e, p) on the curve b(e, p) = b is the same optimum.",
+              "J = BA/BA_p + SWS/SWS_p + DTL/DTL_p + 100 if any ratio > 1 (eq. 11); passive c = 1000."]
+    return "\n".join(lines)

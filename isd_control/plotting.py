@@ -13,6 +13,7 @@ from .paper import PAPER_DESIGNS
 from .quarter_car import OUTPUTS
 
 __all__ = ["gain_plot", "eccentricity_gain_plot", "time_response_plot", "paper_time_figures",
+           "pareto_plot",
            "EXTRA_ECCENTRICITIES", "TITLES"]
 
 #: Axis titles of the three responses.
@@ -256,3 +257,56 @@ def paper_time_figures(duration=10.0, dt=0.005, *, seed=0, road=None):
         fig.tight_layout()
         out[f"figure_{num}"] = (fig, axes)
     return out
+
+
+def pareto_plot(front, points=None, *, axes=None):
+    """2-D projections of a three-objective Pareto front, with designs marked.
+
+    Parameters
+    ----------
+    front : ParetoFront
+        From :func:`isd_control.pareto_front`.
+    points : dict of str to array_like, optional
+        Label -> RMS ratios (BA, SWS, DTL) of designs to mark (for example
+        the paper's design and our GA optimum).
+    axes : sequence of 3 Axes, optional
+
+    Returns
+    -------
+    fig, axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from isd_control import pareto_front
+    >>> fig, axes = pareto_plot(pareto_front("series", pop_size=12, n_generations=5, seed=0),
+    ...                         {"paper": [0.99, 0.91, 0.92]})
+    >>> len(axes)
+    3
+    """
+    import matplotlib.pyplot as plt
+    names = ["BA / BA passive", "SWS / SWS passive", "DTL / DTL passive"]
+    pairs = [(0, 1), (0, 2), (1, 2)]
+    if axes is None:
+        fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
+    else:
+        axes = np.atleast_1d(np.asarray(axes, dtype=object))
+        fig = axes[0].figure
+    markers = ["*", "D", "s", "^", "v"]
+    for ax, (i, j) in zip(axes, pairs):
+        sc = ax.scatter(front.F[:, i], front.F[:, j], c=np.log10(front.b), s=12, cmap="viridis",
+                        label="Pareto front")
+        for k, (label, r) in enumerate((points or {}).items()):
+            r = np.asarray(r, dtype=float)
+            ax.scatter([r[i]], [r[j]], marker=markers[k % len(markers)], s=120,
+                       edgecolor="k", facecolor="none" if k else "r", label=label, zorder=3)
+        ax.axvline(1.0, color="grey", lw=0.6, ls="--")
+        ax.axhline(1.0, color="grey", lw=0.6, ls="--")
+        ax.set_xlabel(names[i])
+        ax.set_ylabel(names[j])
+        ax.grid(True, alpha=0.3)
+    fig.colorbar(sc, ax=list(axes), label="log10 b [kg]", shrink=0.8)
+    axes[0].legend(loc="best", fontsize="small")
+    fig.suptitle(f"{front.layout} layout: three-way trade-off (NSGA-II)", fontsize="medium")
+    return fig, axes
