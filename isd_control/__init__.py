@@ -24,12 +24,15 @@ from .frequency import (GAIN_UNITS, FrequencyResponse, Peak, PeakPair, frequency
                         frequency_response, natural_frequencies)
 from .paper import (PAPER_DESIGNS, PAPER_INERTANCE, PAPER_TABLE4, PAPER_TABLE5, format_table4,
                     format_table5, table4_comparison, table5_comparison, paper_objective,
-                    optimization_tables, format_optimization_tables)
-from .optimize import (PAPER_BOUNDS, PUNISHMENT, Certificate, OptimizationResult, ParetoFront,
+                    optimization_tables, format_optimization_tables, section5_study,
+                    section5_findings)
+from .optimization import (PAPER_BOUNDS, PUNISHMENT, Certificate, OptimizationResult, ParetoFront,
                        UnifiedObjective, certify, equivalent_geometries, optimize, pareto_front)
 from .timedomain import MonteCarloRMS, Simulation, monte_carlo_rms, road_response, simulate
+from .sweeps import ROAD_AXES, SweepResult, sweep
 from .plotting import (EXTRA_ECCENTRICITIES, eccentricity_gain_plot, gain_plot,
-                       paper_time_figures, pareto_plot, time_response_plot)
+                       paper_time_figures, pareto_plot, sweep_plot,
+                       time_response_plot)
 
 __version__ = "0.1.0"
 
@@ -46,10 +49,11 @@ __all__ = [
     "natural_frequencies", "GAIN_UNITS",
     "PAPER_DESIGNS", "PAPER_INERTANCE", "PAPER_TABLE4", "PAPER_TABLE5", "table4_comparison",
     "format_table4", "table5_comparison", "format_table5", "paper_objective",
-    "optimization_tables", "format_optimization_tables",
+    "optimization_tables", "format_optimization_tables", "section5_study", "section5_findings",
     "PAPER_BOUNDS", "PUNISHMENT", "UnifiedObjective", "OptimizationResult", "Certificate",
     "optimize", "certify", "equivalent_geometries", "ParetoFront", "pareto_front",
     "Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS",
+    "SweepResult", "sweep", "ROAD_AXES",
     "gain_plot", "eccentricity_gain_plot", "EXTRA_ECCENTRICITIES", "time_response_plot",
-    "paper_time_figures", "pareto_plot",
+    "paper_time_figures", "pareto_plot", "sweep_plot",
 ]

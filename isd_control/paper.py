@@ -12,7 +12,8 @@ from .quarter_car import OUTPUT_UNITS, OUTPUTS
 
 __all__ = ["PAPER_DESIGNS", "PAPER_TABLE4", "PAPER_TABLE5", "PAPER_INERTANCE",
            "table4_comparison", "format_table4", "table5_comparison", "format_table5",
-           "paper_objective", "optimization_tables", "format_optimization_tables"]
+           "paper_objective", "optimization_tables", "format_optimization_tables",
+           "section5_study", "section5_findings"]
 
 #: Design parameters: Table 2 (series), Table 3 (parallel); passive c inferred.
 PAPER_DESIGNS = MappingProxyType({
@@ -175,7 +176,7 @@ def optimization_tables(seed=0, progress=False):
         printed, b by eq. (2), J implied by Table 4, J of the paper's design in
         our model), ``ga`` (an :class:`OptimizationResult`), ``certificate``.
     """
-    from .optimize import UnifiedObjective, optimize
+    from .optimization import UnifiedObjective, optimize
     out = {}
     for layout in ("series", "parallel"):
         d = PAPER_DESIGNS[layout]
@@ -213,3 +214,61 @@ def format_optimization_tables(tables):
               "Only b enters the dynamics: every (e, p) on the curve b(e, p) = b is the same optimum.",
               "J = BA/BA_p + SWS/SWS_p + DTL/DTL_p + 100 if any ratio > 1 (eq. 11); passive c = 1000."]
     return "\n".join(lines)
+
+
+def section5_study(layout, n=201, *, store=None, client=None, progress=False):
+    """The paper's section 5 sweep: e in [0, 0.1] m x p in [0.005, 0.03] m, c of Table 2 or 3.
+
+    Returns
+    -------
+    SweepResult
+        With ``b`` (Figure 10) and the three RMS surfaces (Figures 11-16).
+    """
+    import numpy as np
+    from .sweeps import sweep
+    return sweep(layout, {"c": PAPER_DESIGNS[layout]["c"]}, e=np.linspace(0.0, 0.1, n),
+                 p=np.linspace(0.005, 0.03, n), store=store, client=client, progress=progress)
+
+
+def section5_findings():
+    """The paper's section 5 statements, checked on the exact model.
+
+    Each statement is checked along b (only b matters at fixed c) over the
+    inertances reachable in the paper's bounds, and on the (e, p) sweeps.
+
+    Returns
+    -------
+    list of dict
+        ``statement``, ``agrees`` (bool) and ``detail`` (what the model gives).
+    """
+    import numpy as np
+    from .optimization import UnifiedObjective
+    b_lo, b_hi = UnifiedObjective("series").b_range
+    b = np.geomspace(b_lo, b_hi, 400)
+    out = []
+    r = h2_rms("series", {"b": b, "c": PAPER_DESIGNS["series"]["c"]}).as_array()
+    b_min = b[np.argmin(r[:, 0])]
+    out.append({"statement": "series: RMS body acceleration is lowest for b in [200, 1000] kg",
+                "agrees": bool(200 <= b_min <= 1000),
+                "detail": f"minimum at b = {b_min:.0f} kg (c = 1317 N s/m)"})
+    for i, name in ((1, "working space"), (2, "tire load")):
+        d = np.diff(r[:, i])
+        turn = b[np.argmin(r[:, i])]
+        out.append({"statement": f"series: RMS {name} falls as b grows",
+                    "agrees": bool(np.all(d < 0)),
+                    "detail": ("falls over the whole range" if np.all(d < 0) else
+                               f"falls up to b = {turn:.0f} kg, then rises slightly "
+                               f"({r[np.argmin(r[:, i]), i]:.6g} -> {r[-1, i]:.6g})")
+                              + f", b in [{b_lo:.1f}, {b_hi:.0f}] kg"})
+    rp = h2_rms("parallel", {"b": b, "c": PAPER_DESIGNS["parallel"]["c"]}).as_array()
+    for i, name in ((0, "body acceleration"), (2, "tire load")):
+        out.append({"statement": f"parallel: RMS {name} grows with b",
+                    "agrees": bool(np.all(np.diff(rp[:, i]) > 0)),
+                    "detail": f"{rp[0, i]:.4g} at b = {b_lo:.1f} kg to {rp[-1, i]:.4g} at "
+                              f"b = {b_hi:.0f} kg"})
+    d = np.diff(rp[:, 1])
+    out.append({"statement": "parallel: RMS working space declines as b grows, range below 0.01 m",
+                "agrees": bool(np.all(d < 0) and rp[:, 1].max() < 0.01),
+                "detail": f"{'grows' if np.all(d > 0) else 'varies'} from {rp[0, 1]:.5f} to "
+                          f"{rp[-1, 1]:.5f} m (below 0.01 m: {bool(rp[:, 1].max() < 0.01)})"})
+    return out

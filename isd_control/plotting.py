@@ -13,7 +13,7 @@ from .paper import PAPER_DESIGNS
 from .quarter_car import OUTPUTS
 
 __all__ = ["gain_plot", "eccentricity_gain_plot", "time_response_plot", "paper_time_figures",
-           "pareto_plot",
+           "pareto_plot", "sweep_plot",
            "EXTRA_ECCENTRICITIES", "TITLES"]
 
 #: Axis titles of the three responses.
@@ -310,3 +310,68 @@ def pareto_plot(front, points=None, *, axes=None):
     axes[0].legend(loc="best", fontsize="small")
     fig.suptitle(f"{front.layout} layout: three-way trade-off (NSGA-II)", fontsize="medium")
     return fig, axes
+
+
+def sweep_plot(result, name, *, kind="contour", mark=None, ax=None, levels=20):
+    """A 2-D sweep as a contour map or a 3-D surface (the paper's Figures 10-16).
+
+    Parameters
+    ----------
+    result : SweepResult
+        A sweep over exactly two axes.
+    name : str
+        ``"b"`` or one of :data:`isd_control.OUTPUTS`.
+    kind : {"contour", "surface"}
+    mark : dict, optional
+        A point to mark, e.g. ``{"e": 0.046, "p": 0.015, "label": "optimum"}``.
+    ax : Axes, optional
+        (a 3-D axes for ``kind="surface"``).
+    levels : int
+        Contour levels.
+
+    Returns
+    -------
+    fig, ax
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from isd_control import sweep
+    >>> res = sweep("series", e=np.linspace(0, 0.1, 6), p=np.linspace(0.005, 0.03, 5))
+    >>> fig, ax = sweep_plot(res, "b", mark={"e": 0.046, "p": 0.015, "label": "Table 2"})
+    """
+    import matplotlib.pyplot as plt
+    if len(result.dims) != 2:
+        raise ParameterError("result", result.dims, "sweep_plot needs a sweep over two axes")
+    if name not in result.data:
+        raise ParameterError("name", name, f"must be one of {sorted(result.data)}")
+    if kind not in ("contour", "surface"):
+        raise ParameterError("kind", kind, "must be 'contour' or 'surface'")
+    xname, yname = result.dims
+    X, Y = np.meshgrid(result.coords[xname], result.coords[yname], indexing="ij")
+    Z = np.asarray(result.data[name])
+    units = {"b": "kg", **_UNITS}
+    label = "inertance b" if name == "b" else TITLES[name].lower()
+    if ax is None:
+        fig = plt.figure(figsize=(6, 4.5))
+        ax = fig.add_subplot(projection="3d" if kind == "surface" else None)
+    fig = ax.figure
+    if kind == "surface":
+        ax.plot_surface(X, Y, Z, cmap="viridis", linewidth=0, antialiased=True)
+        ax.set_zlabel(f"{label} [{units[name]}]")
+    else:
+        cs = ax.contourf(X, Y, Z, levels=levels, cmap="viridis")
+        fig.colorbar(cs, ax=ax, label=f"{label} [{units[name]}]")
+    if mark is not None:
+        mx, my = mark[xname], mark[yname]
+        if kind == "surface":
+            zi = Z[np.abs(result.coords[xname] - mx).argmin(), np.abs(result.coords[yname] - my).argmin()]
+            ax.scatter([mx], [my], [zi], color="r", s=40, label=mark.get("label", "optimum"))
+        else:
+            ax.plot([mx], [my], "r*", ms=14, label=mark.get("label", "optimum"))
+        ax.legend(loc="upper right", fontsize="small")
+    ax.set_xlabel(f"{xname}")
+    ax.set_ylabel(f"{yname}")
+    ax.set_title(f"{result.layout}: {label}", fontsize="medium")
+    return fig, ax

@@ -1,0 +1,314 @@
+"""Parameter sweeps over grids of any parameters, chunked, resumable, and optionally on Dask.
+
+``sweep("series", {"c": 1317}, e=np.linspace(0, 0.1, 201), p=np.linspace(0.005, 0.03, 201))``
+evaluates the three RMS values (and the inertance b where the layout has one)
+on the Cartesian grid of the axes. The grid is flattened and split into
+chunks evaluated by the fast batched path; by default they run in this
+process, and given a ``dask.distributed`` client they run on that cluster,
+with the same result to the last bit (each point is computed by the same
+elementwise operations wherever it runs). With ``store=DIR`` every finished
+chunk is written to ``DIR`` atomically (write to a temporary file, then
+rename), so an interrupted sweep resumes without recomputing finished chunks
+and never leaves a half-written chunk behind.
+
+Axes may be any parameter of the layout (``e, p, c, b, k, kt, ms, mu, m, r``
+or a user network's names) and the road: ``v`` [m/s], ``gq`` [m³/cycle] or
+``road_class`` (ISO 8608 letters).
+"""
+
+from dataclasses import dataclass
+import hashlib
+import json
+import os
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+from .errors import ParameterError, ParameterTypeError
+from .h2 import h2_rms
+from .inerter import inertance
+from .layouts import as_car
+from .quarter_car import OUTPUTS
+from .road import ISO8608_CLASSES, RoadModel
+
+__all__ = ["SweepResult", "sweep", "ROAD_AXES"]
+
+#: Axes that change the road rather than the car.
+ROAD_AXES = ("v", "gq", "road_class")
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Labelled result of a sweep: one array per quantity over the grid.
+
+    Attributes
+    ----------
+    dims : tuple of str
+        Axis names, in the order of the array axes.
+    coords : dict of str to ndarray
+        The values along each axis.
+    data : dict of str to ndarray
+        ``body_acceleration`` [m/s²], ``suspension_working_space`` [m],
+        ``dynamic_tire_load`` [N] and, where the layout has an inerter given
+        by its geometry, ``b`` [kg]; each of shape ``[len(coords[d]) for d in dims]``.
+    layout : str
+    """
+
+    dims: tuple
+    coords: dict
+    data: dict
+    layout: str = ""
+
+    def __getitem__(self, name):
+        return self.data[name]
+
+    @property
+    def shape(self):
+        """tuple of int: the grid shape."""
+        return tuple(len(self.coords[d]) for d in self.dims)
+
+    def argmin(self, name):
+        """The grid point (dict axis -> value) where `name` is smallest."""
+        idx = np.unravel_index(np.nanargmin(self.data[name]), self.shape)
+        return {d: self.coords[d][i] for d, i in zip(self.dims, idx)}
+
+    def to_xarray(self):
+        """The result as an ``xarray.Dataset`` (needs xarray installed)."""
+        import xarray
+        return xarray.Dataset({k: (self.dims, np.asarray(v)) for k, v in self.data.items()},
+                              coords={d: self.coords[d] for d in self.dims})
+
+
+def _spec(car, base, axes, road, chunk_size):
+    names = list(axes)
+    for name in names:
+        if name not in car.parameter_names and name not in ROAD_AXES:
+            raise ParameterError(name, "axis", f"unknown sweep axis for layout {car.name!r}; "
+                                 f"allowed: {', '.join(car.parameter_names + ROAD_AXES)}")
+    coords = {}
+    for name, values in axes.items():
+        if name == "road_class":
+            vals = np.asarray([str(v).upper() for v in np.atleast_1d(values)])
+            for v in vals:
+                if v not in ISO8608_CLASSES:
+                    raise ParameterError("road_class", v, "must be ISO 8608 A-H")
+        else:
+            try:
+                vals = np.atleast_1d(np.asarray(values, dtype=float))
+            except (TypeError, ValueError):
+                raise ParameterTypeError(name, values, "an axis must be a 1-D array of numbers") from None
+        if vals.ndim != 1 or vals.size == 0:
+            raise ParameterError(name, values, "an axis must be a non-empty 1-D array")
+        coords[name] = vals
+    if "gq" in coords and "road_class" in coords:
+        raise ParameterError("gq", "axis", "give gq or road_class, not both")
+    chunk_size = int(chunk_size)
+    if chunk_size < 1:
+        raise ParameterError("chunk_size", chunk_size, "must be >= 1")
+    # validate the base parameters and every axis value (each axis on its own)
+    car.resolve(base)
+    for k, v in coords.items():
+        if k not in ROAD_AXES:
+            car.resolve({**base, k: v})
+        elif k != "road_class":
+            RoadModel(**{"gq" if k == "gq" else "v": float(np.min(v))})
+    return {"names": names, "coords": coords, "base": dict(base), "road": road,
+            "chunk_size": chunk_size, "car": car}
+
+
+def _evaluate_chunk(spec, start, stop):
+    """Values of the quantities at flattened grid points [start, stop): (n, k) array."""
+    car, coords, names = spec["car"], spec["coords"], spec["names"]
+    shape = tuple(len(coords[n]) for n in names)
+    idx = np.unravel_index(np.arange(start, stop), shape)
+    point = {n: coords[n][i] for n, i in zip(names, idx)}
+    road_keys = [n for n in names if n in ROAD_AXES]
+    params = {**spec["base"], **{n: point[n] for n in names if n not in ROAD_AXES}}
+    with_b = car.uses_inerter_geometry and "b" not in params
+    out = np.empty((stop - start, len(OUTPUTS) + int(with_b)))
+    base_road = spec["road"]
+    if road_keys:
+        combos = np.stack([point[n] if n != "road_class" else point[n] for n in road_keys], axis=1)
+        uniq, inverse = np.unique(combos.astype(str), axis=0, return_inverse=True)
+        groups = [(np.nonzero(inverse.ravel() == g)[0], uniq[g]) for g in range(len(uniq))]
+    else:
+        groups = [(np.arange(stop - start), ())]
+    for rows, key in groups:
+        road = base_road
+        if road_keys:
+            fields = {"gq": base_road.gq, "v": base_road.v}
+            for n, value in zip(road_keys, key):
+                if n == "road_class":
+                    fields["gq"] = ISO8608_CLASSES[str(value)]
+                else:
+                    fields[n] = float(value)
+            road = RoadModel(gq=fields["gq"], v=fields["v"], n0=base_road.n0,
+                             cutoff=base_road.cutoff, gain=base_road.gain)
+        sub = {k: (v[rows] if np.ndim(v) else v) for k, v in params.items()}
+        out[rows, :len(OUTPUTS)] = h2_rms(car, sub, road).as_array().reshape(len(rows), -1)
+    if with_b:
+        full = car.resolve(params)
+        out[:, -1] = np.broadcast_to(full["b"], (stop - start,))
+    return out
+
+
+def _chunk_path(store, i):
+    return os.path.join(store, f"chunk_{i:06d}.npy")
+
+
+def _atomic_save(path, array):
+    d = os.path.dirname(path)
+    fd, tmp = tempfile.mkstemp(dir=d, prefix=".tmp_", suffix=".npy")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.save(f, array)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+
+
+def _fingerprint(spec):
+    desc = {"layout": repr(spec["car"].strut), "defaults": spec["car"].defaults,
+            "names": spec["names"], "coords": {k: v.tolist() for k, v in spec["coords"].items()},
+            "base": {k: np.asarray(v).tolist() for k, v in spec["base"].items()},
+            "road": repr(spec["road"]), "chunk_size": spec["chunk_size"]}
+    text = json.dumps(desc, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest(), text
+
+
+class _Progress:
+    def __init__(self, enabled, total):
+        self.enabled, self.total, self.done, self.t0 = bool(enabled), total, 0, time.perf_counter()
+
+    def step(self, n=1):
+        self.done += n
+        if self.enabled:
+            sys.stderr.write(f"\rsweep: {self.done}/{self.total} chunks, "
+                             f"{time.perf_counter() - self.t0:.1f} s")
+            if self.done >= self.total:
+                sys.stderr.write("\n")
+            sys.stderr.flush()
+
+
+def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=None, store=None,
+          progress=False, **axes):
+    """RMS values (and b) over the Cartesian grid of any parameters.
+
+    Parameters
+    ----------
+    layout : str, Network or QuarterCar
+    base_params : mapping, optional
+        Fixed parameters (paper symbols, SI units); the layout's defaults fill the rest.
+    road : RoadModel, optional
+        Base road (default class C, 20 m/s); ``v``, ``gq`` and ``road_class`` axes change it.
+    chunk_size : int
+        Grid points per chunk.
+    client : dask.distributed.Client or str, optional
+        Run the chunks on this cluster (a client, or a scheduler address).
+    store : str or path, optional
+        Directory for the chunks: finished chunks are reused on a rerun.
+    progress : bool
+        Progress line on stderr.
+    **axes : array_like
+        One 1-D array per swept parameter, e.g. ``e=np.linspace(0, 0.1, 201)``.
+
+    Returns
+    -------
+    SweepResult
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> res = sweep("series", {"c": 1317.0}, e=np.linspace(0, 0.1, 5), p=[0.01, 0.02, 0.03])
+    >>> res.dims, res.shape, sorted(res.data)
+    (('e', 'p'), (5, 3), ['b', 'body_acceleration', 'dynamic_tire_load', 'suspension_working_space'])
+    """
+    car = as_car(layout)
+    if not axes:
+        raise ParameterError("axes", None, "give at least one axis, e.g. e=np.linspace(0, 0.1, 11)")
+    road = road if road is not None else RoadModel()
+    spec = _spec(car, dict(base_params or {}), axes, road, chunk_size)
+    shape = tuple(len(spec["coords"][n]) for n in spec["names"])
+    total = int(np.prod(shape))
+    bounds = [(s, min(s + spec["chunk_size"], total)) for s in range(0, total, spec["chunk_size"])]
+    if store is not None:
+        store = os.fspath(store)
+        os.makedirs(store, exist_ok=True)
+        digest, text = _fingerprint(spec)
+        meta = os.path.join(store, "sweep.json")
+        if os.path.exists(meta):
+            with open(meta) as f:
+                old = json.load(f)
+            if old.get("fingerprint") != digest:
+                raise ParameterError("store", store, "holds a different sweep (other layout, "
+                                     "axes or parameters); use an empty directory")
+        else:
+            fd, tmp = tempfile.mkstemp(dir=store, prefix=".tmp_", suffix=".json")
+            with os.fdopen(fd, "w") as f:
+                json.dump({"fingerprint": digest, "spec": json.loads(text)}, f)
+            os.replace(tmp, meta)
+    todo = [i for i in range(len(bounds))
+            if store is None or not os.path.exists(_chunk_path(store, i))]
+    bar = _Progress(progress, len(bounds))
+    bar.step(len(bounds) - len(todo)) if len(todo) < len(bounds) else None
+    results = {}
+    if client is not None:
+        _run_dask(client, spec, bounds, todo, store, results, bar)
+    else:
+        for i in todo:
+            arr = _evaluate_chunk(spec, *bounds[i])
+            if store is not None:
+                _atomic_save(_chunk_path(store, i), arr)
+            else:
+                results[i] = arr
+            bar.step()
+    return _assemble(spec, shape, bounds, results, store)
+
+
+def _run_dask(client, spec, bounds, todo, store, results, bar):
+    from distributed import Client, as_completed
+    own = None
+    if isinstance(client, str):
+        client = own = Client(client)
+    try:
+        futures = {client.submit(_evaluate_chunk, spec, *bounds[i], pure=False): i for i in todo}
+        for fut in as_completed(futures):
+            i = futures[fut]
+            arr = fut.result()
+            if store is not None:
+                _atomic_save(_chunk_path(store, i), arr)
+            else:
+                results[i] = arr
+            bar.step()
+    finally:
+        if own is not None:
+            own.close()
+
+
+def _assemble(spec, shape, bounds, results, store):
+    car = spec["car"]
+    names = list(OUTPUTS)
+    if car.uses_inerter_geometry and "b" not in spec["base"] and "b" not in spec["names"]:
+        names.append("b")
+    total = int(np.prod(shape))
+    if store is None:
+        flat = np.concatenate([results[i] for i in range(len(bounds))], axis=0)
+        data = {n: flat[:, k].reshape(shape) for k, n in enumerate(names)}
+    else:
+        data = {}
+        for k, n in enumerate(names):
+            path = os.path.join(store, f"result_{n}.npy")
+            arr = np.lib.format.open_memmap(path + ".tmp", mode="w+", dtype=float, shape=(total,))
+            for i, (a, b) in enumerate(bounds):
+                arr[a:b] = np.load(_chunk_path(store, i), mmap_mode="r")[:, k]
+            arr.flush()
+            del arr
+            os.replace(path + ".tmp", path)
+            data[n] = np.load(path, mmap_mode="r").reshape(shape)
+    return SweepResult(tuple(spec["names"]), dict(spec["coords"]), data, car.name)

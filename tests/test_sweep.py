@@ -1,0 +1,133 @@
+"""Parameter sweeps: values, road axes, resumable disk store, Dask, section 5 of the paper."""
+
+import os
+
+import numpy as np
+import pytest
+
+import isd_control as isd
+import isd_control.sweeps as sweep_mod
+
+
+def test_sweep_values_equal_h2_rms_at_random_grid_points():
+    e = np.linspace(0.0, 0.1, 21)
+    p = np.linspace(0.005, 0.03, 17)
+    res = isd.sweep("series", {"c": 1317.0}, e=e, p=p, chunk_size=50)
+    assert res.dims == ("e", "p") and res.shape == (21, 17)
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        i, j = rng.integers(21), rng.integers(17)
+        ref = isd.h2_rms("series", {"c": 1317.0, "e": e[i], "p": p[j]}, method="control")
+        for name in isd.OUTPUTS:
+            assert res[name][i, j] == pytest.approx(getattr(ref, name), rel=1e-10)
+        assert res["b"][i, j] == pytest.approx(isd.inertance(e[i], p[j]), rel=1e-14)
+
+
+def test_road_axes():
+    res = isd.sweep("passive", c=[600.0, 1200.0], v=[10.0, 30.0], road_class=["B", "D"])
+    assert res.shape == (2, 2, 2)
+    ref = isd.h2_rms("passive", {"c": 1200.0}, isd.RoadModel.iso8608("D", v=30.0))
+    np.testing.assert_allclose([res[n][1, 1, 1] for n in isd.OUTPUTS], ref.as_array(), rtol=1e-14)
+    # classes B -> D: 16 times the roughness Gq, so 4 times the RMS
+    np.testing.assert_allclose(res["body_acceleration"][:, :, 1] / res["body_acceleration"][:, :, 0],
+                               4.0, rtol=1e-12)
+
+
+def test_chunking_does_not_change_a_bit():
+    kw = dict(e=np.linspace(0, 0.1, 13), p=np.linspace(0.005, 0.03, 11))
+    a = isd.sweep("parallel", **kw, chunk_size=7)
+    b = isd.sweep("parallel", **kw, chunk_size=10**6)
+    for name in a.data:
+        np.testing.assert_array_equal(a[name], b[name])
+
+
+class Boom(RuntimeError):
+    pass
+
+
+def test_interrupted_disk_sweep_resumes_without_recomputing(tmp_path, monkeypatch):
+    kw = dict(e=np.linspace(0, 0.1, 10), p=np.linspace(0.005, 0.03, 9), chunk_size=8)
+    expected = isd.sweep("series", {"c": 1317.0}, **kw)
+    n_chunks = int(np.ceil(90 / 8))
+    calls = []
+    real = sweep_mod._evaluate_chunk
+
+    def failing(spec, start, stop):
+        calls.append(start)
+        if len(calls) == 5:
+            raise Boom("killed in chunk 5")
+        return real(spec, start, stop)
+
+    monkeypatch.setattr(sweep_mod, "_evaluate_chunk", failing)
+    store = tmp_path / "sweep"
+    with pytest.raises(Boom):
+        isd.sweep("series", {"c": 1317.0}, store=store, **kw)
+    done = sorted(f for f in os.listdir(store) if f.startswith("chunk_"))
+    assert len(done) == 4                                   # the four finished chunks
+    assert not [f for f in os.listdir(store) if "tmp" in f]  # nothing half-written
+    calls.clear()
+    monkeypatch.setattr(sweep_mod, "_evaluate_chunk", real)
+    counted = []
+    monkeypatch.setattr(sweep_mod, "_evaluate_chunk",
+                        lambda spec, a, b: counted.append(a) or real(spec, a, b))
+    res = isd.sweep("series", {"c": 1317.0}, store=store, **kw)
+    assert len(counted) == n_chunks - 4                      # only the missing chunks
+    for name in expected.data:
+        np.testing.assert_array_equal(res[name], expected[name])
+    assert not [f for f in os.listdir(store) if "tmp" in f]
+    # a different sweep refuses the same store
+    with pytest.raises(isd.ParameterError, match="store"):
+        isd.sweep("series", {"c": 1000.0}, store=store, **kw)
+
+
+@pytest.mark.slow
+def test_dask_local_cluster_gives_the_same_bits():
+    distributed = pytest.importorskip("distributed")
+    kw = dict(e=np.linspace(0, 0.1, 30), p=np.linspace(0.005, 0.03, 25), chunk_size=100)
+    local = isd.sweep("series", {"c": 1317.0}, **kw)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        remote = isd.sweep("series", {"c": 1317.0}, client=client, **kw)
+    for name in local.data:
+        np.testing.assert_array_equal(remote[name], local[name])
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    ({"q": [1.0]}, "q"), ({"e": [[0.1, 0.2]]}, "e"), ({"e": []}, "e"),
+    ({"road_class": ["Z"]}, "road_class"), ({"p": [0.0, 0.01]}, "p"),
+    ({"e": ["a"]}, "e"),
+])
+def test_bad_axes(kwargs, name):
+    with pytest.raises((isd.ParameterError, isd.ParameterTypeError), match=f"'{name}'"):
+        isd.sweep("series", **kwargs)
+
+
+def test_section5_statements():
+    found = {f["statement"]: f for f in isd.section5_findings()}
+    for f in found.values():
+        print(f"\n  {'agrees' if f['agrees'] else 'DISAGREES'}: {f['statement']} -- {f['detail']}")
+    assert found["series: RMS body acceleration is lowest for b in [200, 1000] kg"]["agrees"]
+    assert found["series: RMS working space falls as b grows"]["agrees"]
+    assert found["parallel: RMS body acceleration grows with b"]["agrees"]
+    assert found["parallel: RMS tire load grows with b"]["agrees"]
+    # where the exact model disagrees with the paper's words (recorded, see README):
+    assert not found["series: RMS tire load falls as b grows"]["agrees"]       # turns at ~7400 kg
+    assert not found["parallel: RMS working space declines as b grows, range below 0.01 m"]["agrees"]
+
+
+def test_section5_sweep_and_figures(tmp_path):
+    import matplotlib
+    matplotlib.use("Agg")
+    res = isd.section5_study("series", n=41)
+    # the optimum of the sweep for body acceleration: b within [200, 1000] kg
+    best = res.argmin("body_acceleration")
+    assert 200 <= isd.inertance(best["e"], best["p"]) <= 1000
+    # b grows with e and falls with p (Figure 10, eq. 2)
+    assert np.all(np.diff(res["b"], axis=0) > 0) and np.all(np.diff(res["b"], axis=1) < 0)
+    for name, kind in (("b", "surface"), ("body_acceleration", "contour")):
+        fig, ax = isd.sweep_plot(res, name, kind=kind, mark={"e": 0.046, "p": 0.015})
+        fig.savefig(tmp_path / f"{name}.png")
+        matplotlib.pyplot.close(fig)
+    with pytest.raises(isd.ParameterError, match="kind"):
+        isd.sweep_plot(res, "b", kind="pie")
