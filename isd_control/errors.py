@@ -19,6 +19,15 @@ class ParameterError(ValueError):
         The offending value.
     allowed : str
         What would have been accepted.
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> try:
+    ...     isd.h2_rms("series", {"p": 0.0})
+    ... except isd.ParameterError as err:
+    ...     print(err.name, "|", err)
+    p | parameter 'p' = 0.0: must be > 0 m
     """
 
     def __init__(self, name, value, allowed):
@@ -27,7 +36,17 @@ class ParameterError(ValueError):
 
 
 class ParameterTypeError(TypeError):
-    """A parameter has the wrong type (for example a string where a number is needed)."""
+    """A parameter has the wrong type (for example a string where a number is needed).
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> try:
+    ...     isd.h2_rms("passive", {"c": "abc"})
+    ... except isd.ParameterTypeError as err:
+    ...     print(err)
+    parameter 'c' = 'abc': must be a real number or an array of them
+    """
 
     def __init__(self, name, value, allowed):
         self.name, self.value, self.allowed = name, value, allowed

@@ -40,6 +40,13 @@ class FrequencyResponse:
         frequency, leading axes follow the parameter batch.
     layout : str
         Layout name.
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> fr = isd.frequency_response("series", omega=[2.0, 5.0], hz=True)
+    >>> fr.frequency_hz, sorted(fr.gain)
+    (array([2., 5.]), ['body_acceleration', 'dynamic_tire_load', 'suspension_working_space'])
     """
 
     omega: np.ndarray
@@ -160,7 +167,14 @@ def natural_frequencies(layout, params=None):
 
 
 class Peak(NamedTuple):
-    """One resonance peak of a gain curve."""
+    """One resonance peak of a gain curve: frequency [Hz] and gain.
+
+    Examples
+    --------
+    >>> pk = Peak(1.3, 212.9)
+    >>> round(pk.omega, 4)
+    8.1681
+    """
 
     frequency_hz: float
     gain: float
@@ -173,7 +187,14 @@ class Peak(NamedTuple):
 
 
 class PeakPair(NamedTuple):
-    """The body-mode (low) and wheel-hop (high) peaks of one response."""
+    """The body-mode (low) and wheel-hop (high) peaks of one response.
+
+    Examples
+    --------
+    >>> pair = frequency_peaks("passive")["dynamic_tire_load"]
+    >>> pair.low.frequency_hz < 2 < 8 < pair.high.frequency_hz
+    True
+    """
 
     low: Peak
     high: Peak

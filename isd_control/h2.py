@@ -51,6 +51,13 @@ class RMSResult:
         Name of the layout evaluated.
     method : str
         ``"fast"`` or ``"control"``.
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> r = isd.h2_rms("passive")
+    >>> round(r.as_dict()["dynamic_tire_load"], 1), r.as_array().shape
+    (915.3, (3,))
     """
 
     body_acceleration: object
@@ -92,6 +99,13 @@ def h2_variance_statespace(A, B, C, D=None, *, lyap_method=None):
     -------
     ndarray
         One variance per output (inf where unbounded).
+
+    Examples
+    --------
+    >>> float(h2_variance_statespace([[-2.0]], [[3.0]], [[1.0]])[0])   # 9 / (2 * 2)
+    2.25
+    >>> h2_variance_statespace([[0.0]], [[1.0]], [[1.0]])             # marginal: unbounded
+    array([inf])
     """
     import control
     A, B, C = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (A, B, C))

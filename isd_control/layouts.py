@@ -81,7 +81,16 @@ def get_layout(name):
 
 
 def as_car(layout):
-    """Turn a layout name, a strut network or a car into a :class:`QuarterCar`."""
+    """Turn a layout name, a strut network or a car into a :class:`QuarterCar`.
+
+    Examples
+    --------
+    >>> as_car("series").name
+    'series'
+    >>> from isd_control import Spring, Damper, parallel
+    >>> as_car(parallel(Spring(), Damper())).parameter_names
+    ('ms', 'mu', 'kt', 'k', 'c')
+    """
     if isinstance(layout, QuarterCar):
         return layout
     if isinstance(layout, Network):

@@ -31,6 +31,13 @@ __all__ = ["Network", "Spring", "Damper", "Inerter", "Series", "Parallel", "seri
 class Network:
     """Base class of every two-terminal mechanical network.
 
+    Examples
+    --------
+    >>> from isd_control import Spring, Damper, parallel
+    >>> net = parallel(Spring(), Damper())
+    >>> isinstance(net, Network), net.symbols, net.n_storage
+    (True, ('k', 'c'), 1)
+
     Subclasses provide ``_coefficients(values, exact)`` returning the
     numerator and denominator of the admittance as coefficient tuples of
     :mod:`isd_control._poly` (structural zeros kept as such).
@@ -90,7 +97,8 @@ class Network:
         Returns
         -------
         control.TransferFunction
-            Y(s) = F(s) / V(s), force [N] over relative velocity [m/s].
+            Y(s) = F(s) / V(s), force [N] over relative velocity [m/s], with a
+            monic denominator.
 
         Examples
         --------
@@ -102,7 +110,9 @@ class Network:
         import control
         vals = self._check_values(params or {}, scalar=True)
         num, den = self._coefficients(vals, True)
-        return control.tf(_poly.to_array(num), _poly.to_array(den))
+        num, den = _poly.to_array(num), _poly.to_array(den)
+        lead = den[np.nonzero(den)[0][0]]
+        return control.tf(num / lead, den / lead)
 
     def _check_values(self, values, scalar=False):
         out = {}
@@ -292,6 +302,11 @@ class Parallel(_Composite):
     """Networks sharing both terminals: the admittances add.
 
     Use :func:`parallel` to build one.
+
+    Examples
+    --------
+    >>> Parallel((Spring(1.0), Damper(2.0))).admittance().num[0][0]
+    array([2., 1.])
     """
 
     parts: tuple
@@ -312,6 +327,11 @@ class Series(_Composite):
     """Networks carrying the same force: Y = 1 / (1/Y1 + 1/Y2).
 
     Use :func:`series` to build one.
+
+    Examples
+    --------
+    >>> Series((Spring(2.0), Spring(2.0))).admittance().num[0][0]   # 1 N/m over s
+    array([1.])
     """
 
     parts: tuple

@@ -195,6 +195,11 @@ class Certificate:
         means no design improves all three).
     n_grid : int
         Grid points evaluated.
+
+    Examples
+    --------
+    >>> certify(UnifiedObjective("parallel"), n_b=40, n_c=40).feasible
+    False
     """
 
     b: float
@@ -215,6 +220,12 @@ def certify(objective, n_b=300, n_c=300):
     Returns
     -------
     Certificate
+
+    Examples
+    --------
+    >>> cert = certify(UnifiedObjective("series"), n_b=60, n_c=60)
+    >>> cert.feasible, bool(2.78 < cert.objective < 2.80)
+    (True, True)
     """
     lb, ub = objective.bounds
     b_lo, b_hi = objective.b_range
@@ -270,6 +281,12 @@ class OptimizationResult:
     seed : int or None
     wall_time : float
         Seconds spent in the GA.
+
+    Examples
+    --------
+    >>> res = optimize("series", seed=0, stall_generations=10, certify_result=False)
+    >>> sorted(res.x), res.feasible
+    (['b', 'c', 'e', 'p'], True)
     """
 
     layout: str
@@ -464,6 +481,12 @@ class ParetoFront:
         Their RMS ratios to passive, in the order of :data:`OUTPUTS`.
     b : ndarray
         Their inertances [kg].
+
+    Examples
+    --------
+    >>> front = pareto_front("series", pop_size=12, n_generations=4, seed=1)
+    >>> front.X.shape[1], front.dominated([5.0, 5.0, 5.0])
+    (3, True)
     """
 
     layout: str

@@ -88,7 +88,13 @@ def table5_comparison():
 
 
 def format_table5():
-    """Table 5 as fixed-width text, with the note on the paper's low-frequency peaks."""
+    """Table 5 as fixed-width text, with the note on the paper's low-frequency peaks.
+
+    Examples
+    --------
+    >>> print(format_table5().splitlines()[1])      # doctest: +NORMALIZE_WHITESPACE
+    body_acceleration low 1.295 200.709 212.985 143.17 150.128 28.7% 29.5%
+    """
     head = (f"{'response':25s} {'peak':4s} {'f [Hz]':>7s} {'passive paper':>13s} {'ours':>10s} "
             f"{'series paper':>12s} {'ours':>10s} {'impr. paper':>11s} {'ours':>6s}")
     lines = [head]
@@ -136,7 +142,13 @@ def table4_comparison(road=None):
 
 
 def format_table4(road=None):
-    """Table 4 as fixed-width text, the paper's values beside ours."""
+    """Table 4 as fixed-width text, the paper's values beside ours.
+
+    Examples
+    --------
+    >>> print(format_table4().splitlines()[1])      # doctest: +NORMALIZE_WHITESPACE
+    passive body_acceleration m/s^2 1.3096 1.32175 +0.93%
+    """
     lines = [f"{'layout':9s} {'response':25s} {'unit':6s} {'paper':>10s} {'ours':>10s} {'diff':>8s}"]
     for layout, name, unit, paper, ours, diff in table4_comparison(road):
         lines.append(f"{layout:9s} {name:25s} {unit:6s} {paper:10.6g} {ours:10.6g} {diff:+7.2f}%")
@@ -153,13 +165,19 @@ def format_table4(road=None):
 
 
 def paper_objective(layout):
-    """J implied by the paper's own Table 4 for a layout (eq. 11 with its printed RMS values)."""
+    """J implied by the paper's own Table 4 for a layout (eq. 11 with its printed RMS values).
+
+    Examples
+    --------
+    >>> round(paper_objective("series"), 4), round(paper_objective("parallel"), 2)
+    (2.7935, 104.67)
+    """
     import numpy as np
     ratios = np.array([PAPER_TABLE4[layout][n] / PAPER_TABLE4["passive"][n] for n in OUTPUTS])
     return float(ratios.sum() + 100.0 * np.any(ratios > 1.0))
 
 
-def optimization_tables(seed=0, progress=False):
+def optimization_tables(seed=0, progress=False, stall_generations=200):
     """Tables 2-3 re-derived: the paper's optimum, ours (GA) and the certified one.
 
     Parameters
@@ -168,6 +186,8 @@ def optimization_tables(seed=0, progress=False):
         Seed of the GA runs.
     progress : bool
         Progress lines on stderr.
+    stall_generations : int
+        GA stop criterion (the paper: 200).
 
     Returns
     -------
@@ -175,13 +195,19 @@ def optimization_tables(seed=0, progress=False):
         Per layout (``"series"``, ``"parallel"``): ``paper`` (e, c, p, b as
         printed, b by eq. (2), J implied by Table 4, J of the paper's design in
         our model), ``ga`` (an :class:`OptimizationResult`), ``certificate``.
+
+    Examples
+    --------
+    >>> t = optimization_tables(seed=0, stall_generations=20)
+    >>> t["series"]["ga"].feasible, t["parallel"]["certificate"].feasible
+    (True, False)
     """
     from .optimization import UnifiedObjective, optimize
     out = {}
     for layout in ("series", "parallel"):
         d = PAPER_DESIGNS[layout]
         J_ours = float(UnifiedObjective(layout)([d["e"], d["c"], d["p"]]))
-        res = optimize(layout, seed=seed, progress=progress)
+        res = optimize(layout, seed=seed, progress=progress, stall_generations=stall_generations)
         out[layout] = {
             "paper": {"e": d["e"], "c": d["c"], "p": d["p"], "b_printed": PAPER_INERTANCE[layout],
                       "b_eq2": inertance(d["e"], d["p"]), "J_table4": paper_objective(layout),
@@ -191,7 +217,14 @@ def optimization_tables(seed=0, progress=False):
 
 
 def format_optimization_tables(tables):
-    """Tables 2-3 as text: paper, paper's design in our model, our GA, certified."""
+    """Tables 2-3 as text: paper, paper's design in our model, our GA, certified.
+
+    Examples
+    --------
+    >>> text = format_optimization_tables(optimization_tables(stall_generations=10))
+    >>> "certified (grid + polish)" in text
+    True
+    """
     lines = [f"{'layout':9s} {'source':27s} {'e [m]':>8s} {'c [N s/m]':>10s} {'p [m]':>7s} "
              f"{'b [kg]':>8s} {'J':>9s}  feasible"]
     for layout, t in tables.items():
@@ -223,6 +256,12 @@ def section5_study(layout, n=201, *, store=None, client=None, progress=False):
     -------
     SweepResult
         With ``b`` (Figure 10) and the three RMS surfaces (Figures 11-16).
+
+    Examples
+    --------
+    >>> res = section5_study("series", n=11)
+    >>> res.shape, round(float(res["b"].max()))                 # b at e = 0.1, p = 0.005 [kg]
+    ((11, 11), 9475)
     """
     import numpy as np
     from .sweeps import sweep
@@ -240,6 +279,11 @@ def section5_findings():
     -------
     list of dict
         ``statement``, ``agrees`` (bool) and ``detail`` (what the model gives).
+
+    Examples
+    --------
+    >>> [f["agrees"] for f in section5_findings()]
+    [True, True, False, True, True, False]
     """
     import numpy as np
     from .optimization import UnifiedObjective

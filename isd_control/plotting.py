@@ -289,7 +289,7 @@ def pareto_plot(front, points=None, *, axes=None):
     names = ["BA / BA passive", "SWS / SWS passive", "DTL / DTL passive"]
     pairs = [(0, 1), (0, 2), (1, 2)]
     if axes is None:
-        fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
+        fig, axes = plt.subplots(1, 3, figsize=(13, 4.2), layout="constrained")
     else:
         axes = np.atleast_1d(np.asarray(axes, dtype=object))
         fig = axes[0].figure

@@ -85,6 +85,14 @@ def car_polynomials(num, den, ms, mu, kt):
     nums : list of tuple
         Numerators in the order of :data:`OUTPUTS` (body acceleration
         [m/s² per m], working space [m/m], tyre load [N/m]).
+
+    Examples
+    --------
+    >>> P, nums = car_polynomials((1000.0, 22000.0), (1.0, 0), 320.0, 45.0, 190000.0)
+    >>> len(P) - 1                     # passive car: fourth order
+    4
+    >>> nums[1]                        # working space: -kt ms s^2
+    (-60800000.0, 0, 0)
     """
     Z = _poly.Z
     quartic = (ms * mu, Z, kt * ms, Z, Z)

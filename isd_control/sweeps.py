@@ -54,6 +54,12 @@ class SweepResult:
         ``dynamic_tire_load`` [N] and, where the layout has an inerter given
         by its geometry, ``b`` [kg]; each of shape ``[len(coords[d]) for d in dims]``.
     layout : str
+
+    Examples
+    --------
+    >>> res = sweep("passive", c=[500.0, 1000.0, 2000.0])
+    >>> res.dims, res.argmin("suspension_working_space")
+    (('c',), {'c': np.float64(2000.0)})
     """
 
     dims: tuple

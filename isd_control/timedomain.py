@@ -125,6 +125,12 @@ class Simulation:
     outputs : dict of str to dict of str to ndarray
         ``outputs[label][name]``: body acceleration [m/s²], suspension working
         space [m], dynamic tire load [N], shaped like `zr`.
+
+    Examples
+    --------
+    >>> sim = simulate(["passive"], duration=5.0, dt=0.01, seed=0, n_replicates=3)
+    >>> sim.zr.shape, sim.labels
+    ((3, 501), ['passive'])
     """
 
     t: np.ndarray
@@ -273,6 +279,12 @@ class MonteCarloRMS:
     duration : float
         Simulated time per replicate [s].
     n_replicates : int
+
+    Examples
+    --------
+    >>> mc = monte_carlo_rms("series", duration=50.0, seed=2, n_replicates=5)
+    >>> bool(abs(mc.z_scores(h2_rms("series"))).max() < 5), mc.n_replicates
+    (True, 5)
     """
 
     body_acceleration: float
