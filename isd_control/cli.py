@@ -127,8 +127,8 @@ def _cmd_sweep(args):
                                       for d, x in res.argmin(k).items()}}
                            for k, v in res.data.items()}}
     if args.out:
-        from .report import atomic_write_bytes
         import io
+        from ._io import atomic_write_bytes
         os.makedirs(args.out, exist_ok=True)
         buf = io.BytesIO()
         np.savez(buf, **{f"coord_{d}": res.coords[d] for d in res.dims},

@@ -16,8 +16,8 @@ import scipy.optimize
 from . import _poly
 from .errors import ParameterError, check_positive
 from .layouts import as_car
-from .network import Damper, Network, Parallel, Series
-from .quarter_car import OUTPUT_UNITS, OUTPUTS
+from .network import Damper, Parallel, Series
+from .quarter_car import OUTPUTS
 
 __all__ = ["FrequencyResponse", "frequency_response", "Peak", "PeakPair", "frequency_peaks",
            "natural_frequencies", "GAIN_UNITS"]

@@ -25,6 +25,18 @@ TITLES = {"body_acceleration": "Body acceleration", "suspension_working_space":
 EXTRA_ECCENTRICITIES = (0.07, 0.1)
 
 
+def _axes(axes, n, figsize, **kwargs):
+    """New figure with `n` stacked axes, or the given axes and their figure."""
+    import matplotlib.pyplot as plt
+    if axes is None:
+        fig, ax = plt.subplots(n, 1, figsize=figsize, squeeze=False, **kwargs)
+        return fig, ax[:, 0]
+    axes = np.atleast_1d(np.asarray(axes, dtype=object))
+    if axes.size != n:
+        raise ParameterError("axes", axes.size, f"needs {n} axes")
+    return axes[0].figure, axes
+
+
 def _designs(designs):
     if isinstance(designs, dict):
         designs = [(label, *spec) for label, spec in designs.items()]
@@ -75,20 +87,11 @@ def gain_plot(designs, omega=None, *, hz=True, axes=None, responses=OUTPUTS, log
     >>> len(axes), len(axes[0].lines)
     (3, 2)
     """
-    import matplotlib.pyplot as plt
     designs = _designs(designs)
     for r in responses:
         if r not in OUTPUTS:
             raise ParameterError("responses", r, f"must be among {OUTPUTS}")
-    if axes is None:
-        fig, axes = plt.subplots(len(responses), 1, figsize=(7, 2.6 * len(responses)),
-                                 sharex=True, squeeze=False)
-        axes = axes[:, 0]
-    else:
-        axes = np.atleast_1d(np.asarray(axes, dtype=object))
-        if axes.size != len(responses):
-            raise ParameterError("axes", axes.size, f"needs {len(responses)} axes")
-        fig = axes[0].figure
+    fig, axes = _axes(axes, len(responses), (7, 2.6 * len(responses)), sharex=True)
     for label, layout, params in designs:
         fr = frequency_response(layout, params, omega, hz=hz)
         x = fr.frequency_hz if hz else fr.omega
@@ -177,20 +180,13 @@ def time_response_plot(sim, labels=None, *, responses=OUTPUTS, axes=None, **line
     >>> len(axes), len(axes[0].lines)
     (3, 2)
     """
-    import matplotlib.pyplot as plt
     labels = list(sim.outputs) if labels is None else list(labels)
     for lab in labels:
         if lab not in sim.outputs:
             raise ParameterError("labels", lab, f"must be among {list(sim.outputs)}")
     if np.ndim(sim.zr) != 1:
         raise ParameterError("sim", "replicates", "draw a single replicate (n_replicates=None)")
-    if axes is None:
-        fig, axes = plt.subplots(len(responses), 1, figsize=(7, 2.4 * len(responses)),
-                                 sharex=True, squeeze=False)
-        axes = axes[:, 0]
-    else:
-        axes = np.atleast_1d(np.asarray(axes, dtype=object))
-        fig = axes[0].figure
+    fig, axes = _axes(axes, len(responses), (7, 2.4 * len(responses)), sharex=True)
     for lab in labels:
         for ax, name in zip(axes, responses):
             ax.plot(sim.t, sim.outputs[lab][name], label=lab, **line_kwargs)

@@ -11,35 +11,14 @@ import io
 import json
 import os
 import sys
-import tempfile
 import time
 
 import numpy as np
 
+from ._io import atomic_write_bytes, atomic_write_text
 from .quarter_car import OUTPUTS
 
 __all__ = ["reproduce", "atomic_write_bytes", "atomic_write_text"]
-
-
-def atomic_write_bytes(path, data):
-    """Write `data` to `path` atomically (temporary file in the same folder, then rename)."""
-    d = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=d, prefix=".tmp_")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
-
-
-def atomic_write_text(path, text):
-    """Text version of :func:`atomic_write_bytes` (UTF-8)."""
-    atomic_write_bytes(path, text.encode("utf-8"))
 
 
 class _Writer:

@@ -18,17 +18,17 @@ or a user network's names) and the road: ``v`` [m/s], ``gq`` [m³/cycle] or
 
 from dataclasses import dataclass
 import hashlib
+import io
 import json
 import os
 import sys
-import tempfile
 import time
 
 import numpy as np
 
+from ._io import atomic_write_bytes, atomic_write_text
 from .errors import ParameterError, ParameterTypeError
 from .h2 import h2_rms
-from .inerter import inertance
 from .layouts import as_car
 from .quarter_car import OUTPUTS
 from .road import ISO8608_CLASSES, RoadModel
@@ -165,18 +165,9 @@ def _chunk_path(store, i):
 
 
 def _atomic_save(path, array):
-    d = os.path.dirname(path)
-    fd, tmp = tempfile.mkstemp(dir=d, prefix=".tmp_", suffix=".npy")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            np.save(f, array)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
+    buf = io.BytesIO()
+    np.save(buf, array)
+    atomic_write_bytes(path, buf.getvalue())
 
 
 def _fingerprint(spec):
@@ -255,10 +246,7 @@ def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=Non
                 raise ParameterError("store", store, "holds a different sweep (other layout, "
                                      "axes or parameters); use an empty directory")
         else:
-            fd, tmp = tempfile.mkstemp(dir=store, prefix=".tmp_", suffix=".json")
-            with os.fdopen(fd, "w") as f:
-                json.dump({"fingerprint": digest, "spec": json.loads(text)}, f)
-            os.replace(tmp, meta)
+            atomic_write_text(meta, json.dumps({"fingerprint": digest, "spec": json.loads(text)}))
     todo = [i for i in range(len(bounds))
             if store is None or not os.path.exists(_chunk_path(store, i))]
     bar = _Progress(progress, len(bounds))

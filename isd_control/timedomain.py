@@ -20,7 +20,7 @@ import numpy as np
 import scipy.linalg
 
 from .errors import ParameterError, ParameterTypeError, check_finite, check_positive
-from .h2 import RMSResult, h2_rms
+from .h2 import RMSResult
 from .layouts import as_car
 from .quarter_car import OUTPUTS
 from .road import RoadModel
@@ -282,6 +282,7 @@ class MonteCarloRMS:
 
     Examples
     --------
+    >>> from isd_control import h2_rms
     >>> mc = monte_carlo_rms("series", duration=50.0, seed=2, n_replicates=5)
     >>> bool(abs(mc.z_scores(h2_rms("series"))).max() < 5), mc.n_replicates
     (True, 5)
@@ -344,6 +345,7 @@ def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, 
 
     Examples
     --------
+    >>> from isd_control import h2_rms
     >>> mc = monte_carlo_rms("passive", duration=100.0, seed=0)
     >>> ref = h2_rms("passive")
     >>> bool(abs(mc.body_acceleration / ref.body_acceleration - 1) < 0.05)

@@ -3,6 +3,7 @@
 import hashlib
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -12,9 +13,13 @@ import pytest
 import isd_control as isd
 
 
+# the installed console script where there is one (as a user runs it), else the module
+_SCRIPT = shutil.which("isd-control")
+_CMD = [_SCRIPT] if _SCRIPT else [sys.executable, "-m", "isd_control.cli"]
+
+
 def run(*args, check=False):
-    proc = subprocess.run([sys.executable, "-m", "isd_control.cli", *args], capture_output=True,
-                          text=True, timeout=600)
+    proc = subprocess.run(_CMD + list(args), capture_output=True, text=True, timeout=600)
     if check:
         assert proc.returncode == 0, proc.stderr
     return proc
