@@ -114,15 +114,25 @@ class Network:
         lead = den[np.nonzero(den)[0][0]]
         return control.tf(num / lead, den / lead)
 
+    @functools.cached_property
+    def _symbol_checks(self):
+        """Symbol -> range check: > 0 if any spring uses it, else >= 0."""
+        checks = {}
+        for el in self.elements():
+            if el.symbol is not None and checks.get(el.symbol) is not check_positive:
+                checks[el.symbol] = check_positive if el._positive else check_nonnegative
+        return checks
+
     def _check_values(self, values, scalar=False):
+        """The network's parameter values, range-checked once (the arithmetic trusts them)."""
         out = {}
-        for sym in self.symbols:
+        for sym, check in self._symbol_checks.items():
             if sym not in values:
                 raise ParameterError(sym, None, f"needs a value: the network {self} uses it")
             v = values[sym]
             if scalar and np.ndim(v) != 0:
                 raise ParameterTypeError(sym, v, "must be a scalar here")
-            out[sym] = v
+            out[sym] = check(sym, v)
         return out
 
     # Combination by operators: a | b in parallel, a + b in series would be
@@ -163,10 +173,7 @@ class _Element(Network):
 
     def _value(self, values):
         v = getattr(self, self._attr)
-        if isinstance(v, str):
-            check = check_positive if self._positive else check_nonnegative
-            return check(v, values[v])
-        return v
+        return values[v] if isinstance(v, str) else v
 
     def _describe(self):
         return f"{type(self).__name__}({getattr(self, self._attr)!r})"

@@ -32,7 +32,7 @@ import numpy as np
 import scipy.linalg
 
 from . import _poly
-from .errors import ParameterError, ParameterTypeError, check_finite, check_positive
+from .errors import ParameterError, ParameterTypeError, check_positive
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .network import Network
 from .road import RoadModel
@@ -273,10 +273,11 @@ class QuarterCar:
                 values["b"] = inertance(merged["e"], merged["p"],
                                         merged["m"], merged["r"])
             elif sym in merged:
-                values[sym] = check_finite(sym, merged[sym])
+                values[sym] = merged[sym]
             else:
                 raise ParameterError(sym, None, f"needs a value (layout {self.name!r} "
                                      "has no default for it)")
+        values.update(self.strut._check_values(values))
         return values
 
     # -- model --------------------------------------------------------------
