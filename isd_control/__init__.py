@@ -25,7 +25,7 @@ from .frequency import (GAIN_UNITS, FrequencyResponse, Peak, PeakPair, frequency
 from .paper import (PAPER_DESIGNS, PAPER_INERTANCE, PAPER_TABLE4, PAPER_TABLE5, format_table4,
                     format_table5, table4_comparison, table5_comparison, paper_objective,
                     optimization_tables, format_optimization_tables, section5_study,
-                    section5_findings)
+                    section5_findings, peak_deficits)
 from .optimization import (PAPER_BOUNDS, PUNISHMENT, Certificate, OptimizationResult, ParetoFront,
                        UnifiedObjective, certify, equivalent_geometries, optimize, pareto_front)
 from .timedomain import MonteCarloRMS, Simulation, monte_carlo_rms, road_response, simulate
@@ -50,6 +50,7 @@ __all__ = [
     "PAPER_DESIGNS", "PAPER_INERTANCE", "PAPER_TABLE4", "PAPER_TABLE5", "table4_comparison",
     "format_table4", "table5_comparison", "format_table5", "paper_objective",
     "optimization_tables", "format_optimization_tables", "section5_study", "section5_findings",
+    "peak_deficits",
     "PAPER_BOUNDS", "PUNISHMENT", "UnifiedObjective", "OptimizationResult", "Certificate",
     "optimize", "certify", "equivalent_geometries", "ParetoFront", "pareto_front",
     "Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS",

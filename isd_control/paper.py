@@ -13,7 +13,7 @@ from .quarter_car import OUTPUT_UNITS, OUTPUTS
 __all__ = ["PAPER_DESIGNS", "PAPER_TABLE4", "PAPER_TABLE5", "PAPER_INERTANCE",
            "table4_comparison", "format_table4", "table5_comparison", "format_table5",
            "paper_objective", "optimization_tables", "format_optimization_tables",
-           "section5_study", "section5_findings"]
+           "section5_study", "section5_findings", "peak_deficits"]
 
 #: Design parameters: Table 2 (series), Table 3 (parallel); passive c inferred.
 PAPER_DESIGNS = MappingProxyType({
@@ -49,6 +49,30 @@ PAPER_TABLE5 = MappingProxyType({
                                            "series": (48330.8, 450385.0),
                                            "improvement_percent": (27.4, 18.8)}),
 })
+
+
+def peak_deficits(rows=None):
+    """How far below our exact maxima the paper's Table 5 peaks sit [%], per peak kind.
+
+    Returns
+    -------
+    dict
+        ``{"low": (min, max), "high": (min, max)}`` of 100 (1 - paper/ours) over
+        the three responses and both designs.
+
+    Examples
+    --------
+    >>> d = peak_deficits()
+    >>> [round(x, 1) for x in d["low"]], bool(max(map(abs, d["high"])) < 1)
+    ([2.1, 6.2], True)
+    """
+    rows = table5_comparison() if rows is None else rows
+    out = {}
+    for which in ("low", "high"):
+        vals = [100 * (1 - r[f"{d}_paper"] / r[f"{d}_ours"]) for r in rows if r["peak"] == which
+                for d in ("passive", "series")]
+        out[which] = (min(vals), max(vals))
+    return out
 
 
 def table5_comparison():
@@ -98,16 +122,18 @@ def format_table5():
     head = (f"{'response':25s} {'peak':4s} {'f [Hz]':>7s} {'passive paper':>13s} {'ours':>10s} "
             f"{'series paper':>12s} {'ours':>10s} {'impr. paper':>11s} {'ours':>6s}")
     lines = [head]
-    for r in table5_comparison():
+    rows = table5_comparison()
+    for r in rows:
         lines.append(f"{r['response']:25s} {r['peak']:4s} {r['frequency_hz_passive']:7.3f} "
                      f"{r['passive_paper']:13.6g} {r['passive_ours']:10.6g} "
                      f"{r['series_paper']:12.6g} {r['series_ours']:10.6g} "
                      f"{r['improvement_paper']:10.1f}% {r['improvement_ours']:5.1f}%")
+    d = peak_deficits(rows)
     lines += ["",
               "Gains per unit road displacement: (m/s^2)/m, m/m, N/m. Our peaks are exact maxima",
-              "of |G(j w)|; the paper's low-frequency peaks sit 2-7 % below them (its high ones",
-              "within 1 %), likely read from a coarse or estimated response; the improvements",
-              "agree within 2 percentage points."]
+              f"of |G(j w)|; the paper's low-frequency peaks sit {d['low'][0]:.1f}-{d['low'][1]:.1f} % "
+              f"below them (its high ones {d['high'][0]:.1f}-{d['high'][1]:.1f} %), likely read",
+              "from a coarse or estimated response; the improvements agree within 2 percentage points."]
     return "\n".join(lines)
 
 

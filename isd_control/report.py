@@ -154,6 +154,7 @@ def reproduce(out, *, quick=False, seed=0, progress=False):
     # --- Table 5 -------------------------------------------------------------------
     W.say("Table 5: frequency-response peaks")
     t5 = paper.table5_comparison()
+    deficit = paper.peak_deficits(t5)
     W.table("table5_peaks", t5)
 
     # --- Monte Carlo check --------------------------------------------------------
@@ -236,9 +237,9 @@ def reproduce(out, *, quick=False, seed=0, progress=False):
         f"{par.certificate.max_ratio_min:.3f}); the GA returns a punished point, J = "
         f"{par.objective:.2f}, as does the paper's Table 3 (J = {paper.paper_objective('parallel'):.2f}).",
         "* **Peaks (Table 5).** Ours are exact maxima; the paper's low-frequency peaks lie "
-        f"{min(100 * (1 - r['passive_paper'] / r['passive_ours']) for r in t5 if r['peak'] == 'low'):.0f}"
-        f"-{max(100 * (1 - min(r['passive_paper'] / r['passive_ours'], r['series_paper'] / r['series_ours'])) for r in t5 if r['peak'] == 'low'):.0f} % "
-        "below them, the high ones within 1 %; all improvements agree within 2 points.",
+        f"{deficit['low'][0]:.1f}-{deficit['low'][1]:.1f} % below them, the high ones "
+        f"{deficit['high'][0]:.1f}-{deficit['high'][1]:.1f} %; all improvements agree within "
+        f"{max(abs(r['improvement_ours'] - r['improvement_paper']) for r in t5):.1f} points.",
         "* **Section 5 statements:** " + "; ".join(
             f"{'agrees' if f['agrees'] else 'DISAGREES'}: {f['statement']} ({f['detail']})"
             for f in findings) + ".",
