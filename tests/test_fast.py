@@ -68,3 +68,27 @@ def test_degenerate_entries_lower_the_degree():
     # parallel layout with b = 0 is exactly the passive car, also inside a batch
     r = isd.h2_rms("parallel", {"b": np.array([0.0, 50.0]), "c": 1500.0}).as_array()
     np.testing.assert_allclose(r[0], isd.h2_rms("passive", {"c": 1500.0}).as_array(), rtol=1e-12)
+
+
+def test_random_networks_fast_equals_control():
+    # any series-parallel strut: both paths, same values (or both unbounded)
+    rng = np.random.default_rng(11)
+
+    def random_net(depth):
+        if depth == 0 or rng.random() < 0.35:
+            kind = rng.integers(3)
+            value = float(rng.uniform(0.2, 3.0))
+            return [Spring(2e4 * value), Damper(1e3 * value), Inerter(2e2 * value)][kind]
+        parts = [random_net(depth - 1) for _ in range(rng.integers(2, 4))]
+        return (series if rng.random() < 0.5 else parallel)(*parts)
+
+    checked = 0
+    for _ in range(40):
+        net = parallel(Spring(22000.0), random_net(3))     # keep a static spring path
+        fast = isd.h2_rms(net, method="fast").as_array()
+        ref = isd.h2_rms(net, method="control").as_array()
+        assert np.array_equal(np.isinf(fast), np.isinf(ref)), net
+        ok = np.isfinite(ref)
+        np.testing.assert_allclose(fast[ok], ref[ok], rtol=1e-8, err_msg=str(net))
+        checked += int(ok.all())
+    assert checked > 20
