@@ -448,8 +448,8 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=40, stall_
     res = minimize(_pymoo_problem(objective, 1), GA(pop_size=int(pop_size), eliminate_duplicates=True),
                    stall, seed=seed, callback=hist, verbose=False, copy_termination=False)
     wall = time.perf_counter() - t0
-    bar.update(res.algorithm.n_gen, stall.best, res.algorithm.n_gen - stall.last,
-               stall_generations, final=True)
+    bar.update(len(hist.best), stall.best, len(hist.best) - stall.last, stall_generations,
+               final=True)
     X = np.atleast_2d(res.X)[0]
     e, c, p = (float(v) for v in X)
     ratios = objective.ratios(X)
@@ -463,7 +463,8 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=40, stall_
         layout=name, x={"e": e, "c": c, "p": p, "b": b}, objective=J,
         feasible=bool(np.all(ratios <= 1.0)), rms=rms,
         ratios=dict(zip(OUTPUTS, (float(x) for x in ratios))), history=np.array(hist.best),
-        n_generations=int(res.algorithm.n_gen), n_evaluations=int(res.algorithm.evaluator.n_eval),
+        # pymoo increments n_gen once more after the last generation: count the history
+        n_generations=len(hist.best), n_evaluations=int(res.algorithm.evaluator.n_eval),
         equivalent_geometries=equivalent_geometries(b, objective.bounds, m=m, r=r),
         certificate=cert, seed=seed, wall_time=wall)
 

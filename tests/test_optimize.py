@@ -79,7 +79,7 @@ def test_ga_series_optimum_is_certified(series_run):
     assert x["b"] == pytest.approx(isd.inertance(x["e"], x["p"]), rel=1e-14)
     # the history is the best J per generation: non-increasing, ending at the optimum
     assert np.all(np.diff(res.history) <= 0) and res.history[-1] == pytest.approx(res.objective)
-    assert res.n_generations >= 200
+    assert res.n_generations == len(res.history) >= 200
     np.testing.assert_allclose(isd.inertance(res.equivalent_geometries[:, 0],
                                              res.equivalent_geometries[:, 1]), x["b"], rtol=1e-12)
 
