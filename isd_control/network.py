@@ -283,10 +283,26 @@ class _Composite(Network):
         return self._describe()
 
     def _coefficients(self, values, exact):
-        num, den = self.parts[0]._coefficients(values, exact)
-        for part in self.parts[1:]:
+        # Identical parts are combined structurally: m equal admittances in
+        # parallel are m Y, in series Y/m. This keeps the degree down without
+        # relying on numerical cancellation of their (repeated) factors.
+        groups = []
+        for part in self.parts:
+            for g in groups:
+                if g[0] == part:
+                    g[1] += 1
+                    break
+            else:
+                groups.append([part, 1])
+        num = den = None
+        for part, count in groups:
             n2, d2 = part._coefficients(values, exact)
-            num, den = self._combine(num, den, n2, d2, exact)
+            if count > 1:
+                n2, d2 = self._repeat(n2, d2, float(count))
+            if num is None:
+                num, den = n2, d2
+            else:
+                num, den = self._combine(num, den, n2, d2, exact)
         return num, den
 
 
@@ -320,6 +336,10 @@ class Parallel(_Composite):
     _joiner = "parallel"
 
     @staticmethod
+    def _repeat(num, den, count):
+        return _poly.polyscale(num, count), den
+
+    @staticmethod
     def _combine(n1, d1, n2, d2, exact):
         # N1/D1 + N2/D2 over the least common denominator: only the factors
         # shared by D1 and D2 can be common to the sum's numerator and
@@ -343,6 +363,10 @@ class Series(_Composite):
 
     parts: tuple
     _joiner = "series"
+
+    @staticmethod
+    def _repeat(num, den, count):
+        return num, _poly.polyscale(den, count)
 
     @staticmethod
     def _combine(n1, d1, n2, d2, exact):

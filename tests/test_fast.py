@@ -92,3 +92,19 @@ def test_random_networks_fast_equals_control():
         np.testing.assert_allclose(fast[ok], ref[ok], rtol=1e-8, err_msg=str(net))
         checked += int(ok.all())
     assert checked > 20
+
+
+def test_identical_lossless_branches_stay_finite_on_both_paths():
+    # two identical undamped inerter-spring resonators in parallel: 2 Y, not a
+    # repeated imaginary-axis factor that only numerical cancellation could remove
+    resonator = series(Inerter(200.0), Spring(30000.0))
+    net = parallel(Spring(), Damper(), resonator, resonator)
+    Y = net.admittance({"k": 22000.0, "c": 1000.0})
+    assert Y.den[0][0].size - 1 == 3                      # spring + one resonator pair
+    fast = isd.h2_rms(net).as_array()
+    ref = isd.h2_rms(net, method="control").as_array()
+    assert np.all(np.isfinite(fast))
+    np.testing.assert_allclose(fast, ref, rtol=1e-9)
+    # and equal to one resonator of twice the inertance and stiffness
+    twice = parallel(Spring(), Damper(), series(Inerter(400.0), Spring(60000.0)))
+    np.testing.assert_allclose(isd.h2_rms(twice).as_array(), fast, rtol=1e-12)
