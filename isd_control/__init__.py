@@ -18,7 +18,7 @@ from .inerter import EccentricInerter, inertance, FLYWHEEL_MASS, FLYWHEEL_RADIUS
 from .road import ISO8608_CLASSES, ROAD_GAINS, RoadModel
 from .quarter_car import (CAR_KEYS, INERTER_KEYS, OUTPUT_UNITS, OUTPUTS, PASSIVE_DAMPING,
                           TABLE1, QuarterCar, car_polynomials)
-from .layouts import LAYOUTS, as_car, get_layout, register_layout
+from .layouts import LAYOUTS, as_car, design_list, get_layout, register_layout
 from .h2 import RMSResult, h2_rms, h2_variance_polynomial, h2_variance_statespace
 from .frequency import (GAIN_UNITS, FrequencyResponse, Peak, PeakPair, frequency_peaks,
                         frequency_response, natural_frequencies)
@@ -43,7 +43,7 @@ __all__ = [
     "RoadModel", "ISO8608_CLASSES", "ROAD_GAINS",
     "QuarterCar", "car_polynomials", "OUTPUTS", "OUTPUT_UNITS", "TABLE1", "PASSIVE_DAMPING",
     "CAR_KEYS", "INERTER_KEYS",
-    "LAYOUTS", "register_layout", "get_layout", "as_car",
+    "LAYOUTS", "register_layout", "get_layout", "as_car", "design_list",
     "RMSResult", "h2_rms", "h2_variance_polynomial", "h2_variance_statespace",
     "FrequencyResponse", "frequency_response", "Peak", "PeakPair", "frequency_peaks",
     "natural_frequencies", "GAIN_UNITS",

@@ -18,7 +18,7 @@ from .errors import ParameterError, ParameterTypeError
 from .network import Damper, Inerter, Network, Spring, parallel, series
 from .quarter_car import PASSIVE_DAMPING, QuarterCar
 
-__all__ = ["LAYOUTS", "register_layout", "get_layout", "as_car"]
+__all__ = ["LAYOUTS", "register_layout", "get_layout", "as_car", "design_list"]
 
 LAYOUTS = {}
 
@@ -98,6 +98,44 @@ def as_car(layout):
     if isinstance(layout, str):
         return get_layout(layout)
     raise ParameterTypeError("layout", layout, "must be a layout name, a Network or a QuarterCar")
+
+
+def design_list(designs):
+    """Normalize a set of designs to a list of (label, layout, params) triples.
+
+    Parameters
+    ----------
+    designs : sequence or dict
+        Items are layout names, ``(label, layout)`` or ``(label, layout, params)``;
+        a dict maps labels to a layout or to ``(layout, params)``.
+
+    Returns
+    -------
+    list of tuple
+
+    Examples
+    --------
+    >>> design_list(["passive", ("soft", "passive", {"c": 500.0})])
+    [('passive', 'passive', None), ('soft', 'passive', {'c': 500.0})]
+    >>> design_list({"ISD": ("series", {"c": 1200.0})})
+    [('ISD', 'series', {'c': 1200.0})]
+    """
+    if isinstance(designs, dict):
+        designs = [(label, *spec) if isinstance(spec, tuple) else (label, spec)
+                   for label, spec in designs.items()]
+    out = []
+    for d in designs:
+        if isinstance(d, str):
+            out.append((d, d, None))
+        elif isinstance(d, (tuple, list)) and len(d) in (2, 3):
+            label, layout, params = (tuple(d) + (None,))[:3]
+            out.append((str(label), layout, params))
+        else:
+            raise ParameterTypeError("designs", d, "each design is a layout name, "
+                                     "(label, layout) or (label, layout, params)")
+    if not out:
+        raise ParameterError("designs", designs, "needs at least one design")
+    return out
 
 
 register_layout("passive", parallel(Spring("k"), Damper("c")), {"c": PASSIVE_DAMPING},

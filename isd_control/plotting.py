@@ -7,8 +7,9 @@ objects for further styling. They work headless (Agg) and in a notebook.
 
 import numpy as np
 
-from .errors import ParameterError, ParameterTypeError
+from .errors import ParameterError
 from .frequency import GAIN_UNITS, frequency_response
+from .layouts import design_list
 from .paper import PAPER_DESIGNS
 from .quarter_car import OUTPUTS
 
@@ -35,21 +36,6 @@ def _axes(axes, n, figsize, **kwargs):
     if axes.size != n:
         raise ParameterError("axes", axes.size, f"needs {n} axes")
     return axes[0].figure, axes
-
-
-def _designs(designs):
-    if isinstance(designs, dict):
-        designs = [(label, *spec) for label, spec in designs.items()]
-    out = []
-    for d in designs:
-        if not isinstance(d, (tuple, list)) or len(d) not in (2, 3):
-            raise ParameterTypeError("designs", d, "each design is (label, layout) or "
-                                     "(label, layout, params)")
-        label, layout, params = (tuple(d) + (None,))[:3]
-        out.append((str(label), layout, params))
-    if not out:
-        raise ParameterError("designs", designs, "needs at least one design")
-    return out
 
 
 def gain_plot(designs, omega=None, *, hz=True, axes=None, responses=OUTPUTS, logy=False,
@@ -87,7 +73,7 @@ def gain_plot(designs, omega=None, *, hz=True, axes=None, responses=OUTPUTS, log
     >>> len(axes), len(axes[0].lines)
     (3, 2)
     """
-    designs = _designs(designs)
+    designs = design_list(designs)
     for r in responses:
         if r not in OUTPUTS:
             raise ParameterError("responses", r, f"must be among {OUTPUTS}")

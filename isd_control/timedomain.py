@@ -21,33 +21,13 @@ import scipy.linalg
 
 from .errors import ParameterError, ParameterTypeError, check_finite, check_positive
 from .h2 import RMSResult
-from .layouts import as_car
+from .layouts import as_car, design_list
 from .quarter_car import OUTPUTS
 from .road import RoadModel
 
 __all__ = ["Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS"]
 
 _DEFAULT_ROAD = RoadModel()
-
-
-def _design_list(designs):
-    if isinstance(designs, dict):
-        designs = list(designs.items())
-    out = []
-    for d in designs:
-        if isinstance(d, str):
-            out.append((d, d, None))
-        elif isinstance(d, (tuple, list)) and len(d) in (2, 3):
-            label, layout, params = (tuple(d) + (None,))[:3]
-            if len(d) == 2 and isinstance(layout, dict):       # dict form: label -> (layout, params)
-                raise ParameterTypeError("designs", d, "use (label, layout, params)")
-            out.append((str(label), layout, params))
-        else:
-            raise ParameterTypeError("designs", d, "each design is a layout name or "
-                                     "(label, layout[, params])")
-    if not out:
-        raise ParameterError("designs", designs, "needs at least one design")
-    return out
 
 
 def _joint_system(designs, road):
@@ -171,7 +151,7 @@ def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replic
     >>> sim.labels, sim.outputs["series"]["body_acceleration"].shape
     (['passive', 'series'], (1001,))
     """
-    designs = _design_list(designs)
+    designs = design_list(designs)
     road = road if road is not None else _DEFAULT_ROAD
     if not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")

@@ -107,3 +107,9 @@ def test_time_plots_headless(tmp_path):
     fig, axes = isd.time_response_plot(isd.simulate(["passive", "parallel"], duration=5.0, seed=0))
     assert len(axes) == 3 and len(axes[2].lines) == 2
     matplotlib.pyplot.close("all")
+
+
+def test_designs_as_a_dict_of_layout_and_params():
+    sim = isd.simulate({"soft": ("passive", {"c": 500.0}), "series": "series"},
+                       duration=20.0, seed=0)
+    assert sim.labels == ["soft", "series"]
