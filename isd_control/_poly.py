@@ -15,7 +15,7 @@ every quarter-car transfer function of the package.
 import numpy as np
 
 __all__ = ["Z", "is_zero", "polyadd", "polymul", "polyscale", "shift", "trailing_zeros",
-           "drop_trailing", "trim", "to_array", "from_array", "common_root_factor",
+           "drop_trailing", "trim", "to_array", "common_root_factor",
            "exact_divide", "pad_front"]
 
 #: The structural zero coefficient.
@@ -103,14 +103,6 @@ def to_array(p, batch_shape=None):
     cols = [np.asarray(0.0 if type(x) is int else x, dtype=float) for x in p]
     shape = np.broadcast_shapes(*(c.shape for c in cols)) if batch_shape is None else batch_shape
     return np.stack([np.broadcast_to(c, shape) for c in cols], axis=-1)
-
-
-def from_array(a):
-    """Inverse of :func:`to_array` (every coefficient becomes a value, none structural)."""
-    a = np.asarray(a, dtype=float)
-    if a.ndim == 1:
-        return tuple(float(x) for x in a)
-    return tuple(a[..., i] for i in range(a.shape[-1]))
 
 
 def common_root_factor(p, q, rtol=1e-8):

@@ -136,7 +136,7 @@ def _evaluate_chunk(spec, start, stop):
     out = np.empty((stop - start, len(OUTPUTS) + int(with_b)))
     base_road = spec["road"]
     if road_keys:
-        combos = np.stack([point[n] if n != "road_class" else point[n] for n in road_keys], axis=1)
+        combos = np.stack([point[n] for n in road_keys], axis=1)
         uniq, inverse = np.unique(combos.astype(str), axis=0, return_inverse=True)
         groups = [(np.nonzero(inverse.ravel() == g)[0], uniq[g]) for g in range(len(uniq))]
     else:
