@@ -41,7 +41,7 @@ def _timed(fn, reps=1):
 
 def _h2_times(layout):
     _, t1 = _timed(lambda: isd.h2_rms(layout), reps=200)
-    p = {"c": np.full(10**4, float(isd.PAPER_DESIGNS[layout]["c"]))}
+    p = {"c": np.full(10**4, float(dict(isd.get_layout(layout).defaults)["c"]))}
     _, tb = _timed(lambda: isd.h2_rms(layout, p), reps=5)
     return t1, tb / 10**4
 

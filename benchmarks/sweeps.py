@@ -24,20 +24,21 @@ import tracemalloc
 import numpy as np
 
 import isd_control as isd
+import isd_control.paper as paper
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args(argv)
-    isd.section5_study("series", n=11)                       # warm up
+    paper.section5_study("series", n=11)                       # warm up
     print("| sweep | points | wall [s] | per point [us] |")
     print("|---|---:|---:|---:|")
     for layout in ("series", "parallel"):
         best = np.inf
         for _ in range(3):
             t0 = time.perf_counter()
-            isd.section5_study(layout, n=201)
+            paper.section5_study(layout, n=201)
             best = min(best, time.perf_counter() - t0)
         print(f"| {layout}, 201 x 201 (e, p) | {201 * 201:,} | {best:.3f} | {best / 201**2 * 1e6:.3f} |")
     if args.quick:

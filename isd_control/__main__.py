@@ -1,9 +1,8 @@
 """``python -m isd_control``: the paper's Table 4 recomputed, beside the published values."""
 
-from .paper import format_table4
-
 
 def main():
+    from .paper import format_table4
     print(format_table4())
 
 

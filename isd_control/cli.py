@@ -99,7 +99,7 @@ def _cmd_peaks(args):
 
 
 def _cmd_optimize(args):
-    from .optimization import optimize
+    from .ga import optimize
     res = optimize(args.layout, params=_parse_set(args.set), road=_road(args), pop_size=args.pop,
                    stall_generations=args.stall, seed=args.seed, progress=not args.no_progress)
     if args.json:
@@ -146,7 +146,7 @@ def _cmd_sweep(args):
 
 
 def _cmd_reproduce(args):
-    from .report import reproduce
+    from .paper import reproduce
     out = reproduce(args.out, quick=args.quick, seed=args.seed, progress=not args.no_progress)
     if args.json:
         print(json.dumps({"report": out}))
@@ -165,7 +165,7 @@ def build_parser():
     r.add_argument("--seed", type=int, default=0, help="seed of the GA and simulations")
     r.add_argument("--no-progress", action="store_true", help="no progress lines on stderr")
     r.add_argument("--json", action="store_true", help="machine-readable output on stdout")
-    s = sub.add_parser("rms", help="RMS body acceleration, working space, tyre load of one design")
+    s = sub.add_parser("rms", help="RMS body acceleration, working space, tire load of one design")
     _add_common(s)
     s.add_argument("--method", default="fast", choices=("fast", "control"))
     s = sub.add_parser("peaks", help="body-mode and wheel-hop peaks of the three gains")

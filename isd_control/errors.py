@@ -38,6 +38,15 @@ class ParameterError(ValueError):
 class ParameterTypeError(TypeError):
     """A parameter has the wrong type (for example a string where a number is needed).
 
+    Attributes
+    ----------
+    name : str
+        The parameter's name.
+    value : object
+        The offending value.
+    allowed : str
+        What would have been accepted.
+
     Examples
     --------
     >>> import isd_control as isd

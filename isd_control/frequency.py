@@ -17,7 +17,7 @@ from . import _poly
 from .errors import ParameterError, check_positive
 from .layouts import as_car
 from .network import Damper, Parallel, Series
-from .quarter_car import OUTPUTS
+from .quarter_car import OUTPUTS, QuarterCar
 
 __all__ = ["FrequencyResponse", "frequency_response", "Peak", "PeakPair", "frequency_peaks",
            "natural_frequencies", "GAIN_UNITS"]
@@ -156,8 +156,7 @@ def natural_frequencies(layout, params=None):
     array([ 1.248, 10.932])
     """
     car = as_car(layout)
-    values = car._scalar_values(params)
-    from .quarter_car import QuarterCar
+    values = car.resolve(params, scalar=True)
     lossless = QuarterCar(_without_dampers(car.strut), car.defaults, car.name)
     den, _ = lossless.polynomials(values, input="displacement")
     roots = np.roots(np.trim_zeros(_poly.to_array(den), "f"))
@@ -168,6 +167,15 @@ def natural_frequencies(layout, params=None):
 
 class Peak(NamedTuple):
     """One resonance peak of a gain curve: frequency [Hz] and gain.
+
+    Attributes
+    ----------
+    frequency_hz : float
+        Frequency of the peak [Hz].
+    gain : float
+        The gain there (units :data:`GAIN_UNITS`).
+    is_local_maximum : bool
+        False where the band has no local maximum (its largest value is given).
 
     Examples
     --------
@@ -188,6 +196,11 @@ class Peak(NamedTuple):
 
 class PeakPair(NamedTuple):
     """The body-mode (low) and wheel-hop (high) peaks of one response.
+
+    Attributes
+    ----------
+    low, high : Peak
+        The body-mode and the wheel-hop peak.
 
     Examples
     --------
@@ -233,7 +246,7 @@ def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000
     (1.295, 212.99)
     """
     car = as_car(layout)
-    values = car._scalar_values(params)
+    values = car.resolve(params, scalar=True)
     den, nums = car.polynomials(values, input="displacement")
     fn = natural_frequencies(car, params)
     split = np.sqrt(fn[0] * fn[-1]) if fn.size >= 2 else np.sqrt(f_min * f_max)

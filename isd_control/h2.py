@@ -28,7 +28,8 @@ from .layouts import as_car
 from .quarter_car import OUTPUT_UNITS, OUTPUTS
 from .road import RoadModel
 
-__all__ = ["RMSResult", "h2_rms", "h2_variance_statespace", "h2_variance_polynomial"]
+__all__ = ["RMSResult", "h2_rms", "h2_variance_statespace", "h2_variance_polynomial",
+           "variance_from_polynomials"]
 
 _CHUNK = 1 << 16
 _DEFAULT_ROAD = RoadModel()
@@ -302,7 +303,7 @@ def _astrom_body(a, bs):
 
 
 def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
-    """RMS body acceleration, working space and tyre load under the random road.
+    """RMS body acceleration, working space and tire load under the random road.
 
     Parameters
     ----------
@@ -361,7 +362,7 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
     var = np.empty((size, len(OUTPUTS)))
     if method == "control":
         for i in range(size):
-            A, B, C, D = car._matrices({k: v[i] for k, v in flat.items()}, road, "noise")
+            A, B, C, D = car.statespace_matrices({k: v[i] for k, v in flat.items()}, road)
             var[i] = h2_variance_statespace(A, B, C, D, lyap_method=lyap_method)
     else:
         for start in range(0, size, _CHUNK):

@@ -12,13 +12,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import check_nonnegative, check_positive
+from .paper_data import TABLE1
 
 __all__ = ["EccentricInerter", "inertance", "FLYWHEEL_MASS", "FLYWHEEL_RADIUS"]
 
 #: Flywheel mass m [kg], Table 1 of the paper.
-FLYWHEEL_MASS = 0.4
+FLYWHEEL_MASS = TABLE1["m"]
 #: Flywheel radius r [m], Table 1 of the paper.
-FLYWHEEL_RADIUS = 0.1
+FLYWHEEL_RADIUS = TABLE1["r"]
 
 
 def inertance(e, p, m=FLYWHEEL_MASS, r=FLYWHEEL_RADIUS):

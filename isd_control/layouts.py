@@ -1,29 +1,33 @@
-"""The paper's three suspension layouts, and a registry for user layouts.
+"""The default suspension layouts, and a registry for user layouts.
 
 * ``"passive"``: spring k in parallel with damper c (c = 1000 N s/m by
   default, *inferred*: the paper never states it, and this value reproduces
   its passive RMS values within 2 %).
 * ``"series"``: spring k in parallel with [inerter b in series with damper c],
-  the paper's eq. (3)-(6); defaults are the paper's Table 2 optimum
-  (e = 0.046 m, c = 1317 N s/m, p = 0.015 m).
+  the paper's eq. (3)-(6); defaults are the paper's Table 2 optimum.
 * ``"parallel"``: spring k, damper c and inerter b all in parallel, eq. (7)-(9);
-  defaults are Table 3 (e = 0.0064 m, c = 1959 N s/m, p = 0.026 m).
+  defaults are Table 3.
 
-In both ISD layouts b comes from the eccentric inerter's geometry by eq. (2)
-unless given directly; note that eq. (2) at the rounded e and p of Tables 2-3
-gives 499.4 kg and 117.8 kg, not the printed 492 and 117 kg.
+Both ISD layouts declare their inerter b an eccentric ball-screw inerter
+(``eccentric="b"``), so b comes from the geometry e, p (and m, r) by eq. (2)
+unless given directly; eq. (2) at the rounded e and p of Tables 2-3 gives
+499.4 kg and 117.8 kg, not the printed 492 and 117 kg. The designs themselves
+are data, in :mod:`isd_control.paper_data`.
 """
 
 from .errors import ParameterError, ParameterTypeError
 from .network import Damper, Inerter, Network, Spring, parallel, series
-from .quarter_car import PASSIVE_DAMPING, QuarterCar
+from .paper_data import PAPER_DESIGNS
+from .quarter_car import QuarterCar
 
-__all__ = ["LAYOUTS", "register_layout", "get_layout", "as_car", "design_list"]
+__all__ = ["LAYOUTS", "register_layout", "unregister_layout", "get_layout", "as_car",
+           "design_list"]
 
 LAYOUTS = {}
 
 
-def register_layout(name, strut, defaults=None, description="", *, replace=False):
+def register_layout(name, strut, defaults=None, description="", *, eccentric=None,
+                    replace=False):
     """Register a strut network under a name usable wherever a layout is expected.
 
     Parameters
@@ -36,6 +40,9 @@ def register_layout(name, strut, defaults=None, description="", *, replace=False
         Default parameter values for this layout (SI units).
     description : str
         One line shown in listings.
+    eccentric : str or tuple of str, optional
+        Inerter parameters given by the eccentric inerter's geometry (see
+        :class:`QuarterCar`); default none (for a `QuarterCar`, its own).
     replace : bool
         Allow replacing an existing registration.
 
@@ -51,6 +58,7 @@ def register_layout(name, strut, defaults=None, description="", *, replace=False
     ...     defaults={"k2": 50000.0}, replace=True)
     >>> car.parameter_names
     ('ms', 'mu', 'kt', 'k', 'k2', 'c')
+    >>> unregister_layout("two_dampers_demo")
     """
     if not isinstance(name, str) or not name:
         raise ParameterTypeError("name", name, "must be a non-empty string")
@@ -58,15 +66,47 @@ def register_layout(name, strut, defaults=None, description="", *, replace=False
         raise ParameterError("name", name, "is already registered (pass replace=True)")
     if isinstance(strut, QuarterCar):
         car = QuarterCar(strut.strut, {**dict(strut.defaults), **dict(defaults or {})},
-                         name, description or strut.description)
+                         name, description or strut.description,
+                         strut.eccentric if eccentric is None else eccentric)
     else:
-        car = QuarterCar(strut, defaults or {}, name, description)
+        car = QuarterCar(strut, defaults or {}, name, description, eccentric or ())
     LAYOUTS[name] = car
     return car
 
 
+def unregister_layout(name):
+    """Remove a registered layout (the three built-in layouts cannot be removed).
+
+    Parameters
+    ----------
+    name : str
+        A name given to :func:`register_layout`.
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> _ = isd.register_layout("tmp_demo", isd.parallel(isd.Spring(), isd.Damper()))
+    >>> unregister_layout("tmp_demo"); "tmp_demo" in isd.LAYOUTS
+    False
+    """
+    if name in _BUILTIN:
+        raise ParameterError("name", name, "is a built-in layout and cannot be removed")
+    if name not in LAYOUTS:
+        raise ParameterError("name", name, f"is not registered; registered: {', '.join(LAYOUTS)}")
+    del LAYOUTS[name]
+
+
 def get_layout(name):
     """The registered :class:`QuarterCar` of a layout name.
+
+    Parameters
+    ----------
+    name : str
+        ``"passive"``, ``"series"``, ``"parallel"`` or a registered name.
+
+    Returns
+    -------
+    QuarterCar
 
     Examples
     --------
@@ -82,6 +122,15 @@ def get_layout(name):
 
 def as_car(layout):
     """Turn a layout name, a strut network or a car into a :class:`QuarterCar`.
+
+    Parameters
+    ----------
+    layout : str, Network or QuarterCar
+        A registered name, a strut network (no eccentric inerter declared) or a car.
+
+    Returns
+    -------
+    QuarterCar
 
     Examples
     --------
@@ -138,11 +187,14 @@ def design_list(designs):
     return out
 
 
-register_layout("passive", parallel(Spring("k"), Damper("c")), {"c": PASSIVE_DAMPING},
+register_layout("passive", parallel(Spring("k"), Damper("c")), PAPER_DESIGNS["passive"],
                 "conventional: spring k parallel damper c (c inferred, not in the paper)")
 register_layout("series", parallel(Spring("k"), series(Inerter("b"), Damper("c"))),
-                {"e": 0.046, "c": 1317.0, "p": 0.015},
-                "spring k parallel [inerter b series damper c], paper eq. (3)-(6), Table 2")
+                PAPER_DESIGNS["series"],
+                "spring k parallel [inerter b series damper c], paper eq. (3)-(6), Table 2",
+                eccentric="b")
 register_layout("parallel", parallel(Spring("k"), Damper("c"), Inerter("b")),
-                {"e": 0.0064, "c": 1959.0, "p": 0.026},
-                "spring k, damper c and inerter b in parallel, paper eq. (7)-(9), Table 3")
+                PAPER_DESIGNS["parallel"],
+                "spring k, damper c and inerter b in parallel, paper eq. (7)-(9), Table 3",
+                eccentric="b")
+_BUILTIN = frozenset(LAYOUTS)

@@ -38,9 +38,11 @@ class Network:
     >>> isinstance(net, Network), net.symbols, net.n_storage
     (True, ('k', 'c'), 1)
 
-    Subclasses provide ``_coefficients(values, exact)`` returning the
-    numerator and denominator of the admittance as coefficient tuples of
-    :mod:`isd_control._poly` (structural zeros kept as such).
+    The public surface that the models build on: :meth:`check_values`
+    (range-check a parameter mapping once) and :meth:`admittance_polynomials`
+    (numerator and denominator of Y(s) as coefficient tuples of
+    :mod:`isd_control._poly`, structural zeros kept as such). Subclasses
+    implement ``_coefficients(values, exact)`` behind the latter.
     """
 
     @functools.cached_property
@@ -76,7 +78,7 @@ class Network:
         num, den : ndarray
             Coefficients along the last axis, highest power of s first.
         """
-        vals = self._check_values(values or {})
+        vals = self.check_values(values or {})
         num, den = self._coefficients(vals, False)
         shape = np.broadcast_shapes(*(np.shape(v) for v in vals.values()))
         return _poly.to_array(num, shape), _poly.to_array(den, shape)
@@ -108,11 +110,37 @@ class Network:
         (array([ 1000., 22000.]), array([1., 0.]))
         """
         import control
-        vals = self._check_values(params or {}, scalar=True)
+        vals = self.check_values(params or {}, scalar=True)
         num, den = self._coefficients(vals, True)
         num, den = _poly.to_array(num), _poly.to_array(den)
         lead = den[np.nonzero(den)[0][0]]
         return control.tf(num / lead, den / lead)
+
+    def admittance_polynomials(self, values, *, exact=False):
+        """Numerator and denominator of Y(s) as coefficient tuples, from checked values.
+
+        Parameters
+        ----------
+        values : mapping
+            Output of :meth:`check_values` (floats, or arrays that broadcast).
+        exact : bool
+            Also cancel shared non-structural factors numerically (scalar
+            values only); powers of s and identical parts are always
+            cancelled structurally.
+
+        Returns
+        -------
+        num, den : tuple
+            Coefficients highest power first; entries are floats, arrays, or the
+            structural zero ``0`` of :mod:`isd_control._poly`.
+
+        Examples
+        --------
+        >>> from isd_control import Spring, Damper, parallel
+        >>> parallel(Spring(), Damper()).admittance_polynomials({"k": 2.0, "c": 3.0})
+        ((3.0, 2.0), (1.0, 0))
+        """
+        return self._coefficients(values, exact)
 
     @functools.cached_property
     def _symbol_checks(self):
@@ -123,8 +151,34 @@ class Network:
                 checks[el.symbol] = check_positive if el._positive else check_nonnegative
         return checks
 
-    def _check_values(self, values, scalar=False):
-        """The network's parameter values, range-checked once (the arithmetic trusts them)."""
+    def check_values(self, values, *, scalar=False):
+        """The network's parameter values, range-checked once (the arithmetic trusts them).
+
+        Parameters
+        ----------
+        values : mapping of str to array_like
+            At least every name in :attr:`symbols` (SI units: k [N/m], c
+            [N s/m], b [kg]); other keys are ignored.
+        scalar : bool
+            Require scalars (a single design).
+
+        Returns
+        -------
+        dict of str to float or ndarray
+            The network's own parameters, checked: > 0 where a spring uses the
+            name, >= 0 otherwise.
+
+        Raises
+        ------
+        ParameterError, ParameterTypeError
+            Naming the parameter, its value and what is allowed.
+
+        Examples
+        --------
+        >>> from isd_control import Spring, Damper, parallel
+        >>> parallel(Spring(), Damper()).check_values({"k": 22000.0, "c": 1000.0, "x": 1})
+        {'k': 22000.0, 'c': 1000.0}
+        """
         out = {}
         for sym, check in self._symbol_checks.items():
             if sym not in values:
@@ -326,6 +380,11 @@ class Parallel(_Composite):
 
     Use :func:`parallel` to build one.
 
+    Parameters
+    ----------
+    parts : tuple of Network
+        Two or more networks.
+
     Examples
     --------
     >>> Parallel((Spring(1.0), Damper(2.0))).admittance().num[0][0]
@@ -354,6 +413,11 @@ class Series(_Composite):
     """Networks carrying the same force: Y = 1 / (1/Y1 + 1/Y2).
 
     Use :func:`series` to build one.
+
+    Parameters
+    ----------
+    parts : tuple of Network
+        Two or more networks.
 
     Examples
     --------

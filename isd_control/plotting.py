@@ -1,4 +1,4 @@
-"""Bode gain plots of the three responses (the paper's Figures 7-9).
+"""Plots of the general toolbox: gains, time responses, Pareto fronts, sweeps.
 
 Compute and draw are kept apart: :func:`isd_control.frequency_response`
 returns the data, the functions here draw it and return the matplotlib
@@ -10,20 +10,18 @@ import numpy as np
 from .errors import ParameterError
 from .frequency import GAIN_UNITS, frequency_response
 from .layouts import design_list
-from .paper import PAPER_DESIGNS
 from .quarter_car import OUTPUTS
 
-__all__ = ["gain_plot", "eccentricity_gain_plot", "time_response_plot", "paper_time_figures",
-           "pareto_plot", "sweep_plot",
-           "EXTRA_ECCENTRICITIES", "TITLES"]
+__all__ = ["gain_plot", "time_response_plot", "pareto_plot", "sweep_plot", "TITLES",
+           "UNITS"]
 
 #: Axis titles of the three responses.
 TITLES = {"body_acceleration": "Body acceleration", "suspension_working_space":
           "Suspension working space", "dynamic_tire_load": "Dynamic tire load"}
 
-#: The two extra eccentricities [m] drawn beside the optimum. The paper shows two
-#: but does not state them; these are our choice, above the series optimum.
-EXTRA_ECCENTRICITIES = (0.07, 0.1)
+
+#: Units of the three responses in the time domain, for axis labels.
+UNITS = {"body_acceleration": "m/s²", "suspension_working_space": "m", "dynamic_tire_load": "N"}
 
 
 def _axes(axes, n, figsize, **kwargs):
@@ -96,48 +94,6 @@ def gain_plot(designs, omega=None, *, hz=True, axes=None, responses=OUTPUTS, log
     return fig, axes
 
 
-def eccentricity_gain_plot(layout="series", eccentricities=EXTRA_ECCENTRICITIES, params=None,
-                           omega=None, *, hz=True, axes=None):
-    """The paper's Figures 7-9: conventional, optimized ISD, and two other eccentricities.
-
-    Parameters
-    ----------
-    layout : {"series", "parallel"}
-        The ISD layout; its other parameters are the paper's optimum (Table 2 or 3)
-        unless `params` overrides them.
-    eccentricities : sequence of float
-        Extra flywheel eccentricities [m] (the paper does not state its two;
-        default :data:`EXTRA_ECCENTRICITIES`).
-    params : mapping, optional
-        Overrides of the ISD design.
-    omega, hz, axes
-        As for :func:`gain_plot`.
-
-    Returns
-    -------
-    fig, axes
-        As for :func:`gain_plot`.
-
-    Examples
-    --------
-    >>> import matplotlib
-    >>> matplotlib.use("Agg")
-    >>> fig, axes = eccentricity_gain_plot("series")
-    >>> [line.get_label() for line in axes[0].lines]
-    ['conventional', 'ISD, e = 0.046 m (optimum)', 'ISD, e = 0.07 m', 'ISD, e = 0.1 m']
-    """
-    if layout not in ("series", "parallel"):
-        raise ParameterError("layout", layout, "must be 'series' or 'parallel'")
-    design = {**dict(PAPER_DESIGNS[layout]), **dict(params or {})}
-    designs = [("conventional", "passive", dict(PAPER_DESIGNS["passive"])),
-               (f"ISD, e = {design['e']:g} m (optimum)", layout, design)]
-    designs += [(f"ISD, e = {e:g} m", layout, {**design, "e": e}) for e in eccentricities]
-    fig, axes = gain_plot(designs, omega, hz=hz, axes=axes)
-    fig.suptitle(f"{layout} layout: gain per unit road displacement", fontsize="medium")
-    fig.tight_layout()
-    return fig, axes
-
-
 def time_response_plot(sim, labels=None, *, responses=OUTPUTS, axes=None, **line_kwargs):
     """Time histories of a :class:`isd_control.Simulation`, designs overlaid.
 
@@ -177,7 +133,7 @@ def time_response_plot(sim, labels=None, *, responses=OUTPUTS, axes=None, **line
         for ax, name in zip(axes, responses):
             ax.plot(sim.t, sim.outputs[lab][name], label=lab, **line_kwargs)
     for ax, name in zip(axes, responses):
-        ax.set_ylabel(f"{TITLES[name].lower()} [{_UNITS[name]}]", fontsize="small")
+        ax.set_ylabel(f"{TITLES[name].lower()} [{UNITS[name]}]", fontsize="small")
         ax.grid(True, alpha=0.3)
     axes[-1].set_xlabel("time [s]")
     axes[0].legend(loc="upper right", fontsize="small")
@@ -185,60 +141,6 @@ def time_response_plot(sim, labels=None, *, responses=OUTPUTS, axes=None, **line
     return fig, axes
 
 
-_UNITS = {"body_acceleration": "m/s²", "suspension_working_space": "m", "dynamic_tire_load": "N"}
-
-
-def paper_time_figures(duration=10.0, dt=0.005, *, seed=0, road=None):
-    """The paper's Figures 4-6: time responses, (a) passive vs series, (b) passive vs parallel.
-
-    All three designs (Tables 2-3, passive c = 1000 N s/m) run on the same
-    road realization.
-
-    Parameters
-    ----------
-    duration : float
-        Record length [s].
-    dt : float
-        Sample interval [s].
-    seed : int
-        Seed of the road realization.
-    road : RoadModel, optional
-
-    Returns
-    -------
-    dict
-        ``{"figure_4": (fig, axes), "figure_5": ..., "figure_6": ...}`` for body
-        acceleration, working space and tyre load; ``axes`` has panels (a), (b).
-
-    Examples
-    --------
-    >>> import matplotlib
-    >>> matplotlib.use("Agg")
-    >>> figs = paper_time_figures(duration=5.0)
-    >>> sorted(figs)
-    ['figure_4', 'figure_5', 'figure_6']
-    """
-    import matplotlib.pyplot as plt
-    from .timedomain import simulate
-    designs = [("conventional", "passive", dict(PAPER_DESIGNS["passive"])),
-               ("series ISD", "series", dict(PAPER_DESIGNS["series"])),
-               ("parallel ISD", "parallel", dict(PAPER_DESIGNS["parallel"]))]
-    sim = simulate(designs, road, duration, dt, seed=seed)
-    out = {}
-    for num, name in zip((4, 5, 6), OUTPUTS):
-        fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
-        for ax, other, tag in zip(axes, ("series ISD", "parallel ISD"), ("(a)", "(b)")):
-            for lab in ("conventional", other):
-                ax.plot(sim.t, sim.outputs[lab][name], label=lab, lw=0.8)
-            ax.set_title(f"{tag} conventional vs {other}", fontsize="small")
-            ax.set_ylabel(f"[{_UNITS[name]}]")
-            ax.grid(True, alpha=0.3)
-            ax.legend(loc="upper right", fontsize="small")
-        axes[-1].set_xlabel("time [s]")
-        fig.suptitle(f"Figure {num}: {TITLES[name].lower()} in the time domain", fontsize="medium")
-        fig.tight_layout()
-        out[f"figure_{num}"] = (fig, axes)
-    return out
 
 
 def pareto_plot(front, points=None, *, axes=None):
@@ -333,7 +235,7 @@ def sweep_plot(result, name, *, kind="contour", mark=None, ax=None, levels=20):
     xname, yname = result.dims
     X, Y = np.meshgrid(result.coords[xname], result.coords[yname], indexing="ij")
     Z = np.asarray(result.data[name])
-    units = {"b": "kg", **_UNITS}
+    units = {"b": "kg", **UNITS}
     label = "inertance b" if name == "b" else TITLES[name].lower()
     if ax is None:
         fig = plt.figure(figsize=(6, 4.5))

@@ -1,7 +1,7 @@
 """The quarter car with an arbitrary strut network, and its road-to-output systems.
 
 Sprung mass ms and unsprung mass mu are joined by a strut of admittance
-Y(s) = N(s)/D(s); the tyre is a spring kt to the road z_r. With the dynamic
+Y(s) = N(s)/D(s); the tire is a spring kt to the road z_r. With the dynamic
 stiffness K(s) = s Y(s) (force over relative displacement), Newton's law on
 each mass gives, with Δ = ms mu s⁴ + kt ms s² + K((ms + mu) s² + kt),
 
@@ -34,11 +34,12 @@ import scipy.linalg
 from . import _poly
 from .errors import ParameterError, ParameterTypeError, check_positive
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
-from .network import Network
+from .network import Inerter, Network
+from .paper_data import PASSIVE_DAMPING, TABLE1
 from .road import RoadModel
 
-__all__ = ["QuarterCar", "car_polynomials", "OUTPUTS", "OUTPUT_UNITS", "TABLE1",
-           "PASSIVE_DAMPING", "INERTER_KEYS", "CAR_KEYS"]
+__all__ = ["QuarterCar", "car_polynomials", "simo_statespace", "OUTPUTS", "OUTPUT_UNITS",
+           "DEFAULT_VEHICLE", "PASSIVE_DAMPING", "INERTER_KEYS", "CAR_KEYS", "geometry_keys"]
 
 #: Names of the three responses, in the order of every array axis of size 3.
 OUTPUTS = ("body_acceleration", "suspension_working_space", "dynamic_tire_load")
@@ -48,21 +49,47 @@ OUTPUT_UNITS = MappingProxyType({"body_acceleration": "m/s^2",
                                  "suspension_working_space": "m",
                                  "dynamic_tire_load": "N"})
 
-#: Table 1 of the paper: ms, mu [kg], k, kt [N/m], flywheel m [kg] and r [m].
-TABLE1 = MappingProxyType({"ms": 320.0, "mu": 45.0, "k": 22000.0, "kt": 190000.0,
-                           "m": FLYWHEEL_MASS, "r": FLYWHEEL_RADIUS})
+#: Default vehicle: ms, mu [kg], k, kt [N/m] of the paper's Table 1.
+DEFAULT_VEHICLE = MappingProxyType({key: TABLE1[key] for key in ("ms", "mu", "k", "kt")})
 
-#: Passive damping [N s/m]. Not stated in the paper: inferred, since 1000 N s/m
-#: reproduces the paper's passive RMS values within 2 %.
-PASSIVE_DAMPING = 1000.0
-
-#: Parameters of the vehicle body and tyre.
+#: Parameters of the vehicle body and tire.
 CAR_KEYS = ("ms", "mu", "kt")
-#: Parameters that give the inertance b through eq. (2).
+#: Geometry of one eccentric inerter: eccentricity e, pitch p [m], flywheel m [kg], r [m].
 INERTER_KEYS = ("e", "p", "m", "r")
 
 _UNITS = {"ms": "kg", "mu": "kg", "kt": "N/m", "k": "N/m", "c": "N s/m", "b": "kg",
           "e": "m", "p": "m", "m": "kg", "r": "m"}
+
+
+def geometry_keys(inerter, n_eccentric=1):
+    """Parameter names of the geometry that gives an eccentric inerter's inertance.
+
+    The rule: a layout with a single eccentric inerter takes its geometry as
+    ``e, p, m, r`` (the paper's symbols); with several, each inerter named
+    ``<b>`` has its own ``e_<b>, p_<b>, m_<b>, r_<b>``.
+
+    Parameters
+    ----------
+    inerter : str
+        The inerter's parameter name (for example ``"b"`` or ``"b1"``).
+    n_eccentric : int
+        How many eccentric inerters the layout declares.
+
+    Returns
+    -------
+    tuple of str
+        Names of (e [m], p [m], m [kg], r [m]).
+
+    Examples
+    --------
+    >>> geometry_keys("b")
+    ('e', 'p', 'm', 'r')
+    >>> geometry_keys("b1", 2)
+    ('e_b1', 'p_b1', 'm_b1', 'r_b1')
+    """
+    if n_eccentric == 1:
+        return INERTER_KEYS
+    return tuple(f"{k}_{inerter}" for k in INERTER_KEYS)
 
 
 def car_polynomials(num, den, ms, mu, kt):
@@ -76,7 +103,7 @@ def car_polynomials(num, den, ms, mu, kt):
     ms, mu : float or ndarray
         Sprung and unsprung mass [kg].
     kt : float or ndarray
-        Tyre stiffness [N/m].
+        Tire stiffness [N/m].
 
     Returns
     -------
@@ -84,7 +111,7 @@ def car_polynomials(num, den, ms, mu, kt):
         Common denominator.
     nums : list of tuple
         Numerators in the order of :data:`OUTPUTS` (body acceleration
-        [m/s² per m], working space [m/m], tyre load [N/m]).
+        [m/s² per m], working space [m/m], tire load [N/m]).
 
     Examples
     --------
@@ -96,9 +123,9 @@ def car_polynomials(num, den, ms, mu, kt):
     """
     Z = _poly.Z
     quartic = (ms * mu, Z, kt * ms, Z, Z)
-    tyre = (ms + mu, Z, kt)
+    tire = (ms + mu, Z, kt)
     sN = _poly.shift(num, 1)
-    P = _poly.polyadd(_poly.polymul(quartic, den), _poly.polymul(sN, tyre))
+    P = _poly.polyadd(_poly.polymul(quartic, den), _poly.polymul(sN, tire))
     n_ba = _poly.polyscale(_poly.shift(num, 3), kt)
     n_sws = _poly.polyscale(_poly.shift(den, 2), -kt * ms)
     inner = _poly.polyadd(_poly.polyscale(_poly.shift(den, 2), ms * mu),
@@ -175,24 +202,35 @@ class QuarterCar:
         parameter names such as ``"k"``, ``"c"``, ``"b"``).
     defaults : mapping, optional
         Parameter values used when a call does not give them, on top of the
-        package defaults (Table 1 and the inferred passive damping).
+        package defaults (the Table 1 vehicle and flywheel, and the inferred
+        passive damping c = 1000 N s/m).
     name : str
         Name for display.
     description : str
         One line on what the layout is.
+    eccentric : str or tuple of str
+        Inerter parameters whose inertance is given by the eccentric ball-screw
+        inerter's geometry (eq. 2): for each, a call may give the geometry
+        (names by :func:`geometry_keys`: ``e, p, m, r`` for one such inerter,
+        ``e_b1, p_b1, ...`` for several) or the inertance itself, not both.
+        Default none: every inertance is given directly.
 
     Examples
     --------
-    >>> from isd_control import QuarterCar, Spring, Damper, parallel
+    >>> from isd_control import QuarterCar, Spring, Damper, Inerter, parallel
     >>> car = QuarterCar(parallel(Spring(), Damper()), name="passive")
     >>> car.system({"c": 1000.0}).nstates       # 4 car states + 1 road filter
     5
+    >>> isd_car = QuarterCar(parallel(Spring(), Damper(), Inerter()), eccentric="b")
+    >>> isd_car.parameter_names
+    ('ms', 'mu', 'kt', 'k', 'c', 'b', 'e', 'p', 'm', 'r')
     """
 
     strut: Network
     defaults: object = ()
     name: str = "custom"
     description: str = ""
+    eccentric: tuple = ()
 
     def __post_init__(self):
         if not isinstance(self.strut, Network):
@@ -200,22 +238,39 @@ class QuarterCar:
                                      "inerters combined with series/parallel)")
         items = dict(self.defaults).items() if self.defaults else ()
         object.__setattr__(self, "defaults", tuple(sorted(items)))
+        ecc = (self.eccentric,) if isinstance(self.eccentric, str) else tuple(self.eccentric or ())
+        inerters = {el.symbol for el in self.strut.elements() if isinstance(el, Inerter)}
+        others = {el.symbol for el in self.strut.elements() if not isinstance(el, Inerter)}
+        for name in ecc:
+            if name not in inerters or name in others:
+                raise ParameterError("eccentric", name,
+                                     "must name an inerter parameter of the strut used by "
+                                     f"inerters only; the strut's inerters: "
+                                     f"{', '.join(sorted(x for x in inerters if x)) or 'none'}")
+        if len(set(ecc)) != len(ecc):
+            raise ParameterError("eccentric", ecc, "names an inerter twice")
+        object.__setattr__(self, "eccentric", ecc)
 
     # -- parameters ---------------------------------------------------------
     @property
     def uses_inerter_geometry(self):
-        """bool: whether b may be given through the eccentric inerter's e, p, m, r."""
-        return "b" in self.strut.symbols
+        """bool: whether the layout declares an eccentric inerter (see `eccentric`)."""
+        return bool(self.eccentric)
+
+    @property
+    def geometry(self):
+        """dict: eccentric inerter name -> names of its (e, p, m, r) parameters."""
+        return {b: geometry_keys(b, len(self.eccentric)) for b in self.eccentric}
 
     @property
     def parameter_names(self):
         """tuple of str: every key :meth:`resolve` accepts."""
         names = list(CAR_KEYS) + [s for s in self.strut.symbols if s not in CAR_KEYS]
-        if self.uses_inerter_geometry:
-            names += list(INERTER_KEYS)
+        for keys in self.geometry.values():
+            names += list(keys)
         return tuple(names)
 
-    def resolve(self, params=None):
+    def resolve(self, params=None, *, scalar=False):
         """Complete and check a parameter mapping.
 
         Parameters
@@ -223,20 +278,31 @@ class QuarterCar:
         params : mapping, optional
             Paper symbols to values (SI units; scalars or arrays that
             broadcast). Missing keys take the layout's defaults, then Table 1
-            (and c = 1000 N s/m, the inferred passive damping). For an inerter
-            named ``b``, give either ``b`` [kg] or its geometry ``e``, ``p``
-            [m] (and optionally ``m`` [kg], ``r`` [m]), not both.
+            (and c = 1000 N s/m, the inferred passive damping). For each
+            eccentric inerter, give either its inertance [kg] or its geometry
+            (:attr:`geometry`: e, p [m] and optionally m [kg], r [m]), not both.
+        scalar : bool
+            Require every value to be a scalar (one design, as for a
+            python-control system).
 
         Returns
         -------
-        dict of str to ndarray
-            ``ms``, ``mu``, ``kt`` and every strut parameter (with ``b``
-            computed by eq. (2) where needed).
+        dict of str to float or ndarray
+            ``ms``, ``mu``, ``kt`` and every strut parameter (eccentric
+            inertances computed by eq. (2) where needed).
 
         Raises
         ------
         ParameterError
-            For an unknown key, a value out of range, NaN, or b together with e/p.
+            For an unknown key, a value out of range, NaN, or an inertance
+            together with its geometry.
+
+        Examples
+        --------
+        >>> import isd_control as isd
+        >>> v = isd.get_layout("series").resolve({"c": 1200.0})
+        >>> sorted(v), round(v["b"], 1)
+        (['b', 'c', 'k', 'kt', 'ms', 'mu'], 499.4)
         """
         params = dict(params or {})
         allowed = self.parameter_names
@@ -245,18 +311,19 @@ class QuarterCar:
                 raise ParameterError(key, params[key],
                                      f"unknown parameter for layout {self.name!r}; "
                                      f"allowed: {', '.join(allowed)}")
-        if "b" in params and self.uses_inerter_geometry:
-            given = [k for k in INERTER_KEYS if k in params]
-            if given:
-                raise ParameterError("b", params["b"],
-                                     f"give either b or the inerter geometry "
+        geometry = self.geometry
+        for b, keys in geometry.items():
+            given = [k for k in keys if k in params]
+            if b in params and given:
+                raise ParameterError(b, params[b],
+                                     f"give either {b} or the inerter geometry "
                                      f"({', '.join(given)}), not both")
-        merged = dict(TABLE1)
-        merged["c"] = PASSIVE_DAMPING
+        merged = {**DEFAULT_VEHICLE, "c": PASSIVE_DAMPING}
         merged.update(dict(self.defaults))
-        if "b" in params:
-            for key in INERTER_KEYS:
-                merged.pop(key, None)
+        for b, keys in geometry.items():
+            if b in params:
+                for key in keys:
+                    merged.pop(key, None)
         merged.update(params)
         values = {}
         for key in CAR_KEYS:
@@ -264,20 +331,26 @@ class QuarterCar:
         for sym in self.strut.symbols:
             if sym in CAR_KEYS:
                 continue
-            if sym == "b" and "b" not in merged:
-                missing = [k for k in ("e", "p") if k not in merged]
+            if sym in geometry and sym not in merged:
+                e, p, m, r = geometry[sym]
+                missing = [k for k in (e, p) if k not in merged]
                 if missing:
                     raise ParameterError(missing[0], None,
-                                         "needed to compute the inertance b by eq. (2); "
-                                         "give e and p, or b directly")
-                values["b"] = inertance(merged["e"], merged["p"],
-                                        merged["m"], merged["r"])
+                                         f"needed to compute the inertance {sym} by eq. (2); "
+                                         f"give {e} and {p}, or {sym} directly")
+                values[sym] = inertance(merged[e], merged[p], merged.get(m, FLYWHEEL_MASS),
+                                        merged.get(r, FLYWHEEL_RADIUS))
             elif sym in merged:
                 values[sym] = merged[sym]
             else:
                 raise ParameterError(sym, None, f"needs a value (layout {self.name!r} "
                                      "has no default for it)")
-        values.update(self.strut._check_values(values))
+        values.update(self.strut.check_values(values))
+        if scalar:
+            for key, v in values.items():
+                if np.ndim(v) != 0:
+                    raise ParameterTypeError(key, v, "must be a scalar here (one design; "
+                                             "use h2_rms or frequency_response for batches)")
         return values
 
     # -- model --------------------------------------------------------------
@@ -306,19 +379,11 @@ class QuarterCar:
         """
         if input not in ("noise", "displacement"):
             raise ParameterError("input", input, "must be 'noise' or 'displacement'")
-        num, den = self.strut._coefficients(values, exact)
+        num, den = self.strut.admittance_polynomials(values, exact=exact)
         P, nums = car_polynomials(num, den, values["ms"], values["mu"], values["kt"])
         if input == "noise":
             P, nums = _with_road(P, nums, road if road is not None else RoadModel())
         return P, nums
-
-    def _scalar_values(self, params):
-        values = self.resolve(params)
-        for key, v in values.items():
-            if np.ndim(v) != 0:
-                raise ParameterTypeError(key, v, "must be a scalar for a python-control system "
-                                         "(use h2_rms for batches)")
-        return values
 
     def system(self, params=None, road=None, *, input="noise"):
         """The car as a python-control state space with three outputs.
@@ -349,11 +414,42 @@ class QuarterCar:
         4
         """
         import control
-        A, B, C, D = self._matrices(self._scalar_values(params), road, input)
+        A, B, C, D = self.statespace_matrices(self.resolve(params, scalar=True), road,
+                                              input=input)
         return control.ss(A, B, C, D, inputs=["w" if input == "noise" else "zr"],
                           outputs=list(OUTPUTS), name=self.name)
 
-    def _matrices(self, values, road, input):
+    def statespace_matrices(self, values, road=None, *, input="noise"):
+        """State-space matrices (A, B, C, D) of one resolved design, minimal.
+
+        The one entry point of every state-space route (the python-control
+        system, the Lyapunov H2 path, the simulations): the controllable
+        canonical form over the common denominator of :meth:`polynomials`
+        (with exact cancellations), balanced.
+
+        Parameters
+        ----------
+        values : mapping
+            Scalar output of :meth:`resolve`.
+        road : RoadModel, optional
+            For ``input="noise"`` (default: class C at 20 m/s).
+        input : {"noise", "displacement"}
+            As for :meth:`system`.
+
+        Returns
+        -------
+        A, B, C, D : ndarray
+            Outputs in the order of :data:`OUTPUTS` (body acceleration
+            [m/s²], working space [m], tire load [N]).
+
+        Examples
+        --------
+        >>> import isd_control as isd
+        >>> car = isd.get_layout("passive")
+        >>> A, B, C, D = car.statespace_matrices(car.resolve(scalar=True), input="displacement")
+        >>> A.shape, C.shape
+        ((4, 4), (3, 4))
+        """
         den, nums = self.polynomials(values, road, input=input, exact=True)
         n = len(den)
         return simo_statespace(_poly.to_array(den), [_poly.to_array(_poly.pad_front(x, n))
@@ -381,7 +477,7 @@ class QuarterCar:
         4
         """
         import control
-        values = self._scalar_values(params)
+        values = self.resolve(params, scalar=True)
         den, nums = self.polynomials(values, road, input=input, exact=True)
         out = {}
         for name, num in zip(OUTPUTS, nums):

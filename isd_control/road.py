@@ -22,6 +22,7 @@ import numpy as np
 import scipy.signal
 
 from .errors import ParameterError, check_nonnegative, check_positive
+from .paper_data import EQ10_NOISE_FACTOR, ROAD_CUTOFF
 
 __all__ = ["RoadModel", "ISO8608_CLASSES", "ROAD_GAINS"]
 
@@ -67,7 +68,7 @@ class RoadModel:
     gq: float = ISO8608_CLASSES["C"]
     v: float = 20.0
     n0: float = 0.1
-    cutoff: float = 0.111
+    cutoff: float = ROAD_CUTOFF
     gain: str = "iso8608"
 
     def __post_init__(self):
@@ -102,7 +103,7 @@ class RoadModel:
     def noise_gain(self):
         """float: q [m/s per unit white noise], see the class docstring."""
         if self.gain == "paper_eq10":
-            return float(0.111 * 40.0 * np.sqrt(self.gq * self.v))
+            return float(ROAD_CUTOFF * EQ10_NOISE_FACTOR * np.sqrt(self.gq * self.v))
         return float(np.pi * self.n0 * np.sqrt(2.0 * self.gq * self.v))
 
     @property

@@ -21,12 +21,11 @@ import hashlib
 import io
 import json
 import os
-import sys
-import time
 
 import numpy as np
 
 from ._io import atomic_write_bytes, atomic_write_text
+from ._progress import Progress
 from .errors import ParameterError, ParameterTypeError
 from .h2 import h2_rms
 from .layouts import as_car
@@ -51,8 +50,8 @@ class SweepResult:
         The values along each axis.
     data : dict of str to ndarray
         ``body_acceleration`` [m/s²], ``suspension_working_space`` [m],
-        ``dynamic_tire_load`` [N] and, where the layout has an inerter given
-        by its geometry, ``b`` [kg]; each of shape ``[len(coords[d]) for d in dims]``.
+        ``dynamic_tire_load`` [N] and, for each eccentric inerter whose
+        inertance follows from its geometry, that inertance [kg] (``b``); each of shape ``[len(coords[d]) for d in dims]``.
     layout : str
 
     Examples
@@ -132,8 +131,8 @@ def _evaluate_chunk(spec, start, stop):
     point = {n: coords[n][i] for n, i in zip(names, idx)}
     road_keys = [n for n in names if n in ROAD_AXES]
     params = {**spec["base"], **{n: point[n] for n in names if n not in ROAD_AXES}}
-    with_b = car.uses_inerter_geometry and "b" not in params
-    out = np.empty((stop - start, len(OUTPUTS) + int(with_b)))
+    extra = _reported_inertances(car, spec["base"], names)
+    out = np.empty((stop - start, len(OUTPUTS) + len(extra)))
     base_road = spec["road"]
     if road_keys:
         combos = np.stack([point[n] for n in road_keys], axis=1)
@@ -154,10 +153,16 @@ def _evaluate_chunk(spec, start, stop):
                              cutoff=base_road.cutoff, gain=base_road.gain)
         sub = {k: (v[rows] if np.ndim(v) else v) for k, v in params.items()}
         out[rows, :len(OUTPUTS)] = h2_rms(car, sub, road).as_array().reshape(len(rows), -1)
-    if with_b:
+    if extra:
         full = car.resolve(params)
-        out[:, -1] = np.broadcast_to(full["b"], (stop - start,))
+        for j, b in enumerate(extra):
+            out[:, len(OUTPUTS) + j] = np.broadcast_to(full[b], (stop - start,))
     return out
+
+
+def _reported_inertances(car, base, names):
+    """Eccentric inertances computed from swept or fixed geometry (not given directly)."""
+    return [b for b in car.eccentric if b not in base and b not in names]
 
 
 def _chunk_path(store, i):
@@ -177,20 +182,6 @@ def _fingerprint(spec):
             "road": repr(spec["road"]), "chunk_size": spec["chunk_size"]}
     text = json.dumps(desc, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest(), text
-
-
-class _Progress:
-    def __init__(self, enabled, total):
-        self.enabled, self.total, self.done, self.t0 = bool(enabled), total, 0, time.perf_counter()
-
-    def step(self, n=1):
-        self.done += n
-        if self.enabled:
-            sys.stderr.write(f"\rsweep: {self.done}/{self.total} chunks, "
-                             f"{time.perf_counter() - self.t0:.1f} s")
-            if self.done >= self.total:
-                sys.stderr.write("\n")
-            sys.stderr.flush()
 
 
 def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=None, store=None,
@@ -249,8 +240,9 @@ def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=Non
             atomic_write_text(meta, json.dumps({"fingerprint": digest, "spec": json.loads(text)}))
     todo = [i for i in range(len(bounds))
             if store is None or not os.path.exists(_chunk_path(store, i))]
-    bar = _Progress(progress, len(bounds))
-    bar.step(len(bounds) - len(todo)) if len(todo) < len(bounds) else None
+    bar = _ChunkProgress(progress, len(bounds))
+    if len(todo) < len(bounds):
+        bar.step(len(bounds) - len(todo))
     results = {}
     if client is not None:
         _run_dask(client, spec, bounds, todo, store, results, bar)
@@ -263,6 +255,18 @@ def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=Non
                 results[i] = arr
             bar.step()
     return _assemble(spec, shape, bounds, results, store)
+
+
+class _ChunkProgress:
+    """Counts finished chunks on a :class:`Progress` line."""
+
+    def __init__(self, enabled, total):
+        self.bar, self.total, self.done = Progress(enabled, "sweep"), total, 0
+
+    def step(self, n=1):
+        self.done += n
+        self.bar.update(f"{self.done}/{self.total} chunks, {self.bar.elapsed:.1f} s",
+                        final=self.done >= self.total)
 
 
 def _run_dask(client, spec, bounds, todo, store, results, bar):
@@ -287,9 +291,7 @@ def _run_dask(client, spec, bounds, todo, store, results, bar):
 
 def _assemble(spec, shape, bounds, results, store):
     car = spec["car"]
-    names = list(OUTPUTS)
-    if car.uses_inerter_geometry and "b" not in spec["base"] and "b" not in spec["names"]:
-        names.append("b")
+    names = list(OUTPUTS) + _reported_inertances(car, spec["base"], spec["names"])
     total = int(np.prod(shape))
     if store is None:
         flat = np.concatenate([results[i] for i in range(len(bounds))], axis=0)

@@ -38,7 +38,8 @@ def _joint_system(designs, road):
     blocks = []
     for label, layout, params in designs:
         car = as_car(layout)
-        A, B, C, D = car._matrices(car._scalar_values(params), None, "displacement")
+        A, B, C, D = car.statespace_matrices(car.resolve(params, scalar=True),
+                                             input="displacement")
         blocks.append((A, B, C, D))
     n = 1 + sum(b[0].shape[0] for b in blocks)
     A_j = np.zeros((n, n))
@@ -259,6 +260,9 @@ class MonteCarloRMS:
     duration : float
         Simulated time per replicate [s].
     n_replicates : int
+        Independent replicates.
+    layout : str
+        Name of the layout simulated.
 
     Examples
     --------

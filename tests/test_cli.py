@@ -1,4 +1,5 @@
-"""The isd-control command line and the reproduction report."""
+"""The isd-control command line, called in-process through its entry point (one end-to-end
+subprocess test checks the installed console script)."""
 
 import hashlib
 import json
@@ -13,19 +14,49 @@ import pytest
 import isd_control as isd
 
 
+from isd_control.cli import main
+
 # the installed console script where there is one (as a user runs it), else the module
 _SCRIPT = shutil.which("isd-control")
 _CMD = [_SCRIPT] if _SCRIPT else [sys.executable, "-m", "isd_control.cli"]
 
 
-def run(*args, check=False):
-    proc = subprocess.run(_CMD + list(args), capture_output=True, text=True, timeout=600)
-    if check:
-        assert proc.returncode == 0, proc.stderr
-    return proc
+class _Run:
+    def __init__(self, returncode, stdout, stderr):
+        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
 
 
-def test_rms_json_matches_h2_rms():
+@pytest.fixture
+def run(capsys):
+    """Call the entry point in-process: exit status, stdout and stderr as a process gives them."""
+    def _run(*args, check=False):
+        capsys.readouterr()
+        try:
+            code = main(list(args))
+        except SystemExit as exc:         # argparse: --help, usage errors
+            code = exc.code if isinstance(exc.code, int) else 1
+        out, err = capsys.readouterr()
+        if check:
+            assert code == 0, err
+        return _Run(code, out, err)
+    return _run
+
+
+def test_console_script_end_to_end():
+    # the one subprocess test: the installed script parses, computes and exits like main()
+    proc = subprocess.run(_CMD + ["rms", "series", "--set", "c=1200", "--json"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    ref = isd.h2_rms("series", {"c": 1200.0}).as_dict()
+    data = json.loads(proc.stdout)
+    for k in isd.OUTPUTS:
+        assert data[k] == pytest.approx(ref[k], rel=1e-12)
+    bad = subprocess.run(_CMD + ["rms", "series", "--set", "p=0"], capture_output=True, text=True,
+                         timeout=300)
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr and "'p'" in bad.stderr
+
+
+def test_rms_json_matches_h2_rms(run):
     out = run("rms", "series", "--set", "e=0.046", "c=1317", "p=0.015", "--json", check=True)
     data = json.loads(out.stdout)
     assert list(data) == list(isd.OUTPUTS)
@@ -43,7 +74,7 @@ def test_rms_json_matches_h2_rms():
     (["rms", "passive", "--road-class", "Q"], "'road_class'"),
     (["sweep", "series", "--axis", "e=0:0.1:x"], "'e'"),
 ])
-def test_bad_values_exit_2_with_one_line(args, name):
+def test_bad_values_exit_2_with_one_line(run, args, name):
     proc = run(*args)
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
@@ -52,7 +83,7 @@ def test_bad_values_exit_2_with_one_line(args, name):
     assert proc.stdout == ""
 
 
-def test_bad_usage_exits_2_with_one_line():
+def test_bad_usage_exits_2_with_one_line(run):
     proc = run("rms")
     assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
     proc = run("frobnicate")
@@ -60,12 +91,12 @@ def test_bad_usage_exits_2_with_one_line():
 
 
 @pytest.mark.parametrize("cmd", [[], ["reproduce"], ["rms"], ["peaks"], ["optimize"], ["sweep"]])
-def test_help_everywhere(cmd):
+def test_help_everywhere(run, cmd):
     proc = run(*cmd, "--help")
     assert proc.returncode == 0 and "usage: isd-control" in proc.stdout
 
 
-def test_peaks_and_sweep_json(tmp_path):
+def test_peaks_and_sweep_json(run, tmp_path):
     out = json.loads(run("peaks", "passive", "--json", check=True).stdout)
     ref = isd.frequency_peaks("passive")
     assert out["body_acceleration"]["low"]["gain"] == pytest.approx(ref["body_acceleration"].low.gain)
@@ -79,7 +110,7 @@ def test_peaks_and_sweep_json(tmp_path):
         np.testing.assert_array_equal(z["body_acceleration"], ref["body_acceleration"])
 
 
-def test_optimize_json_and_progress_on_stderr():
+def test_optimize_json_and_progress_on_stderr(run):
     proc = run("optimize", "series", "--stall", "10", "--seed", "3", "--json", check=True)
     data = json.loads(proc.stdout)
     assert data["feasible"] and data["certificate"]["feasible"]
@@ -96,28 +127,3 @@ def test_console_script_is_registered():
     assert "isd-control" in names
 
 
-def _digest(folder, names):
-    return {n: hashlib.sha256((folder / n).read_bytes()).hexdigest() for n in names}
-
-
-@pytest.mark.slow
-def test_reproduce_end_to_end_quick_and_deterministic(tmp_path):
-    a, b = tmp_path / "a", tmp_path / "b"
-    run("reproduce", "--out", str(a), "--quick", "--no-progress", check=True)
-    files = sorted(os.listdir(a))
-    for t in ("table4_rms", "tables2_3_optimum", "table5_peaks", "monte_carlo_check",
-              "section5_findings"):
-        assert f"{t}.csv" in files and f"{t}.json" in files
-    for num in range(4, 17):
-        assert any(f.startswith(f"figure_{num:02d}") and f.endswith(".png") for f in files), num
-    assert not [f for f in files if f.startswith(".tmp")]
-    report = (a / "report.md").read_text()
-    for needle in ("Road gain", "Passive damping", "no feasible design", "Table 4", "Table 5",
-                   "Monte Carlo", "paper", "ours"):
-        assert needle in report
-    rows = json.loads((a / "table4_rms.json").read_text())
-    assert all(abs(r["diff_percent"]) < 3 for r in rows)
-    # deterministic for a given seed: same tables and report
-    run("reproduce", "--out", str(b), "--quick", "--no-progress", check=True)
-    texts = [f for f in files if f.endswith((".csv", ".json", ".md"))]
-    assert _digest(a, texts) == _digest(b, texts)

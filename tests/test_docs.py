@@ -1,27 +1,107 @@
-"""Every public function and class documents itself with a doctested example."""
+"""The documentation says what the code does: every public function and class documents each
+of its parameters (numpydoc) and carries a doctested example, and every module has __all__."""
 
+import doctest
+import importlib
 import inspect
+import pkgutil
 
 import pytest
 
 import isd_control as isd
-
-PUBLIC = [n for n in isd.__all__ if inspect.isfunction(getattr(isd, n)) or
-          inspect.isclass(getattr(isd, n))]
+import isd_control.paper as paper
 
 
-@pytest.mark.parametrize("name", PUBLIC)
-def test_public_api_has_an_example(name):
-    doc = inspect.getdoc(getattr(isd, name)) or ""
-    assert doc.strip(), f"{name} has no docstring"
-    assert ">>>" in doc, f"{name} has no doctested example"
+def _public(mod):
+    return [(f"{mod.__name__}.{n}", getattr(mod, n)) for n in mod.__all__
+            if inspect.isfunction(getattr(mod, n)) or inspect.isclass(getattr(mod, n))]
 
 
-def test_every_module_has_all():
-    import pkgutil
-    import importlib
-    for mod in pkgutil.iter_modules(isd.__path__):
-        if mod.name.startswith("_") or mod.name in ("cli",):
+PUBLIC = _public(isd) + _public(paper)
+
+
+def documented_names(doc, section):
+    """Names listed in a numpydoc section ("Parameters", "Attributes") of a docstring."""
+    lines = inspect.cleandoc(doc or "").splitlines()
+    names, inside = [], False
+    for i, line in enumerate(lines):
+        underline = i + 1 < len(lines) and lines[i + 1].strip() and set(lines[i + 1].strip()) == {"-"}
+        if line.strip() == section and underline:
+            inside = True
             continue
-        m = importlib.import_module(f"isd_control.{mod.name}")
-        assert hasattr(m, "__all__"), mod.name
+        if not inside or not line.strip() or set(line.strip()) == {"-"}:
+            continue
+        if not line.startswith(" "):
+            if underline:
+                break                                       # the next section
+            names += [n.strip().lstrip("*") for n in line.split(" : ")[0].split(",")]
+    return names
+
+
+def test_the_section_parser_reads_numpydoc():
+    doc = """Summary.
+
+    Parameters
+    ----------
+    a, b : float
+        Two.
+    *args
+        More.
+    c : int
+
+    Returns
+    -------
+    x : float
+    """
+    assert documented_names(doc, "Parameters") == ["a", "b", "args", "c"]
+    assert documented_names(doc, "Attributes") == []
+
+
+def _signature(obj):
+    return [p.name for p in inspect.signature(obj).parameters.values()
+            if p.name not in ("self", "cls")]
+
+
+@pytest.mark.parametrize("name, obj", PUBLIC, ids=[n for n, _ in PUBLIC])
+def test_every_parameter_is_documented(name, obj):
+    doc = inspect.getdoc(obj) or ""
+    params = _signature(obj)
+    documented = documented_names(doc, "Parameters")
+    if inspect.isclass(obj) and not documented:
+        documented = documented_names(doc, "Attributes")      # dataclasses, named tuples
+    assert set(documented) == set(params), \
+        f"{name}: documents {documented}, signature has {params}"
+
+
+#: Examples shown but not run by the doctests, because they compute the whole paper study
+#: (seconds to minutes); what they show is run in tests/test_paper.py (the report tests).
+SHOWN_NOT_RUN = {"isd_control.paper.PaperStudy", "isd_control.paper.compute_study",
+                 "isd_control.paper.write_report", "isd_control.paper.reproduce"}
+
+
+@pytest.mark.parametrize("name, obj", PUBLIC, ids=[n for n, _ in PUBLIC])
+def test_every_public_name_has_a_doctest_example(name, obj):
+    # the examples are run by pytest --doctest-modules; here: each public object has some,
+    # and they run (are not skipped) unless listed above
+    tests = doctest.DocTestFinder(recurse=False).find(obj, name)
+    examples = [ex for t in tests for ex in t.examples]
+    assert examples, f"{name} has no doctested example"
+    run = [ex for ex in examples if not ex.options.get(doctest.SKIP)]
+    assert bool(run) != (name in SHOWN_NOT_RUN), f"{name}: examples run = {bool(run)}"
+
+
+def _modules():
+    out = []
+    for pkg in (isd, paper):
+        for mod in pkgutil.iter_modules(pkg.__path__):
+            if not mod.name.startswith("_") and mod.name != "cli":
+                out.append(f"{pkg.__name__}.{mod.name}")
+    return out
+
+
+@pytest.mark.parametrize("modname", _modules())
+def test_every_module_has_all_and_it_is_true(modname):
+    m = importlib.import_module(modname)
+    assert hasattr(m, "__all__"), modname
+    for n in m.__all__:
+        assert hasattr(m, n), f"{modname}.__all__ names {n}, which it does not define"

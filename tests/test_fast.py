@@ -8,7 +8,7 @@ from isd_control import Damper, Inerter, Spring, parallel, series
 
 # A user-defined layout: spring k parallel [inerter b series (damper c parallel spring k2)]
 USER = isd.QuarterCar(parallel(Spring(), series(Inerter(), parallel(Damper(), Spring("k2")))),
-                      {"k2": 30000.0, "e": 0.03, "p": 0.01}, name="user")
+                      {"k2": 30000.0, "e": 0.03, "p": 0.01}, name="user", eccentric="b")
 
 
 def _random_params(layout, n, rng):

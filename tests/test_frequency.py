@@ -84,65 +84,6 @@ def test_peaks_tend_to_the_undamped_modes_for_light_damping():
     assert shifts[0] < shifts[1] < shifts[2] < 0.05
 
 
-TABLE5 = [  # paper Table 5 (shared/reference/paper_tables.json: table5_series_peak_gains)
-    ("body_acceleration", "low", 200.709, 143.170, 28.7),
-    ("body_acceleration", "high", 611.320, 596.701, 2.4),
-    ("suspension_working_space", "low", 2.725, 2.176, 20.1),
-    ("suspension_working_space", "high", 2.765, 2.166, 21.7),
-    ("dynamic_tire_load", "low", 66565.7, 48330.8, 27.4),
-    ("dynamic_tire_load", "high", 554541.0, 450385.0, 18.8),
-]
-
-
-def test_table5_reproduced():
-    rows = {(r["response"], r["peak"]): r for r in isd.table5_comparison()}
-    print("\nTable 5: response, peak, passive paper/ours, series paper/ours, improvement paper/ours")
-    for name, which, p_paper, s_paper, impr in TABLE5:
-        r = rows[(name, which)]
-        print(f"  {name:25s} {which:4s} {p_paper:10.6g} {r['passive_ours']:10.6g}  "
-              f"{s_paper:10.6g} {r['series_ours']:10.6g}  {impr:5.1f} % {r['improvement_ours']:5.1f} %")
-        assert r["passive_paper"] == p_paper and r["series_paper"] == s_paper
-        # improvement within 2 percentage points, each peak gain within 7 %
-        assert abs(r["improvement_ours"] - impr) < 2.0
-        assert abs(r["passive_ours"] / p_paper - 1) < 0.07
-        assert abs(r["series_ours"] / s_paper - 1) < 0.07
-        # our peaks are exact maxima, so never below the paper's
-        assert r["passive_ours"] > p_paper and r["series_ours"] > s_paper
-
-
-def _series_peaks(e):
-    pk = isd.frequency_peaks("series", {"e": e, "c": 1317.0, "p": 0.015})   # Table 2 c, p
-    return {n: (pk[n].low.gain, pk[n].high.gain) for n in isd.OUTPUTS}
-
-
-def test_eccentricity_trends_of_section_4_2_above_the_optimum():
-    # Paper, section 4.2 (series layout): both body-acceleration peaks grow with e;
-    # both working-space peaks fall; the low tyre-load peak grows, the high one falls.
-    # Checked from the optimum e = 0.046 m to the bound 0.1 m (our extra eccentricities).
-    es = [0.046, 0.06, 0.07, 0.085, 0.1]
-    pk = [_series_peaks(e) for e in es]
-
-    def series(name, i):
-        return np.array([p[name][i] for p in pk])
-
-    assert np.all(np.diff(series("body_acceleration", 0)) > 0)
-    assert np.all(np.diff(series("body_acceleration", 1)) > 0)
-    assert np.all(np.diff(series("suspension_working_space", 0)) < 0)
-    assert np.all(np.diff(series("suspension_working_space", 1)) < 0)
-    assert np.all(np.diff(series("dynamic_tire_load", 0)) > 0)
-    assert np.all(np.diff(series("dynamic_tire_load", 1)) < 0)
-
-
-def test_eccentricity_trends_disagree_below_the_optimum():
-    # Where the exact model disagrees with the paper's words: below e ~ 0.05 m the
-    # low body-acceleration and low tyre-load peaks *fall* as e grows.
-    low = [_series_peaks(e) for e in (0.0, 0.02, 0.04)]
-    assert low[0]["body_acceleration"][0] > low[1]["body_acceleration"][0] > \
-        low[2]["body_acceleration"][0]
-    assert low[0]["dynamic_tire_load"][0] > low[1]["dynamic_tire_load"][0] > \
-        low[2]["dynamic_tire_load"][0]
-
-
 def test_gain_plot_headless(tmp_path):
     import matplotlib
     matplotlib.use("Agg")
@@ -157,24 +98,8 @@ def test_gain_plot_headless(tmp_path):
     matplotlib.pyplot.close(fig)
 
 
-@pytest.mark.parametrize("layout", ["series", "parallel"])
-def test_eccentricity_gain_plot_like_figures_7_to_9(layout, tmp_path):
-    import matplotlib
-    matplotlib.use("Agg")
-    fig, axes = isd.eccentricity_gain_plot(layout)
-    assert all(len(ax.lines) == 2 + len(isd.EXTRA_ECCENTRICITIES) for ax in axes)
-    # the optimum line is the layout's Table 2/3 design
-    fr = isd.frequency_response(layout)
-    x, y = axes[1].lines[1].get_data()
-    np.testing.assert_allclose(y, fr.gain["suspension_working_space"], rtol=1e-12)
-    fig.savefig(tmp_path / "fig.png")
-    matplotlib.pyplot.close(fig)
-
-
 def test_bad_input():
     with pytest.raises(isd.ParameterError, match="'omega'"):
         isd.frequency_response("passive", omega=[-1.0, 2.0])
-    with pytest.raises(isd.ParameterError, match="'layout'"):
-        isd.eccentricity_gain_plot("passive")
     with pytest.raises(isd.ParameterTypeError, match="designs"):
         isd.gain_plot([("only a label",)])

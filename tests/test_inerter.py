@@ -33,12 +33,33 @@ def test_rounded_table_values_differ_from_eq2(e, p, printed):
     assert 0.0 < b / printed - 1.0 < 0.02
 
 
-def test_dataclass_and_broadcasting():
-    inr = isd.EccentricInerter(e=0.046, p=0.015)
-    assert inr.inertance == isd.inertance(0.046, 0.015)
-    assert inr.moment_of_inertia == pytest.approx(0.5 * 0.4 * 0.01 + 0.4 * 0.046**2)
+def _flywheel_kinetic_energy(m, r, e, omega, n=400):
+    """Kinetic energy of a uniform disc of mass m, radius r whose centre sits at distance e from
+    the spin axis, by midpoint quadrature over its area (no parallel-axis theorem used)."""
+    rho = (np.arange(n) + 0.5) / n * r                  # polar grid about the disc's centre
+    phi = (np.arange(n) + 0.5) / n * 2 * np.pi
+    R, PHI = np.meshgrid(rho, phi, indexing="ij")
+    dA = R * (r / n) * (2 * np.pi / n)
+    dist2 = (e + R * np.cos(PHI)) ** 2 + (R * np.sin(PHI)) ** 2     # squared distance to the axis
+    return 0.5 * omega**2 * np.sum(m / (np.pi * r**2) * dist2 * dA)
+
+
+@pytest.mark.parametrize("e, p", [(0.0, 0.01), (0.046, 0.015), (0.1, 0.005)])
+def test_inertance_is_the_kinetic_energy_of_the_spun_flywheel(e, p):
+    # Independent route: a relative velocity v spins the screw at 2 pi v / p; the inerter's
+    # energy b v^2 / 2 is the flywheel's kinetic energy, integrated over its mass.
+    v = 1.0
+    E = _flywheel_kinetic_energy(0.4, 0.1, e, 2 * np.pi * v / p)
+    inr = isd.EccentricInerter(e=e, p=p)
+    # midpoint quadrature of a quadratic integrand: error O(1/n^2) ~ 1e-6 at n = 400
+    assert inr.inertance == pytest.approx(2 * E / v**2, rel=1e-5)
+    assert inr.moment_of_inertia * (2 * np.pi * v / p) ** 2 / 2 == pytest.approx(E, rel=1e-5)
+
+
+def test_broadcasting():
     b = isd.inertance(np.linspace(0, 0.1, 3)[:, None], np.array([0.01, 0.02]))
     assert b.shape == (3, 2)
+    assert b[1, 0] == isd.inertance(0.05, 0.01)
 
 
 @pytest.mark.parametrize("kwargs, name", [

@@ -9,8 +9,42 @@ NB_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))
 NOTEBOOKS = sorted(f for f in os.listdir(NB_DIR) if f.endswith(".ipynb"))
 
 
-def test_there_are_notebooks():
-    assert len(NOTEBOOKS) >= 4
+def _code(nb):
+    """The code cells as Python (IPython magics dropped)."""
+    return "\n".join("\n".join(l for l in c.source.splitlines() if not l.lstrip().startswith("%"))
+                     for c in nb.cells if c.cell_type == "code")
+
+
+@pytest.mark.parametrize("name", NOTEBOOKS)
+def test_notebook_uses_only_public_names(name):
+    # every isd.X / paper.X a notebook uses is exported (catches a renamed or moved API before
+    # the slow execution test does), and the general namespace is not used for the paper's study
+    import ast
+    import isd_control
+    import isd_control.paper
+    nb = nbformat.read(os.path.join(NB_DIR, name), as_version=4)
+    tree = ast.parse(_code(nb))
+    aliases = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            for a in node.names:
+                if a.name in ("isd_control", "isd_control.paper"):
+                    aliases[a.asname or a.name] = a.name
+    assert aliases, f"{name} does not import isd_control"
+    modules = {"isd_control": isd_control, "isd_control.paper": isd_control.paper}
+    used = [(aliases[n.value.id], n.attr) for n in ast.walk(tree)
+            if isinstance(n, ast.Attribute) and isinstance(n.value, ast.Name) and n.value.id in aliases]
+    assert used
+    for mod, attr in used:
+        assert attr in modules[mod].__all__, f"{name}: {mod}.{attr} is not public"
+
+
+def test_readme_describes_every_notebook():
+    with open(os.path.join(os.path.dirname(NB_DIR), "README.md")) as f:
+        readme = f.read()
+    assert NOTEBOOKS
+    for name in NOTEBOOKS:
+        assert name in readme, f"README does not name {name}"
 
 
 @pytest.mark.parametrize("name", NOTEBOOKS)

@@ -151,9 +151,60 @@ def test_user_layout_needs_its_own_parameters():
     assert np.isfinite(isd.h2_rms(car, {"c2": 900.0}).body_acceleration)
 
 
-def test_registry():
-    car = isd.register_layout("test_tmd", parallel(Spring(), Damper(), Inerter(10.0)),
-                              replace=True)
+def test_registry_registers_and_unregisters():
+    assert "test_tmd" not in isd.LAYOUTS
+    car = isd.register_layout("test_tmd", parallel(Spring(), Damper(), Inerter(10.0)))
     assert isd.get_layout("test_tmd") is car
+    assert isd.h2_rms("test_tmd").as_array().tolist() == isd.h2_rms(car).as_array().tolist()
     with pytest.raises(isd.ParameterError, match="already registered"):
         isd.register_layout("test_tmd", parallel(Spring(), Damper()))
+    isd.unregister_layout("test_tmd")
+    with pytest.raises(isd.ParameterError, match="'layout'"):
+        isd.get_layout("test_tmd")
+    with pytest.raises(isd.ParameterError, match="built-in"):
+        isd.unregister_layout("series")
+
+
+def test_eccentric_inerter_is_declared_by_the_layout():
+    net = parallel(Spring(), Damper(), Inerter())
+    # undeclared: b is an ordinary parameter, e and p are unknown
+    plain = isd.QuarterCar(net, {"b": 300.0})
+    assert "e" not in plain.parameter_names
+    with pytest.raises(isd.ParameterError, match="'e'"):
+        isd.h2_rms(plain, {"e": 0.01, "p": 0.01})
+    # declared: e, p give b by eq. (2), the same car as b given directly
+    ecc = isd.QuarterCar(net, eccentric="b")
+    b = isd.inertance(0.02, 0.012)
+    np.testing.assert_array_equal(isd.h2_rms(ecc, {"e": 0.02, "p": 0.012}).as_array(),
+                                  isd.h2_rms(plain, {"b": b}).as_array())
+    with pytest.raises(isd.ParameterError, match="not both"):
+        isd.h2_rms(ecc, {"b": 100.0, "e": 0.02, "p": 0.012})
+
+
+def test_an_inerter_named_otherwise_and_two_eccentric_inerters():
+    # one eccentric inerter named "bx": its geometry keeps the paper's names e, p, m, r
+    one = isd.QuarterCar(parallel(Spring(), series(Inerter("bx"), Damper())), eccentric="bx")
+    assert one.geometry == {"bx": ("e", "p", "m", "r")}
+    b = isd.inertance(0.05, 0.02)
+    np.testing.assert_array_equal(isd.h2_rms(one, {"e": 0.05, "p": 0.02}).as_array(),
+                                  isd.h2_rms(one, {"bx": b}).as_array())
+    # two: each has its own e_<name>, p_<name> (m_<name>, r_<name> default to Table 1)
+    net = parallel(Spring(), series(Inerter("b1"), Damper("c1")), Inerter("b2"))
+    two = isd.QuarterCar(net, {"c1": 1500.0}, eccentric=("b1", "b2"))
+    assert two.geometry["b2"] == ("e_b2", "p_b2", "m_b2", "r_b2")
+    geo = {"e_b1": 0.04, "p_b1": 0.015, "e_b2": 0.0, "p_b2": 0.03, "m_b2": 0.2}
+    direct = {"b1": isd.inertance(0.04, 0.015), "b2": isd.inertance(0.0, 0.03, m=0.2)}
+    vals = two.resolve(geo)
+    assert vals["b1"] == direct["b1"] and vals["b2"] == direct["b2"]
+    np.testing.assert_array_equal(isd.h2_rms(two, geo).as_array(),
+                                  isd.h2_rms(two, direct).as_array())
+    with pytest.raises(isd.ParameterError, match="'e_b1'"):
+        isd.h2_rms(two, {"p_b1": 0.01, "e_b2": 0.0, "p_b2": 0.03})
+    with pytest.raises(isd.ParameterError, match="'e'"):       # no shared e with two inerters
+        isd.h2_rms(two, {"e": 0.01, **geo})
+
+
+@pytest.mark.parametrize("eccentric", ["c", "zz", ("b", "b")])
+def test_eccentric_must_name_an_inerter(eccentric):
+    with pytest.raises(isd.ParameterError, match="'eccentric'"):
+        isd.QuarterCar(parallel(Spring(), Damper(), Inerter()), eccentric=eccentric)

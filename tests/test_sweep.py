@@ -103,31 +103,3 @@ def test_bad_axes(kwargs, name):
         isd.sweep("series", **kwargs)
 
 
-def test_section5_statements():
-    found = {f["statement"]: f for f in isd.section5_findings()}
-    for f in found.values():
-        print(f"\n  {'agrees' if f['agrees'] else 'DISAGREES'}: {f['statement']} -- {f['detail']}")
-    assert found["series: RMS body acceleration is lowest for b in [200, 1000] kg"]["agrees"]
-    assert found["series: RMS working space falls as b grows"]["agrees"]
-    assert found["parallel: RMS body acceleration grows with b"]["agrees"]
-    assert found["parallel: RMS tire load grows with b"]["agrees"]
-    # where the exact model disagrees with the paper's words (recorded, see README):
-    assert not found["series: RMS tire load falls as b grows"]["agrees"]       # turns at ~7400 kg
-    assert not found["parallel: RMS working space declines as b grows, range below 0.01 m"]["agrees"]
-
-
-def test_section5_sweep_and_figures(tmp_path):
-    import matplotlib
-    matplotlib.use("Agg")
-    res = isd.section5_study("series", n=41)
-    # the optimum of the sweep for body acceleration: b within [200, 1000] kg
-    best = res.argmin("body_acceleration")
-    assert 200 <= isd.inertance(best["e"], best["p"]) <= 1000
-    # b grows with e and falls with p (Figure 10, eq. 2)
-    assert np.all(np.diff(res["b"], axis=0) > 0) and np.all(np.diff(res["b"], axis=1) < 0)
-    for name, kind in (("b", "surface"), ("body_acceleration", "contour")):
-        fig, ax = isd.sweep_plot(res, name, kind=kind, mark={"e": 0.046, "p": 0.015})
-        fig.savefig(tmp_path / f"{name}.png")
-        matplotlib.pyplot.close(fig)
-    with pytest.raises(isd.ParameterError, match="kind"):
-        isd.sweep_plot(res, "b", kind="pie")

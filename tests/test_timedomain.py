@@ -52,14 +52,28 @@ def test_same_seed_same_result():
 
 
 def test_designs_share_one_road():
-    sim = isd.simulate(["passive", "series", ("stiff", "passive", {"c": 3000.0})],
-                       duration=20.0, dt=0.01, seed=2)
-    assert sim.labels == ["passive", "series", "stiff"]
-    assert sim.zr.shape == sim.t.shape == sim.outputs["stiff"]["dynamic_tire_load"].shape
-    # the road realization is the same for all: the tyre deflection plus the road is
-    # each design's wheel position, and the working space is zs - zu
-    sim2 = isd.simulate(["passive"], duration=20.0, dt=0.01, seed=2)
-    assert sim2.zr.shape == sim.zr.shape
+    sim = isd.simulate(["passive", "series", ("passive again", "passive"),
+                        ("stiff", "passive", {"c": 3000.0})], duration=30.0, dt=0.002, seed=2)
+    assert sim.labels == ["passive", "series", "passive again", "stiff"]
+    # the same design under two labels sees the same road: the same record (with a road drawn
+    # per design they would differ by about their RMS). Not bit for bit: two identical blocks make
+    # the joint noise covariance singular, and its square root (eigh) is exact only to about
+    # sqrt(eps) ~ 1e-8 relative, amplified by the recursion to ~3e-6 of the RMS (measured).
+    for name in isd.OUTPUTS:
+        a, b = sim.outputs["passive again"][name], sim.outputs["passive"][name]
+        assert np.abs(a - b).max() < 1e-4 * np.sqrt(np.mean(b**2)), name
+    # and every design responds to the road that is returned: the deterministic response of
+    # each design to sim.zr (first-order hold, from rest) matches its record once the start-up
+    # transient has died out (t > 10 s, five time constants of the body mode). The hold
+    # linearizes a rough (nowhere differentiable) road between samples: measured RMS error
+    # 1-4 % of the record's RMS at dt = 2 ms; against an unrelated road it is ~136 %.
+    late = sim.t > 10.0
+    for label, layout, params in [("series", "series", None), ("stiff", "passive", {"c": 3000.0})]:
+        y = isd.road_response(layout, params, sim.t, sim.zr)
+        for name in isd.OUTPUTS:
+            rec = sim.outputs[label][name][late]
+            err = np.sqrt(np.mean((y[name][late] - rec) ** 2) / np.mean(rec**2))
+            assert err < 0.06, (label, name, err)
     road = isd.RoadModel()
     long = isd.simulate(["passive"], duration=2000.0, dt=0.05, seed=4)
     assert np.var(long.zr) == pytest.approx(road.variance, rel=0.1)
@@ -94,18 +108,13 @@ def test_unstable_design_is_refused():
         isd.monte_carlo_rms("passive", {"c": 0.0})
 
 
-def test_time_plots_headless(tmp_path):
+def test_time_response_plot_headless(tmp_path):
     import matplotlib
     matplotlib.use("Agg")
-    figs = isd.paper_time_figures(duration=5.0, seed=1)
-    assert sorted(figs) == ["figure_4", "figure_5", "figure_6"]
-    for fig, axes in figs.values():
-        assert len(axes) == 2 and all(len(ax.lines) == 2 for ax in axes)
-    fig, _ = figs["figure_4"]
-    fig.savefig(tmp_path / "fig4.png")
-    assert (tmp_path / "fig4.png").stat().st_size > 10_000
     fig, axes = isd.time_response_plot(isd.simulate(["passive", "parallel"], duration=5.0, seed=0))
     assert len(axes) == 3 and len(axes[2].lines) == 2
+    fig.savefig(tmp_path / "time.png")
+    assert (tmp_path / "time.png").stat().st_size > 10_000
     matplotlib.pyplot.close("all")
 
 

@@ -7,6 +7,7 @@ uses the current environment; install the package first).
 import numpy as np
 
 import isd_control as isd
+import isd_control.paper as paper
 
 
 def _params(n):
@@ -52,4 +53,4 @@ class Sweep:
     """The 201 x 201 (e, p) grid of section 5."""
 
     def time_section5_series(self):
-        isd.section5_study("series", n=201)
+        paper.section5_study("series", n=201)

@@ -1,0 +1,441 @@
+"""``isd-control reproduce``: the paper's study computed as data, then written as a report folder.
+
+:func:`compute_study` returns every result of the study (:class:`PaperStudy`);
+:func:`write_report` renders it into a folder: ``report.md``, every table as CSV
+and JSON, every figure as PNG, and ``manifest.json`` (settings, seed, package
+version and the SHA-256 of every file). The folder is built beside the target
+and swapped in at the end, so an interrupted run leaves the previous report
+intact and a finished one is never a mix of two runs. For a given seed the
+content is deterministic.
+"""
+
+from dataclasses import dataclass
+import csv
+import hashlib
+import io
+import json
+import os
+import shutil
+import tempfile
+
+import numpy as np
+
+from .._io import atomic_write_bytes, atomic_write_text
+from .._progress import Progress
+from ..errors import ParameterError
+from ..ga import optimize
+from ..h2 import h2_rms
+from ..objective import UnifiedObjective
+from ..pareto import pareto_front
+from ..quarter_car import OUTPUTS
+from ..road import RoadModel
+from ..timedomain import monte_carlo_rms
+from ..paper_data import (PAPER_BOUNDS, PAPER_DESIGNS, PAPER_INERTANCE, PAPER_TABLE4,
+                          PASSIVE_DAMPING, PUNISHMENT)
+from .findings import section5_findings, section5_study
+from .figures import gain_figure, paper_time_figures, paper_time_simulation, section5_figure
+from .tables import (design_inertance, design_objective, design_vector, paper_objective,
+                     peak_deficits, table4_comparison, table5_comparison)
+
+__all__ = ["PaperStudy", "compute_study", "write_report", "reproduce", "check_report_folder",
+           "MANIFEST"]
+
+#: Name of the manifest file in a report folder.
+MANIFEST = "manifest.json"
+
+_LAYOUTS = ("series", "parallel")
+
+
+@dataclass(frozen=True)
+class PaperStudy:
+    """Every result of the paper's study, as data (no files, no figures).
+
+    Attributes
+    ----------
+    settings : dict
+        ``quick``, ``seed``, ``n_grid``, ``stall_generations``, ``mc_duration``,
+        ``pareto`` sizes.
+    table4 : list of dict
+        Table 4 rows: layout, response, unit, paper, ours, diff_percent.
+    eq10_passive_ba : float
+        Passive RMS body acceleration with the printed eq. (10) gain [m/s²].
+    optimization : dict
+        Per ISD layout, the :class:`isd_control.OptimizationResult`.
+    optimization_rows : list of dict
+        Tables 2-3 rows (paper, paper design in our model, GA, certificate).
+    table5 : list of dict
+    monte_carlo : list of dict
+        H2 against Monte Carlo with standard errors and z-scores.
+    findings : list of dict
+        The section 5 statements checked.
+    sweeps : dict
+        Per ISD layout, the section 5 :class:`isd_control.SweepResult`.
+    time_simulation : Simulation
+        The three designs on one road (Figures 4-6).
+    pareto : dict
+        Per ISD layout, ``(ParetoFront, {label: ratios})``.
+
+    Examples
+    --------
+    >>> st = compute_study(quick=True)                 # doctest: +SKIP
+    >>> sorted(st.optimization)                        # doctest: +SKIP
+    ['parallel', 'series']
+    """
+
+    settings: dict
+    table4: list
+    eq10_passive_ba: float
+    optimization: dict
+    optimization_rows: list
+    table5: list
+    monte_carlo: list
+    findings: list
+    sweeps: dict
+    time_simulation: object
+    pareto: dict
+
+
+def compute_study(*, quick=False, seed=0, progress=False):
+    """Compute the paper's study: Tables 2-5, Monte Carlo check, section 5, fronts.
+
+    Parameters
+    ----------
+    quick : bool
+        Reduced grids, GA and simulations (for tests); the report says so.
+    seed : int
+        Seed of the GA, the Pareto fronts and the simulations.
+    progress : bool
+        Progress lines on stderr.
+
+    Returns
+    -------
+    PaperStudy
+
+    Examples
+    --------
+    >>> st = compute_study(quick=True)           # doctest: +SKIP
+    >>> st.optimization["parallel"].feasible     # doctest: +SKIP
+    False
+    """
+    bar = Progress(progress, "reproduce")
+    settings = {"quick": bool(quick), "seed": seed, "n_grid": 41 if quick else 201,
+                "stall_generations": 20 if quick else 200,
+                "mc_duration": 50.0 if quick else 200.0, "mc_replicates": 20,
+                "pareto_pop_size": 30 if quick else 100,
+                "pareto_generations": 10 if quick else 150, "time_duration": 10.0}
+    bar.log("Table 4: RMS values")
+    table4 = [{"layout": l, "response": n, "unit": u, "paper": p, "ours": o, "diff_percent": d}
+              for l, n, u, p, o, d in table4_comparison()]
+    eq10 = h2_rms("passive", road=RoadModel(gain="paper_eq10")).body_acceleration
+
+    bar.log("Tables 2-3: GA optimum and certification")
+    results, opt_rows = {}, []
+    for layout in _LAYOUTS:
+        d = PAPER_DESIGNS[layout]
+        res = optimize(layout, seed=seed, stall_generations=settings["stall_generations"])
+        results[layout] = res
+        cert = res.certificate
+        J_paper, J_ours = paper_objective(layout), design_objective(layout)
+        opt_rows += [
+            {"layout": layout, "source": "paper (printed; J from its Table 4)", "e": d["e"],
+             "c": d["c"], "p": d["p"], "b": PAPER_INERTANCE[layout], "J": J_paper,
+             "feasible": J_paper < PUNISHMENT},
+            {"layout": layout, "source": "paper design in our model", "e": d["e"], "c": d["c"],
+             "p": d["p"], "b": design_inertance(layout), "J": J_ours,
+             "feasible": J_ours < PUNISHMENT},
+            {"layout": layout, "source": f"our GA (pymoo, seed {seed})", "e": res.x["e"],
+             "c": res.x["c"], "p": res.x["p"], "b": res.x["b"], "J": res.objective,
+             "feasible": res.feasible},
+            {"layout": layout, "source": "certified (grid + polish)", "e": "", "c": cert.c,
+             "p": "", "b": cert.b, "J": cert.objective, "feasible": cert.feasible},
+        ]
+
+    bar.log("Table 5: frequency-response peaks")
+    table5 = table5_comparison()
+
+    bar.log("analytic vs Monte Carlo")
+    mc_rows = []
+    for layout in PAPER_TABLE4:
+        ref = h2_rms(layout)
+        mc = monte_carlo_rms(layout, duration=settings["mc_duration"], seed=seed,
+                             n_replicates=settings["mc_replicates"])
+        z = mc.z_scores(ref)
+        for i, n in enumerate(OUTPUTS):
+            mc_rows.append({"layout": layout, "response": n, "h2": ref.as_array()[i],
+                            "monte_carlo": mc.as_array()[i],
+                            "standard_error": mc.standard_error.as_array()[i], "z": z[i]})
+
+    bar.log("section 5 sweeps and findings")
+    findings = section5_findings()
+    sweeps = {lay: section5_study(lay, n=settings["n_grid"]) for lay in _LAYOUTS}
+    sim = paper_time_simulation(duration=settings["time_duration"], seed=seed)
+
+    bar.log("Pareto fronts (NSGA-II)")
+    fronts = {}
+    for layout in _LAYOUTS:
+        front = pareto_front(layout, pop_size=settings["pareto_pop_size"],
+                             n_generations=settings["pareto_generations"], seed=seed)
+        obj = UnifiedObjective(layout)
+        fronts[layout] = (front, {"paper design": obj.ratios(design_vector(layout)),
+                                  "our GA optimum": np.array(list(results[layout].ratios.values()))})
+    return PaperStudy(settings, table4, float(eq10), results, opt_rows, table5, mc_rows, findings,
+                      sweeps, sim, fronts)
+
+
+def _plain(v):
+    if isinstance(v, (np.floating, float)):
+        v = float(v)
+        return v if np.isfinite(v) else str(v)
+    if isinstance(v, np.integer):
+        return int(v)
+    if isinstance(v, np.bool_):
+        return bool(v)
+    return v
+
+
+def _md_table(rows, cols, fmt=None):
+    fmt = fmt or {}
+    head = "| " + " | ".join(cols) + " |\n|" + "---|" * len(cols) + "\n"
+    body = ""
+    for r in rows:
+        cells = [format(r[c], fmt.get(c, ".6g")) if isinstance(r[c], float) else str(r[c])
+                 for c in cols]
+        body += "| " + " | ".join(cells) + " |\n"
+    return head + body
+
+
+class _Folder:
+    """Files of one report, written into a private folder."""
+
+    def __init__(self, path):
+        self.path, self.files = path, {}
+
+    def write(self, name, data):
+        atomic_write_bytes(os.path.join(self.path, name), data)
+        self.files[name] = hashlib.sha256(data).hexdigest()
+
+    def table(self, name, rows):
+        rows = [{k: _plain(v) for k, v in r.items()} for r in rows]
+        buf = io.StringIO()
+        w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+        self.write(f"{name}.csv", buf.getvalue().encode())
+        self.write(f"{name}.json", (json.dumps(rows, indent=1) + "\n").encode())
+
+    def figure(self, name, fig):
+        import matplotlib.pyplot as plt
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=90, metadata={"Software": None})
+        plt.close(fig)
+        self.write(f"{name}.png", buf.getvalue())
+        return f"{name}.png"
+
+
+def check_report_folder(out):
+    """Refuse a target that is not a report folder: a file, or a folder of other files.
+
+    An existing folder is replaced only when it is empty or holds a previous
+    report (its :data:`MANIFEST`), so that no unrelated file is ever removed.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> d = tempfile.mkdtemp(); open(os.path.join(d, "notes.txt"), "w").close()
+    >>> try:
+    ...     check_report_folder(d)
+    ... except ParameterError as err:
+    ...     print(err.name)
+    out
+    """
+    out = os.fspath(out)
+    if os.path.exists(out):
+        if not os.path.isdir(out):
+            raise ParameterError("out", out, "is an existing file; give a folder for the report")
+        entries = os.listdir(out)
+        if entries and MANIFEST not in entries:
+            raise ParameterError("out", out, "is a folder that holds other files and no report "
+                                 f"({MANIFEST}); give an empty or new folder")
+    parent = os.path.dirname(os.path.abspath(out))
+    if not os.access(parent, os.W_OK):
+        raise ParameterError("out", out, f"cannot be written: the folder {parent} is not writable")
+    return out
+
+
+def write_report(study, out):
+    """Render a :class:`PaperStudy` into the folder `out`, replacing it whole.
+
+    Parameters
+    ----------
+    study : PaperStudy
+    out : str or path
+        Report folder: created, or replaced if it holds a previous report.
+
+    Returns
+    -------
+    str
+        Path of ``report.md``.
+
+    Examples
+    --------
+    >>> write_report(compute_study(quick=True), "report")   # doctest: +SKIP
+    '.../report/report.md'
+    """
+    import matplotlib
+    matplotlib.use("Agg")
+    from .. import __version__
+    out = os.path.abspath(check_report_folder(out))
+    parent = os.path.dirname(out)
+    os.makedirs(parent, exist_ok=True)
+    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.building-", dir=parent)
+    try:
+        os.chmod(tmp, 0o777 & ~_umask())
+        _render(study, _Folder(tmp), __version__)
+        old = None
+        if os.path.exists(out):
+            old = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.old-", dir=parent)
+            os.rmdir(old)
+            os.rename(out, old)
+        os.rename(tmp, out)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return os.path.join(out, "report.md")
+
+
+def _umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _render(study, F, version):
+    s = study.settings
+    figs = {}
+    for key, (fig, _) in paper_time_figures(sim=study.time_simulation).items():
+        figs[key] = F.figure(f"{key.replace('figure_', 'figure_0')}_time", fig)
+    for num, name in zip((7, 8, 9), OUTPUTS):
+        figs[f"figure_{num}"] = F.figure(f"figure_0{num}_gain", gain_figure(name)[0])
+    figs["figure_10"] = F.figure("figure_10_inertance", section5_figure(study.sweeps["series"],
+                                                                          "b")[0])
+    for layout, start in (("series", 11), ("parallel", 14)):
+        for k, name in enumerate(OUTPUTS):
+            fig, _ = section5_figure(study.sweeps[layout], name)
+            figs[f"figure_{start + k}"] = F.figure(f"figure_{start + k}_{layout}_{name}", fig)
+    pareto_files = {}
+    for layout, (front, points) in study.pareto.items():
+        from ..plotting import pareto_plot
+        pareto_files[layout] = F.figure(f"pareto_{layout}", pareto_plot(front, points)[0])
+
+    F.table("table4_rms", study.table4)
+    F.table("tables2_3_optimum", study.optimization_rows)
+    F.table("table5_peaks", study.table5)
+    F.table("monte_carlo_check", study.monte_carlo)
+    F.table("section5_findings", study.findings)
+
+    ser, par = study.optimization["series"], study.optimization["parallel"]
+    deficit = peak_deficits(study.table5)
+    lb, ub = PAPER_BOUNDS
+    md = ["# The eccentric-inerter paper, recomputed by isd_control", "",
+          f"Settings: seed {s['seed']}; {'QUICK (reduced) run' if s['quick'] else 'full run'}; "
+          f"road ISO 8608 class C at 20 m/s, filter pole 0.111 v, ISO noise gain; "
+          f"Table 1 vehicle; passive c = {PASSIVE_DAMPING:g} N s/m (inferred). "
+          f"isd_control {version}.", "", "## Findings", "",
+          f"* **Road gain.** The printed eq. (10) gain 0.111·40·√(Gq v) is ten times the ISO 8608 "
+          f"gain π n0 √(2 Gq v): with it the passive body acceleration would be "
+          f"{study.eq10_passive_ba:.2f} m/s² instead of the paper's "
+          f"{PAPER_TABLE4['passive']['body_acceleration']}. With the ISO gain (and the paper's "
+          f"pole 0.111 v) all nine Table 4 values are reproduced within "
+          f"{max(abs(r['diff_percent']) for r in study.table4):.1f} %.",
+          f"* **Passive damping.** The paper does not state it; c = {PASSIVE_DAMPING:g} N s/m "
+          "reproduces the passive row within 2 % and is used throughout (inferred).",
+          f"* **Inertance.** Eq. (2) at the rounded Table 2-3 values gives b = "
+          f"{design_inertance('series'):.1f} and {design_inertance('parallel'):.1f} kg (printed: "
+          f"{PAPER_INERTANCE['series']:g}, {PAPER_INERTANCE['parallel']:g}).",
+          f"* **Series optimum.** Our GA: J = {ser.objective:.5f} at b = {ser.x['b']:.0f} kg, "
+          f"c = {ser.x['c']:.0f} N s/m; certified J = {ser.certificate.objective:.5f} "
+          f"(gap {ser.gap:.1e}); the paper's Table 4 implies J = {paper_objective('series'):.4f} "
+          f"and its design gives {design_objective('series'):.4f} in our model. Only b matters: "
+          "the optimum is a curve in (e, p).",
+          f"* **Parallel layout: no feasible design.** Within the bounds no parallel design beats "
+          f"the passive car in all three RMS values (best worst-case ratio "
+          f"{par.certificate.max_ratio_min:.3f}); the GA returns a punished point, J = "
+          f"{par.objective:.2f}, as does the paper's Table 3 (J = {paper_objective('parallel'):.2f}).",
+          "* **Peaks (Table 5).** Ours are exact maxima; the paper's low-frequency peaks lie "
+          f"{deficit['low'][0]:.1f}-{deficit['low'][1]:.1f} % below them, the high ones "
+          f"{deficit['high'][0]:.1f}-{deficit['high'][1]:.1f} %; all improvements agree within "
+          f"{max(abs(r['improvement_ours'] - r['improvement_paper']) for r in study.table5):.1f} "
+          "points.",
+          "* **Section 5 statements:** " + "; ".join(
+              f"{'agrees' if f['agrees'] else 'DISAGREES'}: {f['statement']} ({f['detail']})"
+              for f in study.findings) + ".",
+          "", "## Table 4: RMS values", "",
+          _md_table(study.table4, ["layout", "response", "unit", "paper", "ours", "diff_percent"],
+                    {"diff_percent": "+.2f"}),
+          f"## Tables 2-3: optimum (eq. 11; lb = {list(lb)}, ub = {list(ub)})", "",
+          _md_table(study.optimization_rows, ["layout", "source", "e", "c", "p", "b", "J",
+                                              "feasible"]),
+          "## Table 5: peak gains per unit road displacement", "",
+          _md_table(study.table5, ["response", "peak", "frequency_hz_passive", "passive_paper",
+                                   "passive_ours", "series_paper", "series_ours",
+                                   "improvement_paper", "improvement_ours"],
+                    {"frequency_hz_passive": ".3f", "improvement_ours": ".1f"}),
+          "The paper's peaks are below our exact maxima at low frequency, likely read from a coarse "
+          "or estimated response.", "",
+          "## Analytic vs Monte Carlo", "",
+          _md_table(study.monte_carlo, ["layout", "response", "h2", "monte_carlo",
+                                        "standard_error", "z"], {"z": "+.2f"}),
+          "## Section 5 statements", "",
+          _md_table(study.findings, ["statement", "agrees", "detail"]),
+          "## Figures", ""]
+    captions = {4: "body acceleration, time domain", 5: "suspension working space, time domain",
+                6: "dynamic tire load, time domain", 7: "body acceleration gain",
+                8: "working space gain", 9: "tire load gain", 10: "inertance b(e, p)",
+                11: "series: RMS body acceleration", 12: "series: RMS working space",
+                13: "series: RMS tire load", 14: "parallel: RMS body acceleration",
+                15: "parallel: RMS working space", 16: "parallel: RMS tire load"}
+    for num in range(4, 17):
+        md += [f"### Figure {num}: {captions[num]}", "", f"![Figure {num}]({figs[f'figure_{num}']})",
+               ""]
+    md += ["### The three-way trade-off (NSGA-II Pareto fronts)", ""]
+    for layout, f in pareto_files.items():
+        md += [f"![Pareto front, {layout}]({f})", ""]
+    names = sorted(F.files) + ["report.md", MANIFEST]
+    md += ["## Files", ""] + [f"* `{f}`" for f in names] + [""]
+    F.write("report.md", "\n".join(md).encode())
+    manifest = {"generator": "isd_control", "version": version, "settings": s,
+                "files": dict(sorted(F.files.items()))}
+    atomic_write_text(os.path.join(F.path, MANIFEST), json.dumps(manifest, indent=1) + "\n")
+
+
+def reproduce(out, *, quick=False, seed=0, progress=False):
+    """Recompute the paper's tables and figures into the folder `out`.
+
+    Parameters
+    ----------
+    out : str or path
+        Report folder: created, or replaced whole if it holds a previous report.
+    quick : bool
+        Reduced grids, GA and simulations (for tests); the report says so.
+    seed : int
+        Seed of the GA, the Pareto fronts and the simulations.
+    progress : bool
+        Progress lines on stderr.
+
+    Returns
+    -------
+    str
+        Path of ``report.md``.
+
+    Examples
+    --------
+    >>> reproduce("report", quick=True)                  # doctest: +SKIP
+    '.../report/report.md'
+    """
+    check_report_folder(out)          # before hours of computing, not after
+    study = compute_study(quick=quick, seed=seed, progress=progress)
+    path = write_report(study, out)
+    Progress(progress, "reproduce").log(f"done: {path}")
+    return path

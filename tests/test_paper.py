@@ -1,0 +1,260 @@
+"""The paper's study (isd_control.paper): its data, tables, statements and figures."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+import isd_control as isd
+import isd_control.paper as paper
+
+REFERENCE = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), os.pardir,
+                         "shared", "reference", "paper_tables.json")
+
+
+@pytest.fixture(scope="module")
+def published():
+    if not os.path.exists(REFERENCE):
+        pytest.skip("shared/reference/paper_tables.json is not beside the repository")
+    with open(REFERENCE) as f:
+        return json.load(f)
+
+
+def test_data_module_transcribes_the_paper(published):
+    # Every number of paper_data against the independent transcription in
+    # shared/reference/paper_tables.json (same source: the paper's Tables 1-5, eq. 11).
+    t1 = published["table1_vehicle"]
+    for key in ("ms", "mu", "k", "kt"):
+        assert paper.TABLE1[key] == t1[key]
+    assert (paper.TABLE1["m"], paper.TABLE1["r"]) == (t1["flywheel_mass"], t1["flywheel_radius"])
+    for layout, table in (("series", "table2_series_optimum"), ("parallel", "table3_parallel_optimum")):
+        ref = published[table]
+        d = paper.PAPER_DESIGNS[layout]
+        assert (d["e"], d["c"], d["p"]) == (ref["eccentricity"], ref["c"], ref["pitch"])
+        assert paper.PAPER_INERTANCE[layout] == ref["b_reported"]
+    assert paper.PAPER_TABLE4 == published["table4_rms"]
+    keys = {"body_acceleration": "body_acceleration_per_m",
+            "suspension_working_space": "suspension_working_space",
+            "dynamic_tire_load": "dynamic_tire_load_N_per_m"}
+    for name, key in keys.items():
+        ref = published["table5_series_peak_gains"][key]
+        ours = paper.PAPER_TABLE5[name]
+        for col in ("passive", "series", "improvement_percent"):
+            assert list(ours[col]) == ref[col], (name, col)
+    eq11 = published["optimization_eq_11"]
+    assert list(paper.PAPER_BOUNDS[0]) == eq11["lower_bounds"]
+    assert list(paper.PAPER_BOUNDS[1]) == eq11["upper_bounds"]
+    assert paper.PUNISHMENT == 100.0 and "100" in eq11["punishment"]
+    assert paper.GA_POPULATION == eq11["ga_settings"]["population_size"]
+    assert paper.GA_STALL_GENERATIONS == eq11["ga_settings"]["stall_generation_limit"]
+    assert "-0.111 * (v * z_r + 40 *" in published["road_equation_10"]
+    assert (paper.ROAD_CUTOFF, paper.EQ10_NOISE_FACTOR) == (0.111, 40.0)
+
+
+def test_core_defaults_are_the_data_module_values():
+    # the general toolbox reads its defaults from paper_data, it does not retype them
+    for layout in ("passive", "series", "parallel"):
+        assert dict(isd.get_layout(layout).defaults) == dict(paper.PAPER_DESIGNS[layout])
+    assert dict(isd.DEFAULT_VEHICLE) == {k: paper.TABLE1[k] for k in ("ms", "mu", "k", "kt")}
+    assert (isd.FLYWHEEL_MASS, isd.FLYWHEEL_RADIUS) == (paper.TABLE1["m"], paper.TABLE1["r"])
+    assert isd.RoadModel().cutoff == paper.ROAD_CUTOFF
+    lb, ub = isd.UnifiedObjective("series").bounds
+    assert lb.tolist() == list(paper.PAPER_BOUNDS[0]) and ub.tolist() == list(paper.PAPER_BOUNDS[1])
+
+
+def test_paper_objective_is_eq_11_on_the_printed_table_4():
+    # eq. (11) by hand on the printed Table 4: series ratios all below 1, no punishment
+    t4 = paper.PAPER_TABLE4
+    r = [t4["series"][n] / t4["passive"][n] for n in isd.OUTPUTS]
+    assert paper.paper_objective("series") == pytest.approx(sum(r), rel=1e-14)
+    # parallel: BA and DTL are worse than passive, so the punishment applies
+    rp = [t4["parallel"][n] / t4["passive"][n] for n in isd.OUTPUTS]
+    assert paper.paper_objective("parallel") == pytest.approx(sum(rp) + 100.0, rel=1e-14)
+
+
+TABLE5 = [  # paper Table 5 (shared/reference/paper_tables.json: table5_series_peak_gains)
+    ("body_acceleration", "low", 200.709, 143.170, 28.7),
+    ("body_acceleration", "high", 611.320, 596.701, 2.4),
+    ("suspension_working_space", "low", 2.725, 2.176, 20.1),
+    ("suspension_working_space", "high", 2.765, 2.166, 21.7),
+    ("dynamic_tire_load", "low", 66565.7, 48330.8, 27.4),
+    ("dynamic_tire_load", "high", 554541.0, 450385.0, 18.8),
+]
+
+
+def test_table5_reproduced():
+    rows = {(r["response"], r["peak"]): r for r in paper.table5_comparison()}
+    print("\nTable 5: response, peak, passive paper/ours, series paper/ours, improvement paper/ours")
+    for name, which, p_paper, s_paper, impr in TABLE5:
+        r = rows[(name, which)]
+        print(f"  {name:25s} {which:4s} {p_paper:10.6g} {r['passive_ours']:10.6g}  "
+              f"{s_paper:10.6g} {r['series_ours']:10.6g}  {impr:5.1f} % {r['improvement_ours']:5.1f} %")
+        assert r["passive_paper"] == p_paper and r["series_paper"] == s_paper
+        # improvement within 2 percentage points, each peak gain within 7 %
+        assert abs(r["improvement_ours"] - impr) < 2.0
+        assert abs(r["passive_ours"] / p_paper - 1) < 0.07
+        assert abs(r["series_ours"] / s_paper - 1) < 0.07
+        # our peaks are exact maxima, so never below the paper's
+        assert r["passive_ours"] > p_paper and r["series_ours"] > s_paper
+
+
+def _series_peaks(e):
+    pk = isd.frequency_peaks("series", {"e": e, "c": 1317.0, "p": 0.015})   # Table 2 c, p
+    return {n: (pk[n].low.gain, pk[n].high.gain) for n in isd.OUTPUTS}
+
+
+def test_eccentricity_trends_of_section_4_2_above_the_optimum():
+    # Paper, section 4.2 (series layout): both body-acceleration peaks grow with e;
+    # both working-space peaks fall; the low tire-load peak grows, the high one falls.
+    # Checked from the optimum e = 0.046 m to the bound 0.1 m (our extra eccentricities).
+    es = [0.046, 0.06, 0.07, 0.085, 0.1]
+    pk = [_series_peaks(e) for e in es]
+
+    def series(name, i):
+        return np.array([p[name][i] for p in pk])
+
+    assert np.all(np.diff(series("body_acceleration", 0)) > 0)
+    assert np.all(np.diff(series("body_acceleration", 1)) > 0)
+    assert np.all(np.diff(series("suspension_working_space", 0)) < 0)
+    assert np.all(np.diff(series("suspension_working_space", 1)) < 0)
+    assert np.all(np.diff(series("dynamic_tire_load", 0)) > 0)
+    assert np.all(np.diff(series("dynamic_tire_load", 1)) < 0)
+
+
+def test_eccentricity_trends_disagree_below_the_optimum():
+    # Where the exact model disagrees with the paper's words: below e ~ 0.05 m the
+    # low body-acceleration and low tire-load peaks *fall* as e grows.
+    low = [_series_peaks(e) for e in (0.0, 0.02, 0.04)]
+    assert low[0]["body_acceleration"][0] > low[1]["body_acceleration"][0] > \
+        low[2]["body_acceleration"][0]
+    assert low[0]["dynamic_tire_load"][0] > low[1]["dynamic_tire_load"][0] > \
+        low[2]["dynamic_tire_load"][0]
+
+@pytest.mark.parametrize("layout", ["series", "parallel"])
+def test_eccentricity_gain_plot_like_figures_7_to_9(layout, tmp_path):
+    import matplotlib
+    matplotlib.use("Agg")
+    fig, axes = paper.eccentricity_gain_plot(layout)
+    assert all(len(ax.lines) == 2 + len(paper.EXTRA_ECCENTRICITIES) for ax in axes)
+    # the optimum line is the layout's Table 2/3 design
+    fr = isd.frequency_response(layout)
+    x, y = axes[1].lines[1].get_data()
+    np.testing.assert_allclose(y, fr.gain["suspension_working_space"], rtol=1e-12)
+    fig.savefig(tmp_path / "fig.png")
+    matplotlib.pyplot.close(fig)
+
+def test_section5_statements():
+    found = {f["statement"]: f for f in paper.section5_findings()}
+    for f in found.values():
+        print(f"\n  {'agrees' if f['agrees'] else 'DISAGREES'}: {f['statement']} -- {f['detail']}")
+    assert found["series: RMS body acceleration is lowest for b in [200, 1000] kg"]["agrees"]
+    assert found["series: RMS working space falls as b grows"]["agrees"]
+    assert found["parallel: RMS body acceleration grows with b"]["agrees"]
+    assert found["parallel: RMS tire load grows with b"]["agrees"]
+    # where the exact model disagrees with the paper's words (recorded, see README):
+    assert not found["series: RMS tire load falls as b grows"]["agrees"]       # turns at ~7400 kg
+    assert not found["parallel: RMS working space declines as b grows, range below 0.01 m"]["agrees"]
+
+def test_section5_sweep_and_figures(tmp_path):
+    import matplotlib
+    matplotlib.use("Agg")
+    res = paper.section5_study("series", n=41)
+    # the optimum of the sweep for body acceleration: b within [200, 1000] kg
+    best = res.argmin("body_acceleration")
+    assert 200 <= isd.inertance(best["e"], best["p"]) <= 1000
+    # b grows with e and falls with p (Figure 10, eq. 2)
+    assert np.all(np.diff(res["b"], axis=0) > 0) and np.all(np.diff(res["b"], axis=1) < 0)
+    for name, kind in (("b", "surface"), ("body_acceleration", "contour")):
+        fig, ax = isd.sweep_plot(res, name, kind=kind, mark={"e": 0.046, "p": 0.015})
+        fig.savefig(tmp_path / f"{name}.png")
+        matplotlib.pyplot.close(fig)
+    with pytest.raises(isd.ParameterError, match="kind"):
+        isd.sweep_plot(res, "b", kind="pie")
+
+def test_paper_time_figures_headless(tmp_path):
+    import matplotlib
+    matplotlib.use("Agg")
+    figs = paper.paper_time_figures(duration=5.0, seed=1)
+    assert sorted(figs) == ["figure_4", "figure_5", "figure_6"]
+    for fig, axes in figs.values():
+        assert len(axes) == 2 and all(len(ax.lines) == 2 for ax in axes)
+    fig, _ = figs["figure_4"]
+    fig.savefig(tmp_path / "fig4.png")
+    assert (tmp_path / "fig4.png").stat().st_size > 10_000
+    matplotlib.pyplot.close("all")
+
+
+def test_bad_layout_for_the_eccentricity_figure():
+    with pytest.raises(isd.ParameterError, match="'layout'"):
+        paper.eccentricity_gain_plot("passive")
+
+
+# --- the reproduce report ------------------------------------------------------------
+
+def _digest(folder, names):
+    import hashlib
+    return {n: hashlib.sha256((folder / n).read_bytes()).hexdigest() for n in names}
+
+
+@pytest.mark.slow
+def test_reproduce_end_to_end_quick_deterministic_and_verified(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    paper.reproduce(a, quick=True)
+    files = sorted(os.listdir(a))
+    for t in ("table4_rms", "tables2_3_optimum", "table5_peaks", "monte_carlo_check",
+              "section5_findings"):
+        assert f"{t}.csv" in files and f"{t}.json" in files
+    for num in range(4, 17):
+        assert any(f.startswith(f"figure_{num:02d}") and f.endswith(".png") for f in files), num
+    assert not [f for f in os.listdir(tmp_path) if f.startswith(".")]     # nothing left beside
+    report = (a / "report.md").read_text()
+    for needle in ("Road gain", "Passive damping", "no feasible design", "Table 4", "Table 5",
+                   "Monte Carlo", "paper", "ours"):
+        assert needle in report
+    rows = json.loads((a / "table4_rms.json").read_text())
+    assert all(abs(r["diff_percent"]) < 3 for r in rows)
+    # the manifest lists every other file with its hash, and the settings
+    manifest = json.loads((a / "manifest.json").read_text())
+    assert sorted(manifest["files"]) == sorted(set(files) - {"manifest.json"})
+    assert manifest["files"] == _digest(a, manifest["files"])
+    assert manifest["settings"]["quick"] is True and manifest["version"] == isd.__version__
+    # deterministic for a given seed: same tables and report
+    paper.reproduce(b, quick=True)
+    texts = [f for f in files if f.endswith((".csv", ".json", ".md"))]
+    assert _digest(a, texts) == _digest(b, texts)
+
+
+@pytest.fixture(scope="module")
+def quick_study():
+    return paper.compute_study(quick=True)
+
+
+def test_interrupted_report_leaves_the_previous_one_intact(tmp_path, monkeypatch, quick_study):
+    out = tmp_path / "report"
+    out.mkdir()
+    (out / "manifest.json").write_text('{"files": {}}')     # a previous report
+    (out / "report.md").write_text("previous report")
+    import isd_control.paper.report as rep
+
+    def boom(*args, **kwargs):
+        raise KeyboardInterrupt("killed mid-run")
+    monkeypatch.setattr(rep, "gain_figure", boom)          # dies after the time figures
+    with pytest.raises(KeyboardInterrupt):
+        paper.write_report(quick_study, out)
+    assert (out / "report.md").read_text() == "previous report"
+    assert sorted(os.listdir(out)) == ["manifest.json", "report.md"]
+    assert sorted(os.listdir(tmp_path)) == ["report"]       # the half-built folder is gone
+
+
+@pytest.mark.parametrize("make", ["file", "foreign folder"])
+def test_report_refuses_a_target_that_is_not_a_report(tmp_path, make):
+    out = tmp_path / "out"
+    if make == "file":
+        out.write_text("not a folder")
+    else:
+        out.mkdir()
+        (out / "thesis.tex").write_text("precious")
+    with pytest.raises(isd.ParameterError, match="'out'"):
+        paper.reproduce(out, quick=True)                   # refused before computing anything
+    assert out.exists() and (out.is_file() or (out / "thesis.tex").read_text() == "precious")
