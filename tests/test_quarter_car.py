@@ -106,7 +106,7 @@ def test_transfer_functions_are_coprime_and_consistent_with_system():
 
 
 def test_static_gains_are_physical():
-    # A constant road lift: the car follows it rigidly, so working space and tyre
+    # A constant road lift: the car follows it rigidly, so working space and tire
     # load return to zero (zero at s = 0) and the body follows 1:1.
     for layout in ("passive", "series", "parallel"):
         tfs = isd.get_layout(layout).transfer_functions()
