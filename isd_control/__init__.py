@@ -14,6 +14,7 @@ Examples
 ['body_acceleration', 'dynamic_tire_load', 'suspension_working_space']
 """
 
+from ._version import __version__
 from .errors import ParameterError, ParameterTypeError
 from .network import Damper, Inerter, Network, Parallel, Series, Spring, parallel, series
 from .inerter import EccentricInerter, inertance, FLYWHEEL_MASS, FLYWHEEL_RADIUS
@@ -31,7 +32,6 @@ from .timedomain import MonteCarloRMS, Simulation, monte_carlo_rms, road_respons
 from .sweeps import ROAD_AXES, SweepResult, sweep
 from .plotting import gain_plot, pareto_plot, sweep_plot, time_response_plot
 
-__version__ = "0.1.0"
 
 __all__ = [
     "ParameterError", "ParameterTypeError",

@@ -17,22 +17,19 @@ or a user network's names) and the road: ``v`` [m/s], ``gq`` [m³/cycle] or
 """
 
 from dataclasses import dataclass
-import hashlib
-import io
-import json
 import os
 
 import numpy as np
 
-from ._io import atomic_write_bytes, atomic_write_text
 from ._progress import Progress
 from .errors import ParameterError, ParameterTypeError
 from .h2 import h2_rms
 from .layouts import as_car
 from .quarter_car import OUTPUTS
 from .road import ISO8608_CLASSES, RoadModel
+from .store import ChunkStore
 
-__all__ = ["SweepResult", "sweep", "ROAD_AXES"]
+__all__ = ["SweepResult", "sweep", "check_sweep_size", "ROAD_AXES", "MAX_IN_MEMORY_BYTES"]
 
 #: Axes that change the road rather than the car.
 ROAD_AXES = ("v", "gq", "road_class")
@@ -165,25 +162,6 @@ def _reported_inertances(car, base, names):
     return [b for b in car.eccentric if b not in base and b not in names]
 
 
-def _chunk_path(store, i):
-    return os.path.join(store, f"chunk_{i:06d}.npy")
-
-
-def _atomic_save(path, array):
-    buf = io.BytesIO()
-    np.save(buf, array)
-    atomic_write_bytes(path, buf.getvalue())
-
-
-def _fingerprint(spec):
-    desc = {"layout": repr(spec["car"].strut), "defaults": spec["car"].defaults,
-            "names": spec["names"], "coords": {k: v.tolist() for k, v in spec["coords"].items()},
-            "base": {k: np.asarray(v).tolist() for k, v in spec["base"].items()},
-            "road": repr(spec["road"]), "chunk_size": spec["chunk_size"]}
-    text = json.dumps(desc, sort_keys=True, default=str)
-    return hashlib.sha256(text.encode()).hexdigest(), text
-
-
 def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=None, store=None,
           progress=False, **axes):
     """RMS values (and b) over the Cartesian grid of any parameters.
@@ -225,36 +203,27 @@ def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=Non
     shape = tuple(len(spec["coords"][n]) for n in spec["names"])
     total = int(np.prod(shape))
     bounds = [(s, min(s + spec["chunk_size"], total)) for s in range(0, total, spec["chunk_size"])]
+    names = _quantities(spec)
+    check_sweep_size(shape, len(names), store)
+    st = None
     if store is not None:
-        store = os.fspath(store)
-        os.makedirs(store, exist_ok=True)
-        digest, text = _fingerprint(spec)
-        meta = os.path.join(store, "sweep.json")
-        if os.path.exists(meta):
-            with open(meta) as f:
-                old = json.load(f)
-            if old.get("fingerprint") != digest:
-                raise ParameterError("store", store, "holds a different sweep (other layout, "
-                                     "axes or parameters); use an empty directory")
-        else:
-            atomic_write_text(meta, json.dumps({"fingerprint": digest, "spec": json.loads(text)}))
-    todo = [i for i in range(len(bounds))
-            if store is None or not os.path.exists(_chunk_path(store, i))]
+        desc = _description(spec, names)
+        st = ChunkStore(store, ChunkStore.fingerprint_of(desc), desc, names)
     bar = _ChunkProgress(progress, len(bounds))
-    if len(todo) < len(bounds):
-        bar.step(len(bounds) - len(todo))
     results = {}
-    if client is not None:
-        _run_dask(client, spec, bounds, todo, store, results, bar)
+    if st is None:
+        todo = list(range(len(bounds)))
     else:
-        for i in todo:
-            arr = _evaluate_chunk(spec, *bounds[i])
-            if store is not None:
-                _atomic_save(_chunk_path(store, i), arr)
-            else:
-                results[i] = arr
-            bar.step()
-    return _assemble(spec, shape, bounds, results, store)
+        done = st.completed()
+        todo = [i for i in range(len(bounds)) if i not in done]
+        bar.step(len(bounds) - len(todo))
+    if client is not None:
+        _run_dask(client, spec, bounds, todo, st, results, bar)
+    else:
+        _run_local(spec, bounds, todo, st, results, bar)
+    if st is not None:
+        _wait_for_others(spec, bounds, st, bar)
+    return _assemble(spec, shape, bounds, results, st)
 
 
 class _ChunkProgress:
@@ -269,42 +238,154 @@ class _ChunkProgress:
                         final=self.done >= self.total)
 
 
-def _run_dask(client, spec, bounds, todo, store, results, bar):
+def _run_local(spec, bounds, todo, st, results, bar):
+    for i in todo:
+        if st is not None and not st.claim(i):
+            continue                      # done meanwhile, or another live writer has it
+        try:
+            arr = _evaluate_chunk(spec, *bounds[i])
+        except BaseException:
+            if st is not None:
+                st.release(i)
+            raise
+        if st is not None:
+            st.save(i, arr)
+        else:
+            results[i] = arr
+        bar.step()
+
+
+def _wait_for_others(spec, bounds, st, bar, poll=0.05):
+    """Chunks claimed by another writer of the same sweep: wait, or take over if it died."""
+    import time
+    while True:
+        missing = [i for i in range(len(bounds)) if i not in st.completed()]
+        if not missing:
+            return
+        progressed = False
+        for i in missing:
+            if st.claim(i):
+                _run_local(spec, bounds, [i], st, {}, bar)
+                progressed = True
+        if not progressed:
+            time.sleep(poll)
+
+
+def _run_dask(client, spec, bounds, todo, st, results, bar):
     from distributed import Client, as_completed
     own = None
     if isinstance(client, str):
         client = own = Client(client)
     try:
+        if st is not None:
+            todo = [i for i in todo if st.claim(i)]
         futures = {client.submit(_evaluate_chunk, spec, *bounds[i], pure=False): i for i in todo}
-        for fut in as_completed(futures):
-            i = futures[fut]
-            arr = fut.result()
-            if store is not None:
-                _atomic_save(_chunk_path(store, i), arr)
-            else:
-                results[i] = arr
-            bar.step()
+        try:
+            for fut in as_completed(futures):
+                i = futures[fut]
+                arr = fut.result()
+                if st is not None:
+                    st.save(i, arr)
+                else:
+                    results[i] = arr
+                bar.step()
+        except BaseException:
+            if st is not None:
+                for i in todo:
+                    if i not in st.completed():
+                        st.release(i)
+            raise
     finally:
         if own is not None:
             own.close()
 
 
-def _assemble(spec, shape, bounds, results, store):
+def _assemble(spec, shape, bounds, results, st):
     car = spec["car"]
-    names = list(OUTPUTS) + _reported_inertances(car, spec["base"], spec["names"])
-    total = int(np.prod(shape))
-    if store is None:
+    names = _quantities(spec)
+    if st is None:
         flat = np.concatenate([results[i] for i in range(len(bounds))], axis=0)
         data = {n: flat[:, k].reshape(shape) for k, n in enumerate(names)}
     else:
-        data = {}
-        for k, n in enumerate(names):
-            path = os.path.join(store, f"result_{n}.npy")
-            arr = np.lib.format.open_memmap(path + ".tmp", mode="w+", dtype=float, shape=(total,))
-            for i, (a, b) in enumerate(bounds):
-                arr[a:b] = np.load(_chunk_path(store, i), mmap_mode="r")[:, k]
-            arr.flush()
-            del arr
-            os.replace(path + ".tmp", path)
-            data[n] = np.load(path, mmap_mode="r").reshape(shape)
+        flat = st.assemble(bounds, lambda i: _evaluate_chunk(spec, *bounds[i]))
+        data = {n: flat[n].reshape(shape) for n in names}
     return SweepResult(tuple(spec["names"]), dict(spec["coords"]), data, car.name)
+
+
+def _quantities(spec):
+    return list(OUTPUTS) + _reported_inertances(spec["car"], spec["base"], spec["names"])
+
+
+def _description(spec, names):
+    """Everything that changes a sweep's values (keep complete as options are added)."""
+    car, road = spec["car"], spec["road"]
+    return {"strut": repr(car.strut), "defaults": [list(d) for d in car.defaults],
+            "eccentric": list(car.eccentric), "axes": spec["names"],
+            "coords": {k: v.tolist() for k, v in spec["coords"].items()},
+            "base": {k: np.asarray(v).tolist() for k, v in spec["base"].items()},
+            "road": {"gq": road.gq, "v": road.v, "n0": road.n0, "cutoff": road.cutoff,
+                     "gain": road.gain},
+            "chunk_size": spec["chunk_size"], "method": "fast", "quantities": names}
+
+
+#: Largest sweep result held in memory without a store [bytes]; beyond it, pass ``store=``.
+MAX_IN_MEMORY_BYTES = 2 * 1024**3
+
+
+def check_sweep_size(shape, n_quantities, store=None):
+    """Refuse a sweep too large for memory (without a store) or for the disk (with one).
+
+    Called before anything is allocated: the result needs ``8 * n_quantities`` bytes
+    per grid point (float64), twice that on disk with a store (the chunks and the
+    assembled results).
+
+    Parameters
+    ----------
+    shape : tuple of int
+        Grid shape (the axis lengths).
+    n_quantities : int
+        Arrays in the result (3 RMS values, plus each computed inertance).
+    store : str, optional
+        The store folder, whose file system's free space is checked.
+
+    Returns
+    -------
+    int
+        Bytes of the result.
+
+    Raises
+    ------
+    ParameterError
+        Naming ``axes`` (too large for memory; suggests a store) or ``store``.
+
+    Examples
+    --------
+    >>> check_sweep_size((201, 201), 4)
+    1292832
+    >>> try:
+    ...     check_sweep_size((10**9,), 4)
+    ... except ParameterError as err:
+    ...     print(err.name)
+    axes
+    """
+    points = 1
+    for n in shape:
+        points *= int(n)
+    need = 8 * n_quantities * points
+    gib = need / 1024**3
+    if store is None and need > MAX_IN_MEMORY_BYTES:
+        raise ParameterError("axes", tuple(int(n) for n in shape),
+                             f"a grid of {points:,} points needs {gib:.3g} GiB in memory, more "
+                             f"than the limit of {MAX_IN_MEMORY_BYTES / 1024**3:g} GiB; pass a "
+                             "store folder (store=DIR, --store DIR) to keep it on disk")
+    if store is not None:
+        import shutil
+        probe = os.path.abspath(os.fspath(store))
+        while not os.path.exists(probe):
+            probe = os.path.dirname(probe)
+        free = shutil.disk_usage(probe).free
+        if 2 * need > free:
+            raise ParameterError("store", os.fspath(store),
+                                 f"has {free / 1024**3:.3g} GiB free; a grid of {points:,} points "
+                                 f"needs {2 * gib:.3g} GiB (chunks and results)")
+    return need

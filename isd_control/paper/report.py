@@ -20,7 +20,7 @@ import tempfile
 
 import numpy as np
 
-from .._io import atomic_write_bytes, atomic_write_text
+from .._io import atomic_write_bytes, atomic_write_text, umask
 from .._progress import Progress
 from ..errors import ParameterError
 from ..ga import optimize
@@ -283,13 +283,13 @@ def write_report(study, out):
     """
     import matplotlib
     matplotlib.use("Agg")
-    from .. import __version__
+    from .._version import __version__
     out = os.path.abspath(check_report_folder(out))
     parent = os.path.dirname(out)
     os.makedirs(parent, exist_ok=True)
     tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.building-", dir=parent)
     try:
-        os.chmod(tmp, 0o777 & ~_umask())
+        os.chmod(tmp, 0o777 & ~umask())
         _render(study, _Folder(tmp), __version__)
         old = None
         if os.path.exists(out):
@@ -303,12 +303,6 @@ def write_report(study, out):
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return os.path.join(out, "report.md")
-
-
-def _umask():
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 def _render(study, F, version):
