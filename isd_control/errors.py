@@ -1,9 +1,11 @@
 """Exceptions raised for bad input: they name the parameter, its value and what is allowed."""
 
 __all__ = ["ParameterError", "ParameterTypeError", "check_positive", "check_nonnegative",
-           "check_finite"]
+           "check_finite", "check_count", "check_seed", "check_choice", "check_path"]
 
 import math
+import numbers
+import os
 
 import numpy as np
 
@@ -63,20 +65,38 @@ class ParameterTypeError(TypeError):
 
 
 def _show(value):
-    arr = np.asarray(value) if not isinstance(value, str) else None
-    if arr is not None and arr.ndim > 0 and arr.size > 6:
-        return f"array of shape {arr.shape}"
-    return repr(value)
+    """The value as given, shortened for large arrays (never fails on odd input)."""
+    if isinstance(value, np.ndarray) and value.size > 6:
+        return f"array of shape {value.shape}"
+    if isinstance(value, (list, tuple)) and len(value) > 6:
+        return f"{type(value).__name__} of length {len(value)}"
+    text = repr(value)
+    return text if len(text) <= 200 else text[:197] + "..."
+
+
+_REAL = "must be a real number or an array of them"
 
 
 def _as_float_array(name, value):
+    """`value` as a float array; booleans, complex numbers, strings and ragged lists refused."""
     if isinstance(value, (str, bytes)) or value is None:
-        raise ParameterTypeError(name, value, "must be a real number or an array of them")
+        raise ParameterTypeError(name, value, _REAL)
+    if isinstance(value, (bool, np.bool_)):
+        raise ParameterTypeError(name, value, _REAL + " (not a boolean)")
     try:
-        arr = np.asarray(value, dtype=float)
+        arr = np.asarray(value)
     except (TypeError, ValueError):
-        raise ParameterTypeError(name, value, "must be a real number or an array of them") from None
-    return arr
+        arr = None
+    if arr is None or arr.dtype == object:
+        raise ParameterTypeError(name, value, _REAL + " (a ragged or mixed list was given)")
+    kind = arr.dtype.kind
+    if kind == "b":
+        raise ParameterTypeError(name, value, _REAL + " (not booleans)")
+    if kind == "c":
+        raise ParameterTypeError(name, value, _REAL + " (not complex)")
+    if kind not in "iuf":
+        raise ParameterTypeError(name, value, _REAL)
+    return arr.astype(float, copy=False)
 
 
 def _checked(name, value, test, allowed):
@@ -114,3 +134,83 @@ def check_positive(name, value, unit=""):
 def check_nonnegative(name, value, unit=""):
     """Return `value` as a float or float array; raise unless every entry is finite and >= 0."""
     return _checked(name, value, lambda v: v >= 0, f"must be >= 0{(' ' + unit) if unit else ''}")
+
+
+def check_count(name, value, least=0):
+    """`value` as an int >= `least`; booleans, floats and strings refused.
+
+    Examples
+    --------
+    >>> check_count("n_replicates", 20, 2)
+    20
+    >>> try:
+    ...     check_count("n_replicates", 2.5, 2)
+    ... except ParameterTypeError as err:
+    ...     print(err)
+    parameter 'n_replicates' = 2.5: must be an integer >= 2
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral,)):
+        raise ParameterTypeError(name, value, f"must be an integer >= {least}")
+    if value < least:
+        raise ParameterError(name, value, f"must be an integer >= {least}")
+    return int(value)
+
+
+def check_seed(name, seed, *, generator=True):
+    """A seed for :func:`numpy.random.default_rng`: None, an integer in [0, 2**32), or
+    (with `generator`) a ``numpy.random.Generator`` / ``SeedSequence``.
+
+    Examples
+    --------
+    >>> check_seed("seed", 3)
+    3
+    >>> try:
+    ...     check_seed("seed", -1)
+    ... except ParameterError as err:
+    ...     print(err)
+    parameter 'seed' = -1: must be None or an integer in [0, 2**32)
+    """
+    if seed is None:
+        return None
+    if generator and isinstance(seed, (np.random.Generator, np.random.SeedSequence)):
+        return seed
+    allowed = "must be None or an integer in [0, 2**32)" + \
+        (" or a numpy.random.Generator" if generator else "")
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, numbers.Integral):
+        raise ParameterTypeError(name, seed, allowed)
+    if not 0 <= seed < 2**32:
+        raise ParameterError(name, seed, allowed.replace(" or a numpy.random.Generator", ""))
+    return int(seed)
+
+
+def check_choice(name, value, choices):
+    """`value` if it is one of `choices` (compared by equality), else a named error.
+
+    Examples
+    --------
+    >>> check_choice("method", "fast", ("fast", "control"))
+    'fast'
+    """
+    try:
+        ok = any(value == c and type(value) is type(c) for c in choices)
+    except Exception:                      # an array compared with a string, say
+        ok = False
+    if not ok:
+        raise ParameterError(name, value, f"must be one of {', '.join(map(repr, choices))}")
+    return value
+
+
+def check_path(name, value):
+    """`value` as a path string (str or os.PathLike), else a named error.
+
+    Examples
+    --------
+    >>> check_path("store", "sweep_store")
+    'sweep_store'
+    """
+    if not isinstance(value, (str, os.PathLike)) or isinstance(value, bytes):
+        raise ParameterTypeError(name, value, "must be a folder path (str or os.PathLike)")
+    path = os.fspath(value)
+    if not path:
+        raise ParameterError(name, value, "must be a non-empty path")
+    return path

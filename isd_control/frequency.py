@@ -14,7 +14,7 @@ import numpy as np
 import scipy.optimize
 
 from . import _poly
-from .errors import ParameterError, check_positive
+from .errors import ParameterError, check_count, check_positive
 from .layouts import as_car
 from .network import Damper, Parallel, Series
 from .quarter_car import OUTPUTS, QuarterCar
@@ -71,7 +71,8 @@ class FrequencyResponse:
         import control
         data = np.stack([self.response[k] for k in OUTPUTS])
         if data.ndim != 2:
-            raise ParameterError("params", "batch", "to_frd needs a single parameter set")
+            raise ParameterError("params", f"a batch of shape {data.shape[1:-1]}",
+                                 "to_frd needs a single parameter set")
         return control.frd(data[:, None, :], self.omega, inputs="zr", outputs=list(OUTPUTS))
 
 
@@ -165,6 +166,21 @@ def natural_frequencies(layout, params=None):
     return w / (2 * np.pi)
 
 
+def _marginal_frequencies(den):
+    """(frequency [Hz], root) of the poles on the imaginary axis (undamped modes), Im > 0."""
+    roots = np.roots(np.trim_zeros(den, "f"))
+    scale = max(np.max(np.abs(roots)), 1e-300) if roots.size else 1.0
+    on_axis = (np.abs(roots.real) <= 1e-9 * np.maximum(np.abs(roots), 1e-12 * scale)) & \
+        (roots.imag > 1e-9 * scale)
+    return [(float(z.imag / (2 * np.pi)), z) for z in roots[on_axis]]
+
+
+def _vanishes(num, z):
+    """Whether the polynomial `num` is zero at `z`, relative to the size of its terms there."""
+    terms = np.abs(num) * np.abs(z) ** np.arange(num.size - 1, -1, -1)
+    return abs(np.polyval(num, z)) <= 1e-8 * max(terms.sum(), 1e-300)
+
+
 class Peak(NamedTuple):
     """One resonance peak of a gain curve: frequency [Hz] and gain.
 
@@ -237,7 +253,9 @@ def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000
         Keyed by :data:`OUTPUTS`; each pair has ``.low`` and ``.high`` peaks
         with ``.frequency_hz`` [Hz] and ``.gain`` (units :data:`GAIN_UNITS`).
         A band with no local maximum (no resonance there) gives its largest
-        value, flagged ``is_local_maximum=False``.
+        value, flagged ``is_local_maximum=False``; an undamped mode (a pole on
+        the imaginary axis, for example c = 0) gives ``gain=inf`` at its
+        frequency.
 
     Examples
     --------
@@ -247,14 +265,28 @@ def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000
     """
     car = as_car(layout)
     values = car.resolve(params, scalar=True)
+    f_min = float(check_positive("f_min", f_min, "Hz"))
+    f_max = float(check_positive("f_max", f_max, "Hz"))
+    if np.ndim(f_min) or np.ndim(f_max) or f_max <= f_min:
+        raise ParameterError("f_max", f_max, f"must be a number above f_min = {f_min} Hz")
+    n_grid = check_count("n_grid", n_grid, 16)
     den, nums = car.polynomials(values, input="displacement")
     fn = natural_frequencies(car, params)
     split = np.sqrt(fn[0] * fn[-1]) if fn.size >= 2 else np.sqrt(f_min * f_max)
-    logf = np.linspace(np.log10(f_min), np.log10(f_max), int(n_grid))
+    if not f_min < split < f_max:
+        raise ParameterError("f_min" if split <= f_min else "f_max", f_min if split <= f_min
+                             else f_max, f"the range [f_min, f_max] must hold both bands: they "
+                             f"split at {split:.4g} Hz (between the natural frequencies "
+                             f"{fn[0]:.4g} and {fn[-1]:.4g} Hz)")
+    logf = np.linspace(np.log10(f_min), np.log10(f_max), n_grid)
     d_arr = _poly.to_array(den)
+    marginal = _marginal_frequencies(d_arr)
     out = {}
     for name, num in zip(OUTPUTS, nums):
         n_arr = _poly.to_array(num)
+        # an undamped mode (a pole on the imaginary axis) that this output sees: infinite gain
+        unbounded = [f for f, z in marginal if f_min <= f <= f_max and not _vanishes(n_arr, z)]
+        bands = [[f for f in unbounded if f < split], [f for f in unbounded if f >= split]]
 
         def gain2(lf, n_arr=n_arr):
             s = 2j * np.pi * 10.0 ** lf
@@ -264,7 +296,10 @@ def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000
         is_max = np.zeros(g.size, bool)
         is_max[1:-1] = (g[1:-1] > g[:-2]) & (g[1:-1] >= g[2:])
         peaks = []
-        for band in (logf < np.log10(split), logf >= np.log10(split)):
+        for k, band in enumerate((logf < np.log10(split), logf >= np.log10(split))):
+            if bands[k]:
+                peaks.append(Peak(bands[k][0], float("inf"), True))
+                continue
             idx = np.nonzero(band & is_max)[0]
             interior = idx.size > 0
             if not interior:

@@ -15,7 +15,7 @@ from pymoo.core.termination import Termination
 import scipy.optimize
 
 from ._progress import Progress
-from .errors import ParameterError, ParameterTypeError
+from .errors import ParameterError, ParameterTypeError, check_count, check_seed
 from .h2 import RMSResult, h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .objective import UnifiedObjective, equivalent_geometries, pymoo_problem
@@ -248,12 +248,10 @@ class BestHistory(Callback):
         self.best.append(float(np.min(algorithm.opt.get("F"))))
 
 
-def _count(name, value, least):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise ParameterTypeError(name, value, f"must be an integer >= {least}")
-    if value < least:
-        raise ParameterError(name, value, f"must be an integer >= {least}")
-    return int(value)
+def _flag(name, value):
+    if not isinstance(value, (bool, np.bool_)):
+        raise ParameterTypeError(name, value, "must be True or False")
+    return bool(value)
 
 
 def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULATION,
@@ -300,9 +298,11 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
     from pymoo.algorithms.soo.nonconvex.ga import GA
     from pymoo.optimize import minimize
 
-    pop_size = _count("pop_size", pop_size, 2)
-    stall_generations = _count("stall_generations", stall_generations, 1)
-    max_generations = _count("max_generations", max_generations, 1)
+    pop_size = check_count("pop_size", pop_size, 2)
+    stall_generations = check_count("stall_generations", stall_generations, 1)
+    max_generations = check_count("max_generations", max_generations, 1)
+    seed = check_seed("seed", seed, generator=False)
+    certify_result = _flag("certify_result", certify_result)
     objective = UnifiedObjective(layout, params or {}, None, road, bounds)
     name = objective.layout.name
     bar = Progress(progress, f"GA {name}")

@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from . import _poly
-from .errors import ParameterError, ParameterTypeError
+from .errors import ParameterError, ParameterTypeError, check_choice
 from .layouts import as_car
 from .quarter_car import OUTPUT_UNITS, OUTPUTS
 from .road import RoadModel
@@ -342,8 +342,8 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
     array([1220.4,  915.3,    inf])
     """
     car = as_car(layout)
-    if method not in _METHODS:
-        raise ParameterError("method", method, f"must be one of {_METHODS}")
+    check_choice("method", method, _METHODS)
+    check_choice("lyap_method", lyap_method, (None, "slycot", "scipy"))
     if road is None:
         road = _DEFAULT_ROAD
     elif not isinstance(road, RoadModel):

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import check_nonnegative, check_positive
+from .errors import ParameterError, check_nonnegative, check_positive
 from .paper_data import TABLE1
 
 __all__ = ["EccentricInerter", "inertance", "FLYWHEEL_MASS", "FLYWHEEL_RADIUS"]
@@ -52,7 +52,14 @@ def inertance(e, p, m=FLYWHEEL_MASS, r=FLYWHEEL_RADIUS):
     p = check_positive("p", p, "m")
     m = check_positive("m", m, "kg")
     r = check_positive("r", r, "m")
-    b = (0.5 * m * r**2 + m * e**2) * (2.0 * np.pi / p) ** 2
+    with np.errstate(over="ignore", invalid="ignore"):
+        e2, r2 = np.square(np.float64(e) if np.ndim(e) == 0 else e), np.square(r)
+        b = (0.5 * m * r2 + m * e2) * np.square(2.0 * np.pi / np.asarray(p, dtype=float))
+    if not np.all(np.isfinite(b)):
+        bad = ~np.isfinite(np.broadcast_to(b, np.shape(b)))
+        name, value = ("e", e) if not np.all(np.isfinite(m * e2)) else ("p", p)
+        raise ParameterError(name, value, "gives an inertance b by eq. (2) that overflows "
+                             f"float64 ({int(np.sum(bad))} value(s)); b must stay below ~1e308 kg")
     return b if np.ndim(b) else float(b)
 
 

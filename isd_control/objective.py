@@ -89,7 +89,13 @@ class UnifiedObjective:
     bounds: object = None
 
     def __post_init__(self):
-        object.__setattr__(self, "layout", as_car(self.layout))
+        car = as_car(self.layout)
+        if "c" not in car.strut.symbols or "b" not in car.eccentric:
+            raise ParameterError("layout", car.name,
+                                 "the paper's objective optimizes [e, c, p]: the layout needs a "
+                                 "damper c and an eccentric inerter b (eccentric='b'); layout "
+                                 f"{car.name!r} has parameters {', '.join(car.strut.symbols)}")
+        object.__setattr__(self, "layout", car)
         params = dict(self.params or {})
         for key in VARIABLES + ("b",):
             if key in params:

@@ -127,7 +127,8 @@ def time_response_plot(sim, labels=None, *, responses=OUTPUTS, axes=None, **line
         if lab not in sim.outputs:
             raise ParameterError("labels", lab, f"must be among {list(sim.outputs)}")
     if np.ndim(sim.zr) != 1:
-        raise ParameterError("sim", "replicates", "draw a single replicate (n_replicates=None)")
+        raise ParameterError("sim", f"{np.shape(sim.zr)[0]} replicates",
+                             "draw a single replicate (n_replicates=None)")
     fig, axes = _axes(axes, len(responses), (7, 2.4 * len(responses)), sharex=True)
     for lab in labels:
         for ax, name in zip(axes, responses):

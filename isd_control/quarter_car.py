@@ -134,6 +134,18 @@ def car_polynomials(num, den, ms, mu, kt):
     return _cancel_s(P, [n_ba, n_sws, n_dtl])
 
 
+def _check_representable(values, P, nums):
+    """Refuse values whose model coefficients overflow float64 (they would give inf/NaN)."""
+    for poly in [P] + list(nums):
+        for x in poly:
+            if not _poly.is_zero(x) and not np.all(np.isfinite(x)):
+                big = {k: v for k, v in values.items() if np.any(np.abs(np.asarray(v)) > 1e60)}
+                raise ParameterError("params", big or values,
+                                     "the model's polynomial coefficients overflow float64 "
+                                     "for these values (products of the parameters exceed "
+                                     "~1e308): out of the representable range")
+
+
 def _cancel_s(P, nums):
     """Cancel the power of s common to the denominator and every numerator."""
     j = _poly.trailing_zeros([P] + nums)
@@ -346,6 +358,13 @@ class QuarterCar:
                 raise ParameterError(sym, None, f"needs a value (layout {self.name!r} "
                                      "has no default for it)")
         values.update(self.strut.check_values(values))
+        shapes = {k: np.shape(v) for k, v in values.items() if np.ndim(v)}
+        if len(set(shapes.values())) > 1:
+            try:
+                np.broadcast_shapes(*shapes.values())
+            except ValueError:
+                raise ParameterError("params", shapes, "arrays do not broadcast together "
+                                     "(numpy rules: trailing axes equal or 1)") from None
         if scalar:
             for key, v in values.items():
                 if np.ndim(v) != 0:
@@ -381,6 +400,7 @@ class QuarterCar:
             raise ParameterError("input", input, "must be 'noise' or 'displacement'")
         num, den = self.strut.admittance_polynomials(values, exact=exact)
         P, nums = car_polynomials(num, den, values["ms"], values["mu"], values["kt"])
+        _check_representable(values, P, nums)
         if input == "noise":
             P, nums = _with_road(P, nums, road if road is not None else RoadModel())
         return P, nums

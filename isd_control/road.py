@@ -21,7 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.signal
 
-from .errors import ParameterError, check_nonnegative, check_positive
+from .errors import (ParameterError, ParameterTypeError, check_choice, check_nonnegative,
+                     check_positive)
 from .paper_data import EQ10_NOISE_FACTOR, ROAD_CUTOFF
 
 __all__ = ["RoadModel", "ISO8608_CLASSES", "ROAD_GAINS"]
@@ -72,12 +73,16 @@ class RoadModel:
     gain: str = "iso8608"
 
     def __post_init__(self):
-        check_positive("gq", self.gq, "m^3/cycle")
-        check_positive("v", self.v, "m/s")
-        check_positive("n0", self.n0, "cycle/m")
-        check_nonnegative("cutoff", self.cutoff, "1/m")
-        if self.gain not in ROAD_GAINS:
-            raise ParameterError("gain", self.gain, f"must be one of {ROAD_GAINS}")
+        for name, check, unit in (("gq", check_positive, "m^3/cycle"), ("v", check_positive, "m/s"),
+                                  ("n0", check_positive, "cycle/m"),
+                                  ("cutoff", check_nonnegative, "1/m")):
+            value = getattr(self, name)
+            checked = check(name, value, unit)
+            if np.ndim(checked) != 0:
+                raise ParameterTypeError(name, value, "must be a single number (sweep roads "
+                                         "with sweep(..., v=[...]) instead)")
+            object.__setattr__(self, name, float(checked))
+        check_choice("gain", self.gain, ROAD_GAINS)
 
     @classmethod
     def iso8608(cls, road_class="C", v=20.0, **kwargs):

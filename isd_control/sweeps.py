@@ -22,7 +22,7 @@ import os
 import numpy as np
 
 from ._progress import Progress
-from .errors import ParameterError, ParameterTypeError
+from .errors import ParameterError, ParameterTypeError, check_count, check_path
 from .h2 import h2_rms
 from .layouts import as_car
 from .quarter_car import OUTPUTS
@@ -87,7 +87,7 @@ def _spec(car, base, axes, road, chunk_size):
     names = list(axes)
     for name in names:
         if name not in car.parameter_names and name not in ROAD_AXES:
-            raise ParameterError(name, "axis", f"unknown sweep axis for layout {car.name!r}; "
+            raise ParameterError(name, axes[name], f"unknown sweep axis for layout {car.name!r}; "
                                  f"allowed: {', '.join(car.parameter_names + ROAD_AXES)}")
     coords = {}
     for name, values in axes.items():
@@ -105,10 +105,8 @@ def _spec(car, base, axes, road, chunk_size):
             raise ParameterError(name, values, "an axis must be a non-empty 1-D array")
         coords[name] = vals
     if "gq" in coords and "road_class" in coords:
-        raise ParameterError("gq", "axis", "give gq or road_class, not both")
-    chunk_size = int(chunk_size)
-    if chunk_size < 1:
-        raise ParameterError("chunk_size", chunk_size, "must be >= 1")
+        raise ParameterError("gq", axes["gq"], "give gq or road_class as an axis, not both")
+    chunk_size = check_count("chunk_size", chunk_size, 1)
     # validate the base parameters and every axis value (each axis on its own)
     car.resolve(base)
     for k, v in coords.items():
@@ -204,6 +202,8 @@ def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=Non
     total = int(np.prod(shape))
     bounds = [(s, min(s + spec["chunk_size"], total)) for s in range(0, total, spec["chunk_size"])]
     names = _quantities(spec)
+    if store is not None:
+        store = check_path("store", store)
     check_sweep_size(shape, len(names), store)
     st = None
     if store is not None:

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from .errors import ParameterError, ParameterTypeError, check_finite, check_positive
+from .errors import (ParameterError, ParameterTypeError, check_count, check_finite, check_positive,
+                     check_seed)
 from .h2 import RMSResult
 from .layouts import as_car, design_list
 from .quarter_car import OUTPUTS
@@ -76,12 +77,12 @@ def _sqrt_psd(Q):
     return V * np.sqrt(np.clip(lam, 0.0, None))
 
 
-def _check_timing(duration, dt, A):
+def _check_timing(duration, dt, A, designs):
     duration = float(check_positive("duration", duration, "s"))
     dt = float(check_positive("dt", dt, "s"))
     lam = np.linalg.eigvals(A)
     if np.any(lam.real >= -1e-12 * np.maximum(np.abs(lam), 1.0)):
-        raise ParameterError("params", "unstable", "the car is not asymptotically stable "
+        raise ParameterError("params", [d[2] for d in designs], "the car is not asymptotically stable "
                              "(for example c = 0): its random response has no stationary RMS")
     tau = 1.0 / np.min(-lam.real)
     if duration < 5 * tau:
@@ -157,7 +158,10 @@ def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replic
     if not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
     A, B, C = _joint_system(designs, road)
-    duration, dt = _check_timing(duration, dt, A)
+    duration, dt = _check_timing(duration, dt, A, designs)
+    seed = check_seed("seed", seed)
+    if n_replicates is not None:
+        n_replicates = check_count("n_replicates", n_replicates, 1)
     x, t = _sample_states(A, B, duration, dt, seed, n_replicates)
     y = x @ C.T                       # (..., n_t, 3 * n_designs)
     zr = x[..., 0]
@@ -227,7 +231,7 @@ def road_response(layout, params, t, zr):
         raise ParameterError("zr", np.shape(zr), f"must be 1-D and match t ({np.shape(t)})")
     dts = np.diff(t)
     if np.any(dts <= 0) or np.ptp(dts) > 1e-9 * max(dts[0], 1e-300) * len(t):
-        raise ParameterError("t", "spacing", "must be strictly increasing and equally spaced")
+        raise ParameterError("t", t, "must be strictly increasing and equally spaced")
     car = as_car(layout)
     sys = car.system(params, input="displacement")
     dsys = control.c2d(sys, float(dts.mean()), method="foh")
@@ -335,9 +339,7 @@ def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, 
     >>> bool(abs(mc.body_acceleration / ref.body_acceleration - 1) < 0.05)
     True
     """
-    n_replicates = int(n_replicates)
-    if n_replicates < 2:
-        raise ParameterError("n_replicates", n_replicates, "must be >= 2 for a standard error")
+    n_replicates = check_count("n_replicates", n_replicates, 2)
     car = as_car(layout)
     sim = simulate([(car.name, car, params)], road, duration, dt, seed=seed,
                    n_replicates=n_replicates)

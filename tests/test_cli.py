@@ -71,7 +71,7 @@ def test_rms_json_matches_h2_rms(run):
     (["rms", "series", "--set", "zeta=3"], "'zeta'"),
     (["rms", "hydraulic"], "'layout'"),
     (["rms", "series", "--set", "e=0.01", "b=300"], "'b'"),
-    (["rms", "passive", "--road-class", "Q"], "'road_class'"),
+    (["rms", "passive", "--road-class", "Q"], "--road-class"),
     (["sweep", "series", "--axis", "e=0:0.1:x"], "'e'"),
 ])
 def test_bad_values_exit_2_with_one_line(run, args, name):
@@ -127,3 +127,98 @@ def test_console_script_is_registered():
     assert "isd-control" in names
 
 
+
+
+@pytest.mark.parametrize("args, name", [
+    (["rms", "series", "--set", "e=1e200"], "'e'"),           # inertance overflows float64
+    (["rms", "series", "--set", "e=1e308"], "'e'"),
+    (["rms", "series", "--set", "p=1e-300"], "'p'"),
+    (["rms", "passive", "--set", "c=1e308"], "'params'"),     # the model's coefficients overflow
+    (["rms", "series", "--set", "c=nan"], "'c'"),
+    (["optimize", "series", "--seed", "-1"], "--seed"),
+    (["optimize", "passive", "--stall", "5"], "'layout'"),
+    (["optimize", "series", "--stall", "0"], "--stall"),
+    (["rms", "series", "--set", "p=0.01", "p=0.02"], "'p'"),
+    (["sweep", "series", "--axis", "e=0:0.1:3", "--axis", "e=0:0.1:4"], "'e'"),
+    (["sweep", "series", "--set", "e=0.01", "--axis", "e=0:0.1:3"], "'e'"),
+    (["sweep", "series", "--axis", "e=0:0.1:1000000000"], "'axes'"),
+    (["sweep", "series", "--axis", "e=0:0.1:2000", "--axis", "p=0.005:0.03:2000",
+      "--axis", "c=0:4000:100"], "'axes'"),
+    (["peaks", "passive", "--speed", "-5"], "--speed"),       # peaks take no road options
+    (["rms", "passive", "--speed", "-5"], "'v'"),
+    (["rms", "passive", "--road-class", "Z"], "--road-class"),
+    (["peaks", "passive", "--set", "c=1e308"], "'params'"),
+])
+def test_user_mistakes_exit_2_with_one_line_and_no_traceback(run, args, name):
+    proc = run(*args)
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and name in lines[0], proc.stderr
+    assert "Traceback" not in proc.stderr and proc.stdout == ""
+
+
+def test_outputs_are_checked_before_computing(run, tmp_path, monkeypatch):
+    import isd_control.sweeps
+    calls = []
+    monkeypatch.setattr(isd_control.sweeps, "_evaluate_chunk",
+                        lambda *a: calls.append(a) or pytest.fail("computed before checking"))
+    f = tmp_path / "a_file"
+    f.write_text("x")
+    for opt in ("--out", "--store"):
+        proc = run("sweep", "passive", "--axis", "c=100,200", opt, str(f), "--no-progress")
+        assert proc.returncode == 2 and opt.lstrip("-") in proc.stderr and "existing file" in proc.stderr
+        proc = run("sweep", "passive", "--axis", "c=100,200", opt, str(f / "sub"), "--no-progress")
+        assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
+    assert not calls
+    proc = run("reproduce", "--out", str(f), "--quick", "--no-progress")
+    assert proc.returncode == 2 and "'out'" in proc.stderr and "existing file" in proc.stderr
+
+
+def test_an_internal_error_exits_1_with_a_hint_and_traceback_on_request(run, monkeypatch):
+    import isd_control.h2
+    def broken(*a, **k):
+        raise RuntimeError("a bug")
+    monkeypatch.setattr(isd_control.h2, "h2_rms", broken)
+    proc = run("rms", "passive")
+    assert proc.returncode == 1
+    assert proc.stderr.strip().splitlines() == [
+        "isd-control: internal error: RuntimeError: a bug (rerun with --traceback for details, "
+        "and please report it)"]
+    with pytest.raises(RuntimeError, match="a bug"):
+        main(["--traceback", "rms", "passive"])
+
+
+def test_json_is_strict_with_null_for_unbounded(run):
+    for args in (["rms", "passive", "--set", "c=0", "--json"],
+                 ["peaks", "passive", "--set", "c=0", "--json"],
+                 ["sweep", "passive", "--axis", "c=0,500", "--json", "--no-progress"]):
+        out = run(*args, check=True).stdout
+        assert "Infinity" not in out and "NaN" not in out
+        json.loads(out, parse_constant=lambda c: pytest.fail(f"non-strict JSON constant {c}"))
+    data = json.loads(run("rms", "passive", "--set", "c=0", "--json").stdout)
+    assert data == {k: None for k in isd.OUTPUTS}
+    peaks = json.loads(run("peaks", "passive", "--set", "c=0", "--json").stdout)
+    assert peaks["body_acceleration"]["low"]["gain"] is None
+    # the undamped car's gain is unbounded at its body mode, which the peak names
+    assert peaks["body_acceleration"]["low"]["frequency_hz"] == pytest.approx(
+        isd.natural_frequencies("passive", {"c": 0.0})[0], rel=1e-9)
+
+
+def test_version_and_help_for_every_option(run):
+    proc = run("--version")
+    assert proc.returncode == 0 and proc.stdout.strip() == f"isd-control {isd.__version__}"
+    from isd_control.cli import build_parser
+    parser = build_parser()
+    subparsers = [a for a in parser._actions if isinstance(a, __import__("argparse")._SubParsersAction)]
+    parsers = [parser] + list(subparsers[0].choices.values())
+    for p in parsers:
+        for action in p._actions:
+            if action.dest in ("help", "command"):
+                continue
+            assert action.help, f"{p.prog}: {action.option_strings or action.dest} has no help"
+
+
+def test_progress_in_a_log_has_no_carriage_returns(run):
+    proc = run("optimize", "series", "--stall", "5", "--seed", "1")
+    assert proc.returncode == 0
+    assert "\r" not in proc.stderr and "GA series: generation" in proc.stderr
