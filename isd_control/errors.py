@@ -1,6 +1,6 @@
 """Exceptions raised for bad input: they name the parameter, its value and what is allowed."""
 
-__all__ = ["ParameterError", "ParameterTypeError", "check_positive", "check_nonnegative",
+__all__ = ["ParameterError", "ParameterTypeError", "AccuracyWarning", "check_positive", "check_nonnegative",
            "check_finite", "check_count", "check_seed", "check_choice", "check_path"]
 
 import math
@@ -62,6 +62,16 @@ class ParameterTypeError(TypeError):
     def __init__(self, name, value, allowed):
         self.name, self.value, self.allowed = name, value, allowed
         super().__init__(f"parameter {name!r} = {_show(value)}: {allowed}")
+
+
+class AccuracyWarning(UserWarning):
+    """A computation route was not accurate for a design, and a more accurate route was used.
+
+    Examples
+    --------
+    >>> issubclass(AccuracyWarning, UserWarning)
+    True
+    """
 
 
 def _show(value):

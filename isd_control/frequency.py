@@ -160,15 +160,27 @@ def natural_frequencies(layout, params=None):
     values = car.resolve(params, scalar=True)
     lossless = QuarterCar(_without_dampers(car.strut), car.defaults, car.name)
     den, _ = lossless.polynomials(values, input="displacement")
-    roots = np.roots(np.trim_zeros(_poly.to_array(den), "f"))
+    roots = _roots(_poly.to_array(den), values)
     scale = np.max(np.abs(roots))
     w = np.sort(roots[(roots.imag > 0) & (np.abs(roots) > 1e-9 * scale)].imag)
     return w / (2 * np.pi)
 
 
+def _roots(den, values):
+    """Roots of a scalar polynomial; parameters too extreme for them are a named error."""
+    coeffs = np.trim_zeros(np.asarray(den, dtype=float), "f")
+    with np.errstate(all="ignore"):
+        monic = coeffs / coeffs[0] if coeffs.size else coeffs
+    if not np.all(np.isfinite(monic)):
+        raise ParameterError("params", values if values is not None else "these values",
+                             "out of the representable range: the car's characteristic "
+                             "polynomial overflows float64 when normalized")
+    return np.roots(coeffs)
+
+
 def _marginal_frequencies(den):
     """(frequency [Hz], root) of the poles on the imaginary axis (undamped modes), Im > 0."""
-    roots = np.roots(np.trim_zeros(den, "f"))
+    roots = _roots(den, None)
     scale = max(np.max(np.abs(roots)), 1e-300) if roots.size else 1.0
     on_axis = (np.abs(roots.real) <= 1e-9 * np.maximum(np.abs(roots), 1e-12 * scale)) & \
         (roots.imag > 1e-9 * scale)
@@ -314,6 +326,7 @@ def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000
                     lf, g2 = float(logf[i]), float(g[i])
             else:
                 lf, g2 = float(logf[i]), float(g[i])
-            peaks.append(Peak(10.0 ** lf, float(np.sqrt(g2)), bool(interior)))
+            peaks.append(Peak(min(max(10.0 ** lf, f_min), f_max), float(np.sqrt(g2)),
+                              bool(interior)))
         out[name] = PeakPair(*peaks)
     return out

@@ -29,11 +29,14 @@ from .quarter_car import OUTPUT_UNITS, OUTPUTS
 from .road import RoadModel
 
 __all__ = ["RMSResult", "h2_rms", "h2_variance_statespace", "h2_variance_polynomial",
-           "variance_from_polynomials"]
+           "variance_from_polynomials", "variances_checked", "variance_exact", "EXACT_DIGITS",
+           "COND_SAFE", "ERROR_TOL", "MARGIN_TOL"]
 
 _CHUNK = 1 << 16
 _DEFAULT_ROAD = RoadModel()
-_METHODS = ("fast", "control")
+_METHODS = ("fast", "control", "exact")
+#: Working precision of ``method="exact"`` [decimal digits].
+EXACT_DIGITS = 60
 
 
 @dataclass(frozen=True)
@@ -198,7 +201,122 @@ def variance_from_polynomials(den, nums):
     -------
     list
         One variance (float or array) per numerator; ``inf`` where unbounded.
+
+    Examples
+    --------
+    >>> variance_from_polynomials((1.0, 2.0), [(3.0,)])     # 9 / (2 * 2)
+    [2.25]
     """
+    return _core(den, nums)[0]
+
+
+#: Below this cancellation ratio of the Routh pivots (scale / pivot) the float64 recursion
+#: was measured accurate to 2e-13 relative (tests/test_accuracy.py); above it, the rounding
+#: sensitivity is estimated by a rerun on perturbed coefficients.
+COND_SAFE = 100.0
+#: Estimated relative error beyond which a design is recomputed exactly.
+ERROR_TOL = 1e-11
+#: A Routh pivot within this fraction of its scale has an undecided sign in float64.
+MARGIN_TOL = 1e-6
+
+
+def variances_checked(den, nums):
+    """Fast variances and, per entry, whether float64 cannot vouch for them.
+
+    An entry is suspect when a Routh pivot is within :data:`MARGIN_TOL` of zero
+    relative to its scale (stability undecided by the arithmetic), or when its
+    pivots cancel by more than :data:`COND_SAFE` and a rerun on coefficients
+    perturbed at rounding level (8 ulp, alternating signs) moves the result by more
+    than :data:`ERROR_TOL`.
+
+    Parameters
+    ----------
+    den, nums
+        As for :func:`variance_from_polynomials`.
+
+    Returns
+    -------
+    variances : list
+        As :func:`variance_from_polynomials`.
+    suspect : bool or ndarray
+        Broadcast over the batch.
+
+    Examples
+    --------
+    >>> v, bad = variances_checked((1.0, 2.0), [(3.0,)])
+    >>> v, bool(bad)
+    ([2.25], False)
+    """
+    out, stable, margin = _core(den, nums)
+    # margin: the smallest pivot over its scale (for a stable entry the cancellation ratio
+    # is 1/margin), or for an unstable entry its first failing pivot
+    if np.ndim(margin) == 0:                   # one design
+        margin = float(margin)
+        if not stable:
+            return out, not margin <= -MARGIN_TOL
+        if margin >= MARGIN_TOL and not margin < 1.0 / COND_SAFE:
+            return out, False
+        return out, bool(not margin >= MARGIN_TOL or _moved(den, nums, out))
+    with np.errstate(invalid="ignore"):
+        near = ~(np.abs(margin) >= MARGIN_TOL)         # undecided sign (NaN counts as near)
+        check = stable & ~near & (margin < 1.0 / COND_SAFE)
+    if not np.any(check):
+        return out, near
+    shape = np.shape(stable)
+    suspect = np.array(near)
+
+    def sub(p, at):
+        return tuple(x if _poly.is_zero(x) or np.ndim(x) == 0 else np.broadcast_to(x, shape)[at]
+                     for x in p)
+
+    at = np.nonzero(check)                     # rerun only the entries to check
+    sub_out = [np.broadcast_to(v, shape)[at] for v in out]
+    suspect[at] = _moved(sub(den, at), [sub(n, at) for n in nums], sub_out)
+    return out, suspect
+
+
+#: Sign patterns of the rounding-level perturbations (fixed, so results are reproducible):
+#: one row per pattern, one column per coefficient of the denominator then the numerators.
+_SIGNS = np.random.default_rng(20261214).choice([-1.0, 1.0], size=(4, 64))
+
+
+def _moved(den, nums, out):
+    """Whether reruns on coefficients perturbed by 8 ulp move a variance beyond ERROR_TOL.
+
+    Four fixed pseudo-random sign patterns over all coefficients run in one pass, stacked
+    along a batch axis of four times the size.
+    """
+    ulp8 = 8 * 2.220446049250313e-16
+    size = int(np.size(out[0]))
+    n_pat = _SIGNS.shape[0]
+    col = iter(range(_SIGNS.shape[1] * 4))
+
+    def bumped(p):
+        cols = []
+        for x in p:
+            j = next(col) % _SIGNS.shape[1]
+            if _poly.is_zero(x):
+                cols.append(x)
+                continue
+            x = np.broadcast_to(x, (size,))
+            cols.append(np.concatenate([x * (1.0 + _SIGNS[k, j] * ulp8) for k in range(n_pat)]))
+        return tuple(cols)
+
+    alt = _core(bumped(den), [bumped(n) for n in nums])[0]
+    moved = np.zeros(size, bool)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        for v, w in zip(out, alt):
+            v = np.broadcast_to(v, (size,))
+            for k in range(n_pat):
+                part = w[k * size:(k + 1) * size]
+                same_inf = np.isinf(v) & np.isinf(part)
+                rel = np.where(same_inf, 0.0, np.abs(part / v - 1.0))
+                moved |= ~(rel <= ERROR_TOL)
+    return moved if np.ndim(out[0]) else bool(moved[0])
+
+
+def _core(den, nums):
+    """Variances, Routh stability and the smallest pivot over its scale (see variances_checked)."""
     den = list(_poly.trim(den))
     n1 = max([len(den)] + [len(b) for b in nums])
     den = [_value(x) for x in _poly.pad_front(den, n1)]
@@ -219,41 +337,98 @@ def variance_from_polynomials(den, nums):
     full = [np.broadcast_to(x, shape) for x in den]
     fulln = [[np.broadcast_to(y, shape) for y in b] for b in nums]
     out = [np.empty(shape) for _ in nums]
+    stable, margin = np.empty(shape, bool), np.empty(shape)
     for mask in (~zero, zero):
         mask = np.broadcast_to(mask, shape)
         if not mask.any():
             continue
         sub_d = [x[mask] for x in full]
         sub_n = [[y[mask] for y in b] for b in fulln]
-        res = variance_from_polynomials(tuple(sub_d), [tuple(b) for b in sub_n])
+        res, st, m = _core(tuple(sub_d), [tuple(b) for b in sub_n])
         for o, r in zip(out, res):
             o[mask] = r
-    return out
+        stable[mask], margin[mask] = st, m
+    return out, stable, margin
 
 
 def _drop_lead(den, nums):
     """Leading coefficient zero: lower the degree; a numerator of full degree is unbounded."""
     if len(den) == 1:
-        return [_where(b[0] == 0, 0.0, np.inf) for b in nums]
+        return [_where(b[0] == 0, 0.0, np.inf) for b in nums], True, np.inf
     feed = [b[0] != 0 for b in nums]
-    res = variance_from_polynomials(tuple(den[1:]), [tuple(b[1:]) for b in nums])
-    return [_where(f, np.inf, r) for f, r in zip(feed, res)]
+    res, stable, margin = _core(tuple(den[1:]), [tuple(b[1:]) for b in nums])
+    return [_where(f, np.inf, r) for f, r in zip(feed, res)], stable, margin
 
 
 def _astrom_tuples(a, bs):
     """Åström's recursion; a[0] != 0 everywhere, len(b) == len(a) for each b."""
+    if all(type(x) is float for x in a) and all(type(y) is float for b in bs for y in b):
+        return _astrom_scalar(a, bs)
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        return _astrom_body(a, bs)
+        return _astrom_array(a, bs)
 
 
-def _astrom_body(a, bs):
+def _astrom_scalar(a, bs):
+    """The recursion for one design in plain floats; stops at the first failing pivot
+    (whose ratio to its scale is then returned as the margin)."""
+    inf = math.inf
+    n = len(a) - 1
+    feed = [b[0] != 0 for b in bs]
+    if n == 0:
+        return [inf if f else 0.0 for f in feed], True, inf
+    a0 = a[0]
+    a = [x / a0 for x in a]
+    bs = [[y / a0 for y in b[1:]] for b in bs]
+    try:
+        ws = abs(a[-1]) ** (1.0 / n)
+    except OverflowError:
+        ws = inf
+    if not 0.0 < ws < inf:
+        ws = 1.0
+    inv, f = 1.0 / ws, 1.0
+    for i in range(n + 1):
+        a[i] *= f
+        if i < n:
+            for b in bs:
+                b[i] *= f * inv
+        f *= inv
+    scale = [abs(x) for x in a]
+    margin = inf
+    totals = [0.0] * len(bs)
+    for k in range(n, 0, -1):
+        a1, s1 = a[1], scale[1]
+        ratio = a1 / s1 if s1 > 0 else (0.0 if a1 == 0 else math.copysign(inf, a1))
+        if ratio < margin:
+            margin = ratio
+        if not a1 > _PIVOT_RTOL * s1 or not math.isfinite(a1):
+            return [inf] * len(bs), False, ratio
+        alpha = a[0] / a1
+        h = 0.5 / alpha
+        betas = [b[0] / a1 for b in bs]
+        for i, beta in enumerate(betas):
+            totals[i] += beta * beta * h
+        if k == 1:
+            break
+        aa = abs(alpha)
+        for i in range(1, k - 1, 2):
+            a[i + 1] -= alpha * a[i + 2]
+            scale[i + 1] += aa * scale[i + 2]
+        for b, beta in zip(bs, betas):
+            for i in range(1, k - 1, 2):
+                b[i + 1] -= beta * a[i + 2]
+        a, scale = a[1:k + 1], scale[1:k + 1]
+        bs = [b[1:k] for b in bs]
+    return [inf if fd else t * ws for t, fd in zip(totals, feed)], True, margin
+
+
+def _astrom_array(a, bs):
     n = len(a) - 1
     inf = float("inf")
     # A numerator of the denominator's degree: direct feedthrough, unbounded.
     feed = [b[0] != 0 for b in bs]
     bs = [b[1:] for b in bs]
     if n == 0:
-        return [_where(f, inf, 0.0) for f in feed]
+        return [_where(f, inf, 0.0) for f in feed], True, inf
     a0 = a[0]
     a = [x / a0 for x in a]
     bs = [[y / a0 for y in b] for b in bs]
@@ -271,9 +446,12 @@ def _astrom_body(a, bs):
         f = f * inv
     scale = [abs(x) for x in a]
     stable = True
+    margin = inf
     totals = [0.0] * len(bs)
     for k in range(n, 0, -1):
         a1 = a[1]
+        # the smallest pivot over its scale, frozen at the first failing one
+        margin = _where(stable, np.minimum(margin, a1 / scale[1]), margin)
         stable = stable & (a1 > _PIVOT_RTOL * scale[1])
         # Once unstable, an entry's values no longer matter: keep them finite.
         a1 = _where(stable, a1, 1.0)
@@ -299,7 +477,178 @@ def _astrom_body(a, bs):
                 nb.append(b[i + 1] - beta * a[i + 2] if i % 2 else b[i + 1])
             new_bs.append(nb)
         a, scale, bs = new_a, new_s, new_bs
-    return [_where(f, inf, _where(stable, t * ws, inf)) for t, f in zip(totals, feed)]
+    return [_where(f, inf, _where(stable, t * ws, inf)) for t, f in zip(totals, feed)], stable, margin
+
+
+def variance_exact(car, values, road=None, digits=EXACT_DIGITS, *, cancel=False):
+    """Output variances of one resolved design in high-precision arithmetic (the reference).
+
+    The same model polynomials (:meth:`QuarterCar.polynomials`) are formed from the
+    parameter values converted exactly to mpmath numbers, and Åström's recursion runs
+    at `digits` decimal digits (with the same frequency scaling), so the result is exact
+    to far beyond float64 for the float inputs given (a pivot below 10^-(digits - 10) of
+    its scale counts as zero: marginal stability).
+
+    Parameters
+    ----------
+    car : QuarterCar
+    values : mapping
+        Scalar output of :meth:`QuarterCar.resolve`.
+    road : RoadModel, optional
+    digits : int
+        Working precision [decimal digits].
+    cancel : bool
+        Form the polynomials in float64 with the shared factors of parallel and
+        series branches cancelled numerically (as the control path does), then run
+        the recursion at `digits`: for a design whose uncancelled model has a
+        common factor on the imaginary axis.
+
+    Returns
+    -------
+    list of mpmath.mpf
+        One variance per output of :data:`OUTPUTS` (``mpmath.inf`` where unbounded).
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> car = isd.get_layout("passive")
+    >>> v = variance_exact(car, car.resolve(scalar=True))
+    >>> float(v[0]) ** 0.5                   # RMS body acceleration [m/s^2]
+    1.3217472...
+    """
+    import mpmath
+    road = road if road is not None else _DEFAULT_ROAD
+    with mpmath.workdps(int(digits)):
+        if cancel:
+            den, nums = car.polynomials({k: float(v) for k, v in values.items()}, road, exact=True)
+            den = [x if _poly.is_zero(x) else mpmath.mpf(float(x)) for x in den]
+            nums = [[x if _poly.is_zero(x) else mpmath.mpf(float(x)) for x in b] for b in nums]
+        else:
+            mv = {k: mpmath.mpf(float(v)) for k, v in values.items()}
+            den, nums = car.polynomials(mv, road)
+        den = [mpmath.mpf(0) if _poly.is_zero(x) else x for x in den]
+        nums = [[mpmath.mpf(0) if _poly.is_zero(x) else x for x in b] for b in nums]
+        n1 = max([len(den)] + [len(b) for b in nums])
+        den = [mpmath.mpf(0)] * (n1 - len(den)) + den
+        nums = [[mpmath.mpf(0)] * (n1 - len(b)) + b for b in nums]
+        tiny = mpmath.mpf(10) ** (10 - int(digits))
+        out, pivot = _astrom_exact(den, nums, tiny)
+    if pivot is not None and pivot != 0 and digits < 3 * EXACT_DIGITS:
+        # a failing pivot that is tiny but not zero: decide it at three times the precision
+        # (a structural zero, such as c = 0, is exactly 0 and stays unbounded)
+        return variance_exact(car, values, road, 3 * int(digits), cancel=cancel)
+    return [+v for v in out]
+
+
+def _astrom_exact(a, bs, tiny):
+    """Åström's recursion on scalar high-precision numbers; inf where unbounded.
+
+    Returns the variances and the failing pivot over its scale (None if all passed).
+    """
+    import mpmath
+    while len(a) > 1 and a[0] == 0:          # a parameter at zero lowers the degree
+        if any(b[0] != 0 for b in bs):
+            feed = [b[0] != 0 for b in bs]
+            rest, pivot = _astrom_exact(a[1:], [b[1:] for b in bs], tiny)
+            return [mpmath.inf if f else r for f, r in zip(feed, rest)], pivot
+        a, bs = a[1:], [b[1:] for b in bs]
+    n = len(a) - 1
+    feed = [b[0] != 0 for b in bs]
+    if n == 0:
+        return [mpmath.inf if f else mpmath.mpf(0) for f in feed], None
+    a0 = a[0]
+    a = [x / a0 for x in a]
+    bs = [[y / a0 for y in b[1:]] for b in bs]
+    # frequency scaling s = ws s~ (root magnitudes near one), as on the fast path
+    ws = abs(a[-1]) ** (mpmath.mpf(1) / n) if a[-1] != 0 else mpmath.mpf(1)
+    a = [x / ws ** i for i, x in enumerate(a)]
+    bs = [[y / ws ** (j + 1) for j, y in enumerate(b)] for b in bs]
+    scale = [abs(x) for x in a]
+    totals = [mpmath.mpf(0)] * len(bs)
+    for k in range(n, 0, -1):
+        a1 = a[1]
+        if not a1 > tiny * max(scale[1], tiny):
+            return [mpmath.inf] * len(bs), (a1 / scale[1] if scale[1] else a1)
+        alpha = a[0] / a1
+        betas = [b[0] / a1 for b in bs]
+        for i, beta in enumerate(betas):
+            totals[i] += beta * beta / (2 * alpha)
+        if k == 1:
+            break
+        new_a, new_s = [], []
+        for i in range(k):
+            if i % 2 and i + 2 <= k:
+                new_a.append(a[i + 1] - alpha * a[i + 2])
+                new_s.append(scale[i + 1] + abs(alpha) * scale[i + 2])
+            else:
+                new_a.append(a[i + 1])
+                new_s.append(scale[i + 1])
+        bs = [[b[i + 1] - beta * a[i + 2] if i % 2 else b[i + 1] for i in range(k - 1)]
+              for b, beta in zip(bs, betas)]
+        a, scale = new_a, new_s
+    return [mpmath.inf if f else t * ws for f, t in zip(feed, totals)], None
+
+
+#: Relative agreement below which a control-path variance is accepted without the exact route.
+CONTROL_TOL = 1e-8
+
+
+def _disagree(x, y, tol):
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if np.any(np.isinf(x) != np.isinf(y)) or np.any(np.isnan(x)):
+        return True
+    fin = np.isfinite(y)
+    scale = np.maximum(np.abs(y[fin]), 1e-300)
+    return bool(np.any(np.abs(x[fin] - y[fin]) > tol * scale))
+
+
+def _control_checked(car, values, road, lyap_method):
+    """The python-control variance of one design, never silently wrong.
+
+    The state space and Lyapunov Gramian give the value; it is accepted when it agrees
+    with the checked fast value to :data:`CONTROL_TOL`, else compared with the exact
+    route: if it is off (or the Lyapunov solver failed), the exact value is returned with
+    an :class:`isd_control.errors.AccuracyWarning`.
+    """
+    import warnings
+    from .errors import AccuracyWarning
+    try:
+        A, B, C, D = car.statespace_matrices(values, road)
+        v = h2_variance_statespace(A, B, C, D, lyap_method=lyap_method)
+        failure = None
+    except (ParameterError, ParameterTypeError):
+        raise
+    except Exception as exc:                # slycot's SlycotError, LinAlgError, ...
+        v, failure = None, f"the Lyapunov solver failed ({type(exc).__name__}: {exc})"
+    if v is not None:
+        den, nums = car.polynomials(values, road)
+        ref, suspect = variances_checked(den, nums)
+        if not suspect and not _disagree(v, ref, CONTROL_TOL):
+            return v
+    exact = _exact_fallback(car, values, road)
+    if v is not None and not _disagree(v, exact, CONTROL_TOL):
+        return v
+    if failure is None:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            err = np.nanmax(np.abs(np.asarray(v) / exact - 1.0))
+        failure = f"relative error {err:.1e} against the exact route"
+    warnings.warn(f"method='control' is ill-conditioned for this design of {car.name!r} "
+                  f"({failure}); returning the exact value", AccuracyWarning, stacklevel=3)
+    return exact
+
+
+def _exact_fallback(car, values, road):
+    """The exact route for one design; where it finds the uncancelled model unbounded, the
+    same with shared branch factors cancelled (finite there only if they were common)."""
+    v = np.array([float(x) for x in variance_exact(car, values, road)])
+    if np.any(np.isinf(v)):
+        # only if cancelling shared branch factors really removes one (the degree drops)
+        plain = len(_poly.trim(car.polynomials(values, road)[0]))
+        cancelled = len(_poly.trim(car.polynomials(values, road, exact=True)[0]))
+        if cancelled < plain:
+            w = np.array([float(x) for x in variance_exact(car, values, road, cancel=True)])
+            v = np.where(np.isinf(v) & np.isfinite(w), w, v)
+    return v
 
 
 def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
@@ -319,10 +668,14 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
         c = 1000 N s/m for the passive one, inferred) and Table 1.
     road : RoadModel, optional
         Road model; default ISO 8608 class C at 20 m/s with the ISO gain.
-    method : {"fast", "control"}
-        ``"fast"``: batched numpy evaluation (Åström's recursion).
-        ``"control"``: python-control state space and Lyapunov Gramian, one
-        parameter set at a time (the reference).
+    method : {"fast", "control", "exact"}
+        ``"fast"``: batched numpy evaluation (Åström's recursion); a design for
+        which float64 cannot vouch (:func:`variances_checked`) is recomputed on
+        the exact route. ``"control"``: python-control state space and Lyapunov
+        Gramian, one parameter set at a time, cross-checked (an ill-conditioned
+        design gives the exact value and an ``AccuracyWarning``). ``"exact"``:
+        the same polynomials in 60-digit arithmetic (:func:`variance_exact`),
+        one design at a time, slow.
     lyap_method : {None, "slycot", "scipy"}
         Lyapunov solver for ``method="control"``.
 
@@ -351,7 +704,9 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
     values = car.resolve(params)
     if method == "fast" and all(type(v) is float for v in values.values()):
         den, nums = car.polynomials(values, road)
-        var = variance_from_polynomials(den, nums)
+        var, suspect = variances_checked(den, nums)
+        if suspect:
+            var = [float(x) for x in _exact_fallback(car, values, road)]
         return RMSResult(*[math.sqrt(v) for v in var], layout=car.name, method=method)
     if all(type(v) is float for v in values.values()):
         shape, size, flat = (), 1, {k: [v] for k, v in values.items()}
@@ -360,17 +715,26 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
         size = int(np.prod(shape))
         flat = {k: np.broadcast_to(v, shape).reshape(-1) for k, v in values.items()}
     var = np.empty((size, len(OUTPUTS)))
-    if method == "control":
+    if method == "exact":
         for i in range(size):
-            A, B, C, D = car.statespace_matrices({k: v[i] for k, v in flat.items()}, road)
-            var[i] = h2_variance_statespace(A, B, C, D, lyap_method=lyap_method)
+            v = variance_exact(car, {k: float(x[i]) for k, x in flat.items()}, road)
+            var[i] = [float(x) for x in v]
+    elif method == "control":
+        for i in range(size):
+            var[i] = _control_checked(car, {k: float(v[i]) for k, v in flat.items()}, road,
+                                      lyap_method)
     else:
         for start in range(0, size, _CHUNK):
             stop = min(start + _CHUNK, size)
             chunk = {k: v[start:stop] for k, v in flat.items()}
             den, nums = car.polynomials(chunk, road)
-            for i, v in enumerate(variance_from_polynomials(den, nums)):
+            out, suspect = variances_checked(den, nums)
+            for i, v in enumerate(out):
                 var[start:stop, i] = v
+            # where float64 cannot vouch for a value, the exact route gives it
+            for j in np.flatnonzero(np.broadcast_to(suspect, (stop - start,))):
+                var[start + j] = _exact_fallback(car, {k: float(v[j]) for k, v in chunk.items()},
+                                                 road)
     rms = np.sqrt(var).reshape(shape + (len(OUTPUTS),))
     cols = [rms[..., i] if shape else float(rms[i]) for i in range(len(OUTPUTS))]
     return RMSResult(*cols, layout=car.name, method=method)

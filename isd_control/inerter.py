@@ -8,6 +8,7 @@ b = I (2π/p)² (eq. 2).
 """
 
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
@@ -52,6 +53,13 @@ def inertance(e, p, m=FLYWHEEL_MASS, r=FLYWHEEL_RADIUS):
     p = check_positive("p", p, "m")
     m = check_positive("m", m, "kg")
     r = check_positive("r", r, "m")
+    if type(e) is float and type(p) is float and type(m) is float and type(r) is float:
+        try:
+            b = (0.5 * m * r * r + m * e * e) * (2.0 * math.pi / p) ** 2
+        except OverflowError:
+            b = math.inf
+        if math.isfinite(b):
+            return b
     with np.errstate(over="ignore", invalid="ignore"):
         e2, r2 = np.square(np.float64(e) if np.ndim(e) == 0 else e), np.square(r)
         b = (0.5 * m * r2 + m * e2) * np.square(2.0 * np.pi / np.asarray(p, dtype=float))

@@ -59,6 +59,21 @@ class Network:
         """Iterate over the elementary springs, dampers and inerters."""
         raise NotImplementedError
 
+    @functools.cached_property
+    def canonical_key(self):
+        """A key equal for networks that differ only in the order and grouping of their
+        series and parallel connections (both commutative and associative).
+
+        Examples
+        --------
+        >>> from isd_control import Spring, Damper, Inerter, parallel, series
+        >>> a = parallel(Spring(), series(Inerter(), Damper()))
+        >>> b = parallel(series(Damper(), Inerter()), Spring())
+        >>> a.canonical_key == b.canonical_key, repr(a) == repr(b)
+        (True, False)
+        """
+        return self._canonical()
+
     @property
     def n_storage(self):
         """int: number of energy-storing elements (springs and inerters)."""
@@ -232,6 +247,10 @@ class _Element(Network):
     def _describe(self):
         return f"{type(self).__name__}({getattr(self, self._attr)!r})"
 
+    def _canonical(self):
+        v = getattr(self, self._attr)
+        return (type(self).__name__, ("sym", v) if isinstance(v, str) else ("num", float(v)))
+
 
 @dataclass(frozen=True, repr=False)
 class Spring(_Element):
@@ -333,6 +352,16 @@ class _Composite(Network):
     def _describe(self):
         return f"{self._joiner}(" + ", ".join(p._describe() for p in self.parts) + ")"
 
+    def _canonical(self):
+        keys = []
+        for p in self.parts:
+            k = p.canonical_key
+            if k[0] == type(self).__name__:          # nested same kind: associativity
+                keys.extend(k[1])
+            else:
+                keys.append(k)
+        return (type(self).__name__, tuple(sorted(keys, key=repr)))
+
     def __repr__(self):
         return self._describe()
 
@@ -340,10 +369,12 @@ class _Composite(Network):
         # Identical parts are combined structurally: m equal admittances in
         # parallel are m Y, in series Y/m. This keeps the degree down without
         # relying on numerical cancellation of their (repeated) factors.
+        # Parts are compared in canonical form: identical up to the order and grouping of
+        # their own series and parallel connections.
         groups = []
         for part in self.parts:
             for g in groups:
-                if g[0] == part:
+                if g[0].canonical_key == part.canonical_key:
                     g[1] += 1
                     break
             else:
@@ -448,6 +479,23 @@ class Series(_Composite):
             dead = dead & (x == 0)
         if np.any(dead):
             den = (np.where(dead, 1.0, den[0]),) + den[1:]
+        # A branch with an open circuit in series (a zero damper or inerter) carries no
+        # force: Y = 0 exactly. Its denominator becomes 1 where it can, so that no
+        # spurious factor (a pole at s = 0, say) is left for the car to share.
+        nvals = [x for x in num if not _poly.is_zero(x)]
+        if nvals and not _poly.is_zero(den[-1]):
+            zero = nvals[0] == 0
+            for x in nvals[1:]:
+                zero = zero & (x == 0)
+            if np.any(zero):
+                new = []
+                for i, x in enumerate(den):
+                    if _poly.is_zero(x):
+                        new.append(x)
+                        continue
+                    y = np.where(zero, 1.0 if i == len(den) - 1 else 0.0, x)
+                    new.append(float(y) if np.ndim(y) == 0 else y)
+                den = tuple(new)
         return num, den
 
 

@@ -26,6 +26,7 @@ then minimal.
 """
 
 from dataclasses import dataclass
+import math
 from types import MappingProxyType
 
 import numpy as np
@@ -39,7 +40,8 @@ from .paper_data import PASSIVE_DAMPING, TABLE1
 from .road import RoadModel
 
 __all__ = ["QuarterCar", "car_polynomials", "simo_statespace", "OUTPUTS", "OUTPUT_UNITS",
-           "DEFAULT_VEHICLE", "PASSIVE_DAMPING", "INERTER_KEYS", "CAR_KEYS", "geometry_keys"]
+           "DEFAULT_VEHICLE", "PASSIVE_DAMPING", "INERTER_KEYS", "CAR_KEYS", "geometry_keys",
+           "VALUE_RANGE"]
 
 #: Names of the three responses, in the order of every array axis of size 3.
 OUTPUTS = ("body_acceleration", "suspension_working_space", "dynamic_tire_load")
@@ -51,6 +53,10 @@ OUTPUT_UNITS = MappingProxyType({"body_acceleration": "m/s^2",
 
 #: Default vehicle: ms, mu [kg], k, kt [N/m] of the paper's Table 1.
 DEFAULT_VEHICLE = MappingProxyType({key: TABLE1[key] for key in ("ms", "mu", "k", "kt")})
+
+#: Supported magnitude of every nonzero parameter value (SI units): outside it the model's
+#: polynomial coefficients under- or overflow float64.
+VALUE_RANGE = (1e-100, 1e100)
 
 #: Parameters of the vehicle body and tire.
 CAR_KEYS = ("ms", "mu", "kt")
@@ -136,14 +142,19 @@ def car_polynomials(num, den, ms, mu, kt):
 
 def _check_representable(values, P, nums):
     """Refuse values whose model coefficients overflow float64 (they would give inf/NaN)."""
+    lead = values["ms"]
+    if not isinstance(lead, (float, np.ndarray, np.floating)):
+        return                             # exact (mpmath) coefficients do not overflow
+    total = 0.0
     for poly in [P] + list(nums):
         for x in poly:
-            if not _poly.is_zero(x) and not np.all(np.isfinite(x)):
-                big = {k: v for k, v in values.items() if np.any(np.abs(np.asarray(v)) > 1e60)}
-                raise ParameterError("params", big or values,
-                                     "the model's polynomial coefficients overflow float64 "
-                                     "for these values (products of the parameters exceed "
-                                     "~1e308): out of the representable range")
+            total = total + x              # inf or NaN if any coefficient is (structural 0 adds 0)
+    if not (math.isfinite(total) if type(total) is float else np.all(np.isfinite(total))):
+        big = {k: v for k, v in values.items() if np.any(np.abs(np.asarray(v)) > 1e60)}
+        raise ParameterError("params", big or values,
+                             "the model's polynomial coefficients overflow float64 for these "
+                             "values (products of the parameters exceed ~1e308): out of the "
+                             "representable range")
 
 
 def _cancel_s(P, nums):
@@ -358,14 +369,24 @@ class QuarterCar:
                 raise ParameterError(sym, None, f"needs a value (layout {self.name!r} "
                                      "has no default for it)")
         values.update(self.strut.check_values(values))
-        shapes = {k: np.shape(v) for k, v in values.items() if np.ndim(v)}
+        lo, hi = VALUE_RANGE
+        for key, v in values.items():
+            if type(v) is float:
+                bad = v != 0.0 and not lo <= abs(v) <= hi
+            else:
+                a = np.abs(v)
+                bad = bool(np.any((a != 0) & ((a < lo) | (a > hi))))
+            if bad:
+                raise ParameterError(key, v, f"is outside the supported range: nonzero values "
+                                     f"from {lo:g} to {hi:g} (SI units)")
+        shapes = {k: np.shape(v) for k, v in values.items() if type(v) is not float and np.ndim(v)}
         if len(set(shapes.values())) > 1:
             try:
                 np.broadcast_shapes(*shapes.values())
             except ValueError:
                 raise ParameterError("params", shapes, "arrays do not broadcast together "
                                      "(numpy rules: trailing axes equal or 1)") from None
-        if scalar:
+        if scalar and shapes:
             for key, v in values.items():
                 if np.ndim(v) != 0:
                     raise ParameterTypeError(key, v, "must be a scalar here (one design; "

@@ -133,7 +133,7 @@ def test_console_script_is_registered():
     (["rms", "series", "--set", "e=1e200"], "'e'"),           # inertance overflows float64
     (["rms", "series", "--set", "e=1e308"], "'e'"),
     (["rms", "series", "--set", "p=1e-300"], "'p'"),
-    (["rms", "passive", "--set", "c=1e308"], "'params'"),     # the model's coefficients overflow
+    (["rms", "passive", "--set", "c=1e308"], "'c'"),          # outside the supported range
     (["rms", "series", "--set", "c=nan"], "'c'"),
     (["optimize", "series", "--seed", "-1"], "--seed"),
     (["optimize", "passive", "--stall", "5"], "'layout'"),
@@ -147,7 +147,8 @@ def test_console_script_is_registered():
     (["peaks", "passive", "--speed", "-5"], "--speed"),       # peaks take no road options
     (["rms", "passive", "--speed", "-5"], "'v'"),
     (["rms", "passive", "--road-class", "Z"], "--road-class"),
-    (["peaks", "passive", "--set", "c=1e308"], "'params'"),
+    (["peaks", "passive", "--set", "c=1e308"], "'c'"),
+    (["rms", "passive", "--set", "ms=1e-320"], "'ms'"),
 ])
 def test_user_mistakes_exit_2_with_one_line_and_no_traceback(run, args, name):
     proc = run(*args)

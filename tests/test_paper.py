@@ -258,3 +258,17 @@ def test_report_refuses_a_target_that_is_not_a_report(tmp_path, make):
     with pytest.raises(isd.ParameterError, match="'out'"):
         paper.reproduce(out, quick=True)                   # refused before computing anything
     assert out.exists() and (out.is_file() or (out / "thesis.tex").read_text() == "precious")
+
+
+def test_a_killed_runs_half_built_folder_is_removed(tmp_path, quick_study, monkeypatch):
+    # what kill -9 leaves: a building folder of a pid that no longer exists
+    dead = tmp_path / ".report.building-999999999-abc"
+    dead.mkdir()
+    (dead / "figure_04_time.png").write_bytes(b"half")
+    live = tmp_path / f".report.building-{os.getpid()}-xyz"       # a concurrent live run
+    live.mkdir()
+    import isd_control.paper.report as rep
+    monkeypatch.setattr(rep, "gain_figure", lambda *a: (_ for _ in ()).throw(KeyboardInterrupt()))
+    with pytest.raises(KeyboardInterrupt):
+        paper.write_report(quick_study, tmp_path / "report")
+    assert not dead.exists() and live.exists()

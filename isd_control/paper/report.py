@@ -287,13 +287,16 @@ def write_report(study, out):
     out = os.path.abspath(check_report_folder(out))
     parent = os.path.dirname(out)
     os.makedirs(parent, exist_ok=True)
-    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.building-", dir=parent)
+    _remove_stale(parent, os.path.basename(out))
+    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.building-{os.getpid()}-",
+                           dir=parent)
     try:
         os.chmod(tmp, 0o777 & ~umask())
         _render(study, _Folder(tmp), __version__)
         old = None
         if os.path.exists(out):
-            old = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.old-", dir=parent)
+            old = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.old-{os.getpid()}-",
+                                   dir=parent)
             os.rmdir(old)
             os.rename(out, old)
         os.rename(tmp, out)
@@ -303,6 +306,26 @@ def write_report(study, out):
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return os.path.join(out, "report.md")
+
+
+def _remove_stale(parent, base):
+    """Half-built or half-swapped folders of runs that were killed (their pid is gone)."""
+    for name in os.listdir(parent):
+        for kind in ("building", "old"):
+            prefix = f".{base}.{kind}-"
+            if not name.startswith(prefix):
+                continue
+            pid = name[len(prefix):].split("-", 1)[0]
+            alive = True
+            if pid.isdigit():
+                try:
+                    os.kill(int(pid), 0)
+                except ProcessLookupError:
+                    alive = False
+                except PermissionError:
+                    pass
+            if not alive:
+                shutil.rmtree(os.path.join(parent, name), ignore_errors=True)
 
 
 def _render(study, F, version):

@@ -1,0 +1,196 @@
+"""Accuracy of the two float routes against the exact reference (method="exact": the same model
+polynomials in 60-digit arithmetic), and the exact handling of cancellations.
+
+Measured ranges (each parameter of the car and strut scaled independently, log-uniform, by up
+to 10^d from the layout's defaults; docs in README "How the numbers are checked"):
+* fast path: <= 3e-13 for d = 1, <= 4e-13 for d = 2, <= 6e-13 for d = 4, no inf/finite
+  disagreement; before the checks it was 1e-6 with inf/finite disagreements at d = 2.
+* control path: accepted only within CONTROL_TOL = 1e-8 of a checked value, else the exact value
+  with an AccuracyWarning; measured <= 2e-12 for d = 1 on the paper's layouts.
+"""
+
+import warnings
+
+import numpy as np
+import pytest
+
+import isd_control as isd
+from isd_control import Damper, Inerter, Spring, parallel, series
+from isd_control.errors import AccuracyWarning
+
+USER = isd.QuarterCar(parallel(Spring(), series(Inerter(), parallel(Damper(), Spring("k2")))),
+                      {"k2": 30000.0, "b": 300.0}, name="user")
+CARS = {"passive": isd.get_layout("passive"), "series": isd.get_layout("series"),
+        "parallel": isd.get_layout("parallel"), "user": USER}
+
+
+def rel_err(a, ref):
+    a, ref = np.asarray(a, float), np.asarray(ref, float)
+    assert not np.any(np.isnan(a))
+    assert np.array_equal(np.isinf(a), np.isinf(ref)), (a, ref)      # no inf/finite mix-up
+    fin = np.isfinite(ref)
+    return float(np.max(np.abs(a[fin] / ref[fin] - 1.0), initial=0.0))
+
+
+def designs(car, decades, n, seed):
+    rng = np.random.default_rng(seed)
+    v0 = car.resolve()
+    return {k: v0[k] * 10.0 ** rng.uniform(-decades, decades, n) for k in v0}
+
+
+def exact(car, P):
+    n = len(next(iter(P.values())))
+    return np.array([isd.h2_rms(car, {k: float(v[i]) for k, v in P.items()}, method="exact")
+                     .as_array() for i in range(n)])
+
+
+@pytest.mark.parametrize("layout", ["passive", "series", "parallel"])
+def test_paper_designs_agree_with_the_exact_reference(layout):
+    ref = isd.h2_rms(layout, method="exact").as_array()
+    # float64 rounding of a well-conditioned recursion: a few ulp
+    assert rel_err(isd.h2_rms(layout).as_array(), ref) < 1e-14
+    assert rel_err(isd.h2_rms(layout, method="control").as_array(), ref) < 1e-13
+
+
+@pytest.mark.parametrize("name", list(CARS))
+def test_within_a_decade_of_the_defaults_both_paths_agree_to_1e_9(name):
+    car = CARS[name]
+    P = designs(car, 1, 25, seed=11)
+    ref = exact(car, P)
+    assert rel_err(isd.h2_rms(car, P).as_array(), ref) < 1e-11      # measured <= 3e-13
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", AccuracyWarning)             # none needed in range
+        ctrl = np.array([isd.h2_rms(car, {k: float(v[i]) for k, v in P.items()},
+                                    method="control").as_array() for i in range(25)])
+    assert rel_err(ctrl, ref) < 1e-8 if name == "user" else rel_err(ctrl, ref) < 1e-9
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("decades, tol", [(2, 1e-11), (4, 1e-11)])
+@pytest.mark.parametrize("name", list(CARS))
+def test_far_from_the_defaults_the_fast_path_stays_exact(name, decades, tol):
+    car = CARS[name]
+    P = designs(car, decades, 60, seed=decades)
+    ref = exact(car, P)
+    batch = isd.h2_rms(car, P).as_array()
+    assert rel_err(batch, ref) < tol         # measured 4e-13 (d = 2) and 6e-13 (d = 4)
+    scalar = np.array([isd.h2_rms(car, {k: float(v[i]) for k, v in P.items()}).as_array()
+                       for i in range(60)])
+    assert rel_err(scalar, ref) < tol
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AccuracyWarning)
+        ctrl = np.array([isd.h2_rms(car, {k: float(v[i]) for k, v in P.items()},
+                                    method="control").as_array() for i in range(60)])
+    assert rel_err(ctrl, ref) < 1e-8         # CONTROL_TOL, by construction
+
+
+@pytest.mark.parametrize("p, float64_says_stable", [
+    # a Routh pivot of 1e-16 of its scale: float64 calls it unstable (this design was reported
+    # unbounded before); its variance is finite (found by random search at 10^+-3)
+    ({"ms": 0.3912, "mu": 17890.0, "kt": 621.9, "k": 2582000.0, "b": 80.49, "c": 669500.0}, False),
+    # a pivot of 3e-7 of its scale: stable, but too close to call in float64
+    ({"ms": 1.03, "mu": 4471.0, "kt": 7.1e6, "k": 2.0e6, "c": 41.0, "b": 8.8e4}, True),
+])
+def test_nearly_marginal_designs_are_decided_by_the_exact_route(p, float64_says_stable):
+    from isd_control.h2 import MARGIN_TOL, variance_from_polynomials
+    car = isd.get_layout("series")
+    den, nums = car.polynomials(car.resolve(p), isd.RoadModel())
+    raw = np.array(variance_from_polynomials(den, nums))       # the bare float64 recursion
+    assert np.all(np.isfinite(raw)) == float64_says_stable     # the precondition of the case
+    ref = isd.h2_rms(car, p, method="exact").as_array()
+    assert np.all(np.isfinite(ref))
+    assert rel_err(isd.h2_rms(car, p).as_array(), ref) < 1e-9
+    assert MARGIN_TOL > 3e-7
+
+
+def test_the_control_path_never_returns_silent_zeros():
+    for layout in ("series", "passive"):                 # zeros (series), SlycotError (passive)
+        with pytest.warns(AccuracyWarning, match="ill-conditioned"):
+            r = isd.h2_rms(layout, {"c": 1e12}, method="control").as_array()
+        ref = isd.h2_rms(layout, {"c": 1e12}, method="exact").as_array()
+        assert np.all(r > 0) and rel_err(r, ref) < 1e-12
+        assert rel_err(isd.h2_rms(layout, {"c": 1e12}).as_array(), ref) < 1e-9
+
+
+@pytest.mark.parametrize("method", ["fast", "control", "exact"])
+def test_unbounded_is_inf_on_every_path(method):
+    # the undamped car: poles on the imaginary axis
+    for layout, p in (("passive", {"c": 0.0}), ("series", {"c": 0.0}), ("series", {"b": 0.0})):
+        r = isd.h2_rms(layout, p, method=method).as_array()
+        assert np.all(np.isposinf(r)), (layout, p, r)
+
+
+# --- cancellations kept exact ------------------------------------------------------------
+
+def _shuffled(net, rng):
+    """The same network with every series/parallel group reordered and regrouped."""
+    if not isinstance(net, (isd.Series, isd.Parallel)):
+        return net
+    parts = [_shuffled(p, rng) for p in net.parts]
+    rng.shuffle(parts)
+    join = isd.series if isinstance(net, isd.Series) else isd.parallel
+    if len(parts) > 2 and rng.random() < 0.5:                  # regroup: associativity
+        return type(net)((type(net)(tuple(parts[:2])),) + tuple(parts[2:]))
+    return join(*parts)
+
+
+def test_canonical_form_is_blind_to_order_and_grouping():
+    rng = np.random.default_rng(0)
+    nets = [parallel(Spring(), Damper(), series(Inerter(), Spring("k2")), series(Spring("k2"), Inerter())),
+            parallel(Spring(), series(Inerter(), parallel(Damper(), Spring("k2"))), Damper("c3")),
+            series(parallel(Spring(), Damper()), parallel(Inerter(), Spring("k2")), Damper("c3"))]
+    vals = {"k": 22000.0, "c": 1000.0, "b": 300.0, "k2": 50000.0, "c3": 700.0}
+    for net in nets:
+        ref = isd.h2_rms(isd.QuarterCar(net), {k: v for k, v in vals.items() if k in net.symbols})
+        for _ in range(10):
+            other = _shuffled(net, rng)
+            assert other.canonical_key == net.canonical_key
+            r = isd.h2_rms(isd.QuarterCar(other), {k: v for k, v in vals.items()
+                                                   if k in net.symbols})
+            np.testing.assert_allclose(r.as_array(), ref.as_array(), rtol=1e-12)
+    # and different networks have different keys
+    assert nets[0].canonical_key != nets[1].canonical_key
+    assert series(Spring(), Damper()).canonical_key != parallel(Spring(), Damper()).canonical_key
+
+
+def test_twins_written_in_another_order_are_finite_on_both_paths():
+    # the issue's example: identical resonators, one written (b, k2), the other (k2, b)
+    net = parallel(Spring("k"), Damper("c"), series(Inerter("b"), Spring("k2")),
+                   series(Spring("k2"), Inerter("b")))
+    car = isd.QuarterCar(net, {"b": 100.0, "k2": 50000.0})
+    fast = isd.h2_rms(car).as_array()
+    assert np.all(np.isfinite(fast))
+    np.testing.assert_allclose(isd.h2_rms(car, method="control").as_array(), fast, rtol=1e-9)
+    # independent route: two equal parallel branches are one branch of twice the admittance
+    one = isd.QuarterCar(parallel(Spring("k"), Damper("c"), series(Inerter("b2"), Spring("k22"))),
+                         {"b2": 200.0, "k22": 100000.0})
+    np.testing.assert_allclose(isd.h2_rms(one).as_array(), fast, rtol=1e-12)
+
+
+def test_a_branch_with_a_zero_element_in_series_vanishes_exactly():
+    # series(b, c2) with c2 = 0 carries no force: the passive car, exactly (it was inf)
+    car = isd.QuarterCar(parallel(Spring("k"), Damper("c"), series(Inerter("b"), Damper("c2"))),
+                         {"b": 300.0})
+    passive = isd.h2_rms("passive").as_array()
+    for method in ("fast", "control", "exact"):
+        np.testing.assert_allclose(isd.h2_rms(car, {"c2": 0.0}, method=method).as_array(),
+                                   passive, rtol=1e-12)
+    # continuous at the limit, and in a batch mixed with live branches
+    batch = isd.h2_rms(car, {"c2": np.array([0.0, 1e-12, 1.0])}).as_array()
+    np.testing.assert_allclose(batch[0], passive, rtol=1e-12)
+    np.testing.assert_allclose(batch[1], passive, rtol=1e-9)
+    assert not np.allclose(batch[2], passive, rtol=1e-6)
+
+
+def test_different_branches_sharing_a_resonance_are_finite():
+    # not identical, not structurally cancellable: k1/b1 = k2/b2 (one imaginary-axis factor)
+    net = parallel(Spring("k"), Damper("c"), series(Inerter("b1"), Spring("k1")),
+                   series(Inerter("b2"), Spring("k2")))
+    car = isd.QuarterCar(net, {"b1": 100.0, "k1": 50000.0, "b2": 200.0, "k2": 100000.0})
+    fast = isd.h2_rms(car).as_array()
+    assert np.all(np.isfinite(fast))
+    np.testing.assert_allclose(isd.h2_rms(car, method="control").as_array(), fast, rtol=1e-8)
+    # the limit of detuned designs (no shared factor, well-conditioned) tends to it
+    for eps in (1e-4, 1e-5):
+        det = isd.h2_rms(car, {"k2": 100000.0 * (1 + eps)}).as_array()
+        np.testing.assert_allclose(det, fast, rtol=50 * eps)

@@ -1,0 +1,92 @@
+"""Every bad parameter is named: a ParameterError (ValueError) or ParameterTypeError (TypeError)
+with the parameter, the value given and what is allowed."""
+
+import numpy as np
+import pytest
+
+import isd_control as isd
+
+
+@pytest.mark.parametrize("call, name, cls", [
+    # booleans and complex numbers are not numbers here (p=True used to compute with 1 m)
+    (lambda: isd.h2_rms("series", {"p": True}), "p", isd.ParameterTypeError),
+    (lambda: isd.h2_rms("passive", {"c": False}), "c", isd.ParameterTypeError),
+    (lambda: isd.h2_rms("passive", {"c": np.complex128(1000 + 1j)}), "c", isd.ParameterTypeError),
+    (lambda: isd.h2_rms("passive", {"c": np.array([1000.0 + 0j])}), "c", isd.ParameterTypeError),
+    (lambda: isd.h2_rms("passive", {"c": np.array([True, False])}), "c", isd.ParameterTypeError),
+    # shapes: arrays that do not broadcast, ragged lists, lists of strings
+    (lambda: isd.h2_rms("series", {"c": [1.0, 2.0, 3.0], "e": [0.01, 0.02]}), "params",
+     isd.ParameterError),
+    (lambda: isd.h2_rms("passive", {"c": [[1.0, 2.0], [3.0]]}), "c", isd.ParameterTypeError),
+    (lambda: isd.h2_rms("passive", {"c": ["a", "b"]}), "c", isd.ParameterTypeError),
+    (lambda: isd.h2_rms("passive", {"c": [1.0, None]}), "c", isd.ParameterTypeError),
+    # the road takes single numbers
+    (lambda: isd.RoadModel(v=[10, 20]), "v", isd.ParameterTypeError),
+    (lambda: isd.RoadModel(gq=True), "gq", isd.ParameterTypeError),
+    (lambda: isd.RoadModel(gain=["iso8608"]), "gain", isd.ParameterError),
+    # options
+    (lambda: isd.monte_carlo_rms("passive", duration=20.0, seed="x"), "seed",
+     isd.ParameterTypeError),
+    (lambda: isd.monte_carlo_rms("passive", duration=20.0, seed=-3), "seed", isd.ParameterError),
+    (lambda: isd.monte_carlo_rms("passive", duration=20.0, n_replicates="3"), "n_replicates",
+     isd.ParameterTypeError),
+    (lambda: isd.monte_carlo_rms("passive", duration=20.0, n_replicates=1), "n_replicates",
+     isd.ParameterError),
+    (lambda: isd.simulate(["passive"], duration=20.0, n_replicates=2.5), "n_replicates",
+     isd.ParameterTypeError),
+    (lambda: isd.sweep("passive", c=[1.0, 2.0], chunk_size="a"), "chunk_size",
+     isd.ParameterTypeError),
+    (lambda: isd.sweep("passive", c=[1.0, 2.0], chunk_size=0), "chunk_size", isd.ParameterError),
+    (lambda: isd.sweep("passive", c=[1.0, 2.0], store=3), "store", isd.ParameterTypeError),
+    (lambda: isd.h2_rms("passive", method="control", lyap_method="foo"), "lyap_method",
+     isd.ParameterError),
+    (lambda: isd.h2_rms("passive", method=1), "method", isd.ParameterError),
+    (lambda: isd.optimize("series", stall_generations=0), "stall_generations",
+     isd.ParameterError),
+    (lambda: isd.optimize("series", seed=2**40), "seed", isd.ParameterError),
+    (lambda: isd.optimize("passive"), "layout", isd.ParameterError),
+    # values out of the representable range
+    (lambda: isd.h2_rms("series", {"e": 1e200}), "e", isd.ParameterError),
+    (lambda: isd.h2_rms("series", {"p": 1e-300}), "p", isd.ParameterError),
+    (lambda: isd.h2_rms("passive", {"c": 1e308}), "c", isd.ParameterError),
+    (lambda: isd.h2_rms("passive", {"ms": 1e-262}), "ms", isd.ParameterError),
+    # within the range each, but their products overflow float64
+    (lambda: isd.h2_rms(isd.QuarterCar(isd.parallel(isd.Spring(), isd.Damper(), isd.series(
+        isd.Inerter("b1"), isd.Inerter("b2"), isd.Damper("c2")))),
+        {"b1": 1e99, "b2": 1e99, "c2": 1e99, "ms": 1e99, "mu": 1e99}), "params", isd.ParameterError),
+    (lambda: isd.inertance(np.array([0.01, 1e200]), 0.01), "e", isd.ParameterError),
+    # frequency peaks' options
+    (lambda: isd.frequency_peaks("passive", f_min=20.0), "f_min", isd.ParameterError),
+    (lambda: isd.frequency_peaks("passive", f_max=2.0), "f_max", isd.ParameterError),
+    (lambda: isd.frequency_peaks("passive", f_min=-1.0), "f_min", isd.ParameterError),
+    (lambda: isd.frequency_peaks("passive", n_grid=3), "n_grid", isd.ParameterError),
+    (lambda: isd.frequency_peaks("passive", n_grid=100.5), "n_grid", isd.ParameterTypeError),
+])
+def test_bad_input_is_named(call, name, cls):
+    with pytest.raises(cls) as info:
+        call()
+    assert info.value.name == name, str(info.value)
+    assert f"parameter {name!r} = " in str(info.value)
+
+
+def test_the_value_shown_is_the_value_given():
+    # no placeholder words in the value slot
+    t = [0.0, 1.0, 3.0]
+    with pytest.raises(isd.ParameterError) as info:
+        isd.road_response("passive", None, t, [0.0, 0.0, 0.0])
+    assert info.value.name == "t" and "spacing" not in repr(info.value.value)
+    np.testing.assert_array_equal(info.value.value, t)
+    with pytest.raises(isd.ParameterError) as info:
+        isd.sweep("passive", zeta=[1.0, 2.0])
+    assert info.value.name == "zeta" and info.value.value == [1.0, 2.0]
+
+
+def test_errors_are_value_and_type_errors():
+    assert issubclass(isd.ParameterError, ValueError)
+    assert issubclass(isd.ParameterTypeError, TypeError)
+
+
+def test_integer_and_float_numpy_scalars_are_numbers():
+    ref = isd.h2_rms("passive", {"c": 1000.0}).as_array()
+    for c in (1000, np.int64(1000), np.float32(1000.0), np.array(1000.0)):
+        np.testing.assert_array_equal(isd.h2_rms("passive", {"c": c}).as_array(), ref)
