@@ -19,14 +19,15 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from .errors import (ParameterError, ParameterTypeError, check_count, check_finite, check_positive,
-                     check_seed)
+from .errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_finite,
+                     check_positive, check_seed)
 from .h2 import RMSResult
 from .layouts import as_car, design_list
 from .quarter_car import OUTPUTS
 from .road import RoadModel
 
-__all__ = ["Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS"]
+__all__ = ["Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS",
+           "stream_outputs", "STREAM_CHUNK"]
 
 _DEFAULT_ROAD = RoadModel()
 
@@ -125,7 +126,8 @@ class Simulation:
         return list(self.outputs)
 
 
-def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replicates=None):
+def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replicates=None,
+             outputs=None, decimate=1):
     """Exact simulation of several designs on the same random road.
 
     Parameters
@@ -142,6 +144,11 @@ def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replic
         Passed to :func:`numpy.random.default_rng`.
     n_replicates : int, optional
         Independent realizations along a leading axis.
+    outputs : sequence of str, optional
+        Which of :data:`isd_control.OUTPUTS` to keep (default all); the others are
+        not stored.
+    decimate : int
+        Keep every `decimate`-th sample (the simulation still steps at `dt`).
 
     Returns
     -------
@@ -152,48 +159,173 @@ def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replic
     >>> sim = simulate(["passive", "series"], duration=5.0, seed=1)
     >>> sim.labels, sim.outputs["series"]["body_acceleration"].shape
     (['passive', 'series'], (1001,))
+    >>> simulate(["passive"], duration=5.0, seed=1, outputs=["dynamic_tire_load"],
+    ...          decimate=10).outputs["passive"]["dynamic_tire_load"].shape
+    (101,)
     """
     designs = design_list(designs)
     road = road if road is not None else _DEFAULT_ROAD
     if not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
+    keep = list(OUTPUTS) if outputs is None else list(outputs)
+    for name in keep:
+        check_choice("outputs", name, OUTPUTS)
+    decimate = check_count("decimate", decimate, 1)
     A, B, C = _joint_system(designs, road)
     duration, dt = _check_timing(duration, dt, A, designs)
     seed = check_seed("seed", seed)
     if n_replicates is not None:
         n_replicates = check_count("n_replicates", n_replicates, 1)
-    x, t = _sample_states(A, B, duration, dt, seed, n_replicates)
-    y = x @ C.T                       # (..., n_t, 3 * n_designs)
-    zr = x[..., 0]
-    outputs = {}
-    for d, (label, _, _) in enumerate(designs):
-        outputs[label] = {name: y[..., 3 * d + i] for i, name in enumerate(OUTPUTS)}
-    return Simulation(t, zr, outputs)
-
-
-def _sample_states(A, B, duration, dt, seed, n_replicates):
-    import control
+    reps = 1 if n_replicates is None else n_replicates
     n_t = int(np.floor(duration / dt + 1e-9)) + 1
-    reps = 1 if n_replicates is None else int(n_replicates)
-    if reps < 1:
-        raise ParameterError("n_replicates", n_replicates, "must be >= 1")
+    # the rows to compute: the road, then the kept outputs of every design
+    rows = [np.eye(1, A.shape[0])[0]] + [C[3 * d + OUTPUTS.index(name)]
+                                         for d in range(len(designs)) for name in keep]
+    n_keep = (n_t - 1) // decimate + 1
+    records = np.empty((len(rows), reps, n_keep))
+
+    def store(start, y):                      # y: (rows, m, reps) at steps start..start+m-1
+        first = -start % decimate
+        idx = np.arange(first, y.shape[1], decimate)
+        at = (start + first) // decimate
+        records[:, :, at:at + idx.size] = np.transpose(y[:, idx], (0, 2, 1))
+
+    stream_outputs(A, B, np.array(rows), dt, n_t, reps, seed, store)
+    if n_replicates is None:
+        records = records[:, 0]
+    out = {}
+    for d, (label, _, _) in enumerate(designs):
+        out[label] = {name: records[1 + d * len(keep) + i] for i, name in enumerate(keep)}
+    return Simulation(np.arange(n_keep) * dt * decimate, records[0], out)
+
+
+#: Samples drawn per chunk of the streaming simulation (states x replicates x steps).
+STREAM_CHUNK = 1 << 19
+
+
+def stream_outputs(A, B, C, dt, n_t, reps, seed, consume, *, chunk=None):
+    """Sample y = C x of dx = A x dt + B dW exactly at n_t steps of dt, chunk by chunk.
+
+    The exact discretization x[k+1] = Φ x[k] + L ε[k] (Van Loan; L Lᵀ = Q_d), started from
+    the stationary distribution, is run in Φ's eigenbasis: every mode is a scalar
+    first-order recursion, filtered in compiled code (:func:`scipy.signal.lfilter`) with
+    its state carried from chunk to chunk; of a complex-conjugate pair only one mode is
+    filtered. Memory is bounded by the chunk, not the duration. The deviates are drawn
+    time-major (step, replicate, state), so a seed gives the same deviates whatever the
+    chunk size, and results that differ only by rounding. An eigenbasis too
+    ill-conditioned for this (cond(V) > 1e8) falls back to the direct recursion.
+
+    Parameters
+    ----------
+    A, B : ndarray
+        Continuous state space driven by unit-intensity white noise (B one column).
+    C : ndarray
+        Output rows.
+    dt : float
+        Step [s].
+    n_t : int
+        Samples (steps + 1, the first being stationary).
+    reps : int
+        Independent replicates.
+    seed : int, Generator or None
+    consume : callable
+        ``consume(start, y)`` with y of shape (n_outputs, m, reps): samples start..start+m-1.
+    chunk : int, optional
+        Deviates per chunk (default :data:`STREAM_CHUNK`).
+
+    Examples
+    --------
+    >>> A, B, C = np.array([[-2.0]]), np.array([[2.0]]), np.array([[1.0]])
+    >>> acc = []
+    >>> stream_outputs(A, B, C, 0.1, 20001, 4, 0, lambda s, y: acc.append((y**2).sum()))
+    >>> round(float(sum(acc)) / (20001 * 4), 1)         # stationary variance 4/(2*2) = 1
+    1.0
+    """
+    import control
+    import scipy.signal
+    n = A.shape[0]
     Phi, Qd = _discretize(A, B, dt)
     L = _sqrt_psd(Qd)
     P = control.lyap(A, B @ B.T)
     L0 = _sqrt_psd(0.5 * (P + P.T))
     rng = np.random.default_rng(seed)
-    n = A.shape[0]
-    eps = rng.standard_normal((n_t, reps, n))
-    x = np.empty((n_t, reps, n))
-    x[0] = eps[0] @ L0.T
-    noise = eps[1:] @ L.T
+    per_step = max(1, (chunk or STREAM_CHUNK) // (reps * n))
+    x0 = rng.standard_normal((reps, n)) @ L0.T
+    consume(0, (x0 @ C.T).T[:, None, :])
+    lam, V = np.linalg.eig(Phi)
+    modal = np.linalg.cond(V) <= 1e8
+    if modal:
+        scale = np.maximum(np.abs(lam), 1e-300)
+        upper = lam.imag > 1e-12 * scale
+        lower = lam.imag < -1e-12 * scale
+        modal = upper.sum() == lower.sum()
+    if not modal:
+        _stream_direct(Phi, L, C, x0, n_t, reps, n, rng, per_step, consume)
+        return
+    Vinv = np.linalg.inv(V)
+    sel = ~lower                                # real modes and one of each pair
+    lam_s = lam[sel]
+    pair = upper[sel]
+    W = Vinv[sel] @ L                           # mode inputs u = W ε (complex)
+    G = (C @ V[:, sel]) * np.where(pair, 2.0, 1.0)      # y = Re(G z)
+    k = lam_s.size
+    # real forms: mode i takes columns cols[i] of eps @ Wr.T (one for a real mode, re and
+    # im for a pair), and gives y = Σ zr @ Gr over the same columns
+    cols, Wrows, Grows = [], [], []
+    for i in range(k):
+        if pair[i]:
+            cols.append((len(Wrows), len(Wrows) + 1))
+            Wrows += [W[i].real, W[i].imag]
+            Grows += [G[:, i].real, -G[:, i].imag]
+        else:
+            cols.append((len(Wrows),))
+            Wrows.append(W[i].real)
+            Grows.append(G[:, i].real)
+    Wr, Gr = np.array(Wrows), np.array(Grows)
+    z0 = x0 @ Vinv[sel].T                       # (reps, k) complex modal state
+    state = [z0[:, i] if pair[i] else z0[:, i].real.copy() for i in range(k)]
+    poles = [lam_s[i] if pair[i] else lam_s[i].real for i in range(k)]
+    GrT = np.ascontiguousarray(Gr.T)
+    start = 1
+    while start < n_t:
+        m = min(per_step, n_t - start)
+        eps = rng.standard_normal((m, reps, n)).reshape(m * reps, n)
+        uT = Wr @ eps.T                          # (n, m*reps): one contiguous row per column
+        zT = np.empty_like(uT)
+        for i in range(k):
+            c = cols[i]
+            if pair[i]:
+                ui = np.empty((m, reps), dtype=np.complex128)
+                ui.real = uT[c[0]].reshape(m, reps)
+                ui.imag = uT[c[1]].reshape(m, reps)
+            else:
+                ui = uT[c[0]].reshape(m, reps)
+            zi = scipy.signal.lfilter([1.0], [1.0, -poles[i]], ui, axis=0,
+                                      zi=(poles[i] * state[i])[None, :])[0]
+            state[i] = zi[-1]
+            if pair[i]:
+                zT[c[0]].reshape(m, reps)[...] = zi.real
+                zT[c[1]].reshape(m, reps)[...] = zi.imag
+            else:
+                zT[c[0]].reshape(m, reps)[...] = zi
+        consume(start, (GrT @ zT).reshape(-1, m, reps))
+        start += m
+
+
+def _stream_direct(Phi, L, C, x0, n_t, reps, n, rng, per_step, consume):
+    """The direct recursion x[k+1] = Φ x[k] + L ε[k], chunk by chunk (the fallback)."""
+    x = x0
     PhiT = Phi.T
-    for k in range(1, n_t):
-        x[k] = x[k - 1] @ PhiT + noise[k - 1]
-    x = np.moveaxis(x, 0, 1)           # (reps, n_t, n)
-    if n_replicates is None:
-        x = x[0]
-    return x, np.arange(n_t) * dt
+    start = 1
+    while start < n_t:
+        m = min(per_step, n_t - start)
+        noise = rng.standard_normal((m, reps, n)) @ L.T
+        xs = np.empty((m, reps, n))
+        for j in range(m):
+            x = x @ PhiT + noise[j]
+            xs[j] = x
+        consume(start, np.moveaxis(xs @ C.T, -1, 0))
+        start += m
 
 
 def road_response(layout, params, t, zr):
@@ -341,14 +473,25 @@ def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, 
     """
     n_replicates = check_count("n_replicates", n_replicates, 2)
     car = as_car(layout)
-    sim = simulate([(car.name, car, params)], road, duration, dt, seed=seed,
-                   n_replicates=n_replicates)
-    out = sim.outputs[car.name]
+    road = road if road is not None else _DEFAULT_ROAD
+    if not isinstance(road, RoadModel):
+        raise ParameterTypeError("road", road, "must be a RoadModel")
+    designs = [(car.name, car, params)]
+    A, B, C = _joint_system(designs, road)
+    duration, dt = _check_timing(duration, dt, A, designs)
+    seed = check_seed("seed", seed)
+    n_t = int(np.floor(duration / dt + 1e-9)) + 1
+    sums = np.zeros((n_replicates, len(OUTPUTS)))
+
+    def accumulate(start, y):                 # only the mean squares are kept
+        sums[...] += np.einsum("omr,omr->ro", y, y)
+
+    stream_outputs(A, B, C, dt, n_t, n_replicates, seed, accumulate)
+    ms_rep = sums / n_t                       # mean square per replicate and output
     est, se = [], []
-    for name in OUTPUTS:
-        ms = np.mean(out[name] ** 2, axis=-1)          # per replicate
-        m = float(ms.mean())
-        rms = np.sqrt(m)
+    for i in range(len(OUTPUTS)):
+        ms = ms_rep[:, i]
+        rms = float(np.sqrt(ms.mean()))
         est.append(rms)
         se.append(float(ms.std(ddof=1) / np.sqrt(n_replicates) / (2 * rms)))
     return MonteCarloRMS(*est, standard_error=RMSResult(*se, layout=car.name, method="monte carlo"),

@@ -103,3 +103,18 @@ def test_bad_input():
         isd.frequency_response("passive", omega=[-1.0, 2.0])
     with pytest.raises(isd.ParameterTypeError, match="designs"):
         isd.gain_plot([("only a label",)])
+
+
+@pytest.mark.parametrize("layout, params", [("passive", {"c": 0.0}), ("series", {"c": 0.0})])
+def test_the_undamped_car_has_unbounded_peaks_at_its_natural_frequencies(layout, params):
+    # poles on the imaginary axis: the gain is infinite there, whatever the grid
+    fn = isd.natural_frequencies(layout, params)
+    for n_grid in (500, 4000):
+        pk = isd.frequency_peaks(layout, params, n_grid=n_grid)
+        for pair in pk.values():
+            assert pair.low.gain == np.inf and pair.high.gain == np.inf
+            assert pair.low.frequency_hz == pytest.approx(fn[0], rel=1e-9)
+            assert pair.high.frequency_hz == pytest.approx(fn[-1], rel=1e-9)
+    # the limit: lightly damped peaks grow without bound as c -> 0
+    g = [isd.frequency_peaks(layout, {"c": c})["body_acceleration"].low.gain for c in (100.0, 10.0, 1.0)]
+    assert g[0] < g[1] < g[2]

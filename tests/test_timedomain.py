@@ -122,3 +122,66 @@ def test_designs_as_a_dict_of_layout_and_params():
     sim = isd.simulate({"soft": ("passive", {"c": 500.0}), "series": "series"},
                        duration=20.0, seed=0)
     assert sim.labels == ["soft", "series"]
+
+
+def test_streaming_does_not_depend_on_the_chunk_size(monkeypatch):
+    # the deviates are drawn time-major, so any chunking sees the same ones: equal to rounding
+    import isd_control.timedomain as td
+    ref = isd.monte_carlo_rms("series", duration=60.0, seed=4, n_replicates=3).as_array()
+    sim_ref = isd.simulate(["series"], duration=20.0, seed=4)
+    for chunk in (97, 5000, 1 << 22):
+        monkeypatch.setattr(td, "STREAM_CHUNK", chunk)
+        np.testing.assert_allclose(
+            isd.monte_carlo_rms("series", duration=60.0, seed=4, n_replicates=3).as_array(),
+            ref, rtol=1e-13)
+        sim = isd.simulate(["series"], duration=20.0, seed=4)
+        np.testing.assert_allclose(sim.outputs["series"]["dynamic_tire_load"],
+                                   sim_ref.outputs["series"]["dynamic_tire_load"], rtol=1e-10,
+                                   atol=1e-12 * np.abs(sim_ref.outputs["series"]["dynamic_tire_load"]).max())
+
+
+def test_the_modal_recursion_equals_the_direct_recursion():
+    # independent route: x[k+1] = Phi x[k] + L eps[k] step by step, same deviates
+    import control
+    from isd_control.timedomain import stream_outputs
+    car = isd.get_layout("parallel")
+    A, B, C, _ = car.statespace_matrices(car.resolve(scalar=True))
+    dt, n_t, reps = 0.01, 400, 3
+    got = []
+    stream_outputs(A, B, C, dt, n_t, reps, 7, lambda s, y: got.append(y))
+    got = np.concatenate(got, axis=1)                       # (outputs, n_t, reps)
+    import scipy.linalg
+    n = A.shape[0]
+    M = np.block([[-A, B @ B.T], [np.zeros((n, n)), A.T]])
+    E = scipy.linalg.expm(M * dt)
+    Phi = E[n:, n:].T
+    Qd = Phi @ E[:n, n:]
+    lam, V = np.linalg.eigh(0.5 * (Qd + Qd.T))
+    L = V * np.sqrt(np.clip(lam, 0, None))
+    P = control.lyap(A, B @ B.T)
+    lam0, V0 = np.linalg.eigh(0.5 * (P + P.T))
+    L0 = V0 * np.sqrt(np.clip(lam0, 0, None))
+    rng = np.random.default_rng(7)
+    x = rng.standard_normal((reps, n)) @ L0.T
+    ref = [x @ C.T]
+    eps = rng.standard_normal((n_t - 1, reps, n))
+    for k in range(n_t - 1):
+        x = x @ Phi.T + eps[k] @ L.T
+        ref.append(x @ C.T)
+    ref = np.moveaxis(np.array(ref), -1, 0)                 # (outputs, n_t, reps)
+    scale = np.abs(ref).max(axis=(1, 2), keepdims=True)
+    assert np.abs(got - ref).max() / scale.min() < 1e-9     # rounding of the modal transform
+
+
+def test_simulate_keeps_only_what_is_asked():
+    full = isd.simulate(["series"], duration=10.0, dt=0.01, seed=3)
+    part = isd.simulate(["series"], duration=10.0, dt=0.01, seed=3,
+                        outputs=["suspension_working_space"], decimate=4)
+    assert list(part.outputs["series"]) == ["suspension_working_space"]
+    np.testing.assert_allclose(part.t, full.t[::4])
+    np.testing.assert_allclose(part.outputs["series"]["suspension_working_space"],
+                               full.outputs["series"]["suspension_working_space"][::4], rtol=1e-12)
+    with pytest.raises(isd.ParameterError, match="'outputs'"):
+        isd.simulate(["series"], duration=10.0, outputs=["speed"])
+    with pytest.raises(isd.ParameterError, match="'decimate'"):
+        isd.simulate(["series"], duration=10.0, decimate=0)
