@@ -138,11 +138,15 @@ def check_finite(name, value):
 
 def check_positive(name, value, unit=""):
     """Return `value` as a float or float array; raise unless every entry is finite and > 0."""
+    if type(value) is float and 0.0 < value < math.inf:      # the common case, fast
+        return value
     return _checked(name, value, lambda v: v > 0, f"must be > 0{(' ' + unit) if unit else ''}")
 
 
 def check_nonnegative(name, value, unit=""):
     """Return `value` as a float or float array; raise unless every entry is finite and >= 0."""
+    if type(value) is float and 0.0 <= value < math.inf:     # the common case, fast
+        return value
     return _checked(name, value, lambda v: v >= 0, f"must be >= 0{(' ' + unit) if unit else ''}")
 
 

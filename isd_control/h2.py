@@ -18,6 +18,7 @@ output with direct feedthrough has unbounded variance: ``inf``, never NaN.
 """
 
 from dataclasses import dataclass
+import functools
 import math
 
 import numpy as np
@@ -278,41 +279,53 @@ def variances_checked(den, nums):
 #: Sign patterns of the rounding-level perturbations (fixed, so results are reproducible):
 #: one row per pattern, one column per coefficient of the denominator then the numerators.
 _SIGNS = np.random.default_rng(20261214).choice([-1.0, 1.0], size=(4, 64))
+_SIGN_LISTS = _SIGNS.tolist()                  # plain floats, for the one-design route
 
 
 def _moved(den, nums, out):
     """Whether reruns on coefficients perturbed by 8 ulp move a variance beyond ERROR_TOL.
 
-    Four fixed pseudo-random sign patterns over all coefficients run in one pass, stacked
-    along a batch axis of four times the size.
+    Four fixed pseudo-random sign patterns over all coefficients. One design (plain floats)
+    reruns the scalar recursion per pattern; a batch stacks the four perturbed copies along
+    its axis and reruns once.
     """
     ulp8 = 8 * 2.220446049250313e-16
+    polys = [tuple(den)] + [tuple(n) for n in nums]
+    n_pat, width = _SIGNS.shape
+    if np.ndim(out[0]) == 0:
+        for k in range(n_pat):
+            signs = _SIGN_LISTS[k]
+            j = 0
+            alt_polys = []
+            for p in polys:
+                q = []
+                for x in p:
+                    if _poly.is_zero(x):
+                        q.append(x)
+                    else:
+                        q.append(float(x) * (1.0 + signs[j % width] * ulp8))
+                        j += 1
+                alt_polys.append(tuple(q))
+            alt = _core(alt_polys[0], alt_polys[1:])[0]
+            for v, w in zip(out, alt):
+                if not ((math.isinf(v) and math.isinf(w)) or abs(w / v - 1.0) <= ERROR_TOL):
+                    return True
+        return False
     size = int(np.size(out[0]))
-    n_pat = _SIGNS.shape[0]
-    col = iter(range(_SIGNS.shape[1] * 4))
-
-    def bumped(p):
-        cols = []
-        for x in p:
-            j = next(col) % _SIGNS.shape[1]
-            if _poly.is_zero(x):
-                cols.append(x)
-                continue
-            x = np.broadcast_to(x, (size,))
-            cols.append(np.concatenate([x * (1.0 + _SIGNS[k, j] * ulp8) for k in range(n_pat)]))
-        return tuple(cols)
-
-    alt = _core(bumped(den), [bumped(n) for n in nums])[0]
-    moved = np.zeros(size, bool)
+    live = [(i, j) for i, p in enumerate(polys) for j, x in enumerate(p) if not _poly.is_zero(x)]
+    flat = np.stack([np.broadcast_to(polys[i][j], (size,)) for i, j in live])   # (coeffs, size)
+    cols = np.arange(len(live)) % width
+    factors = 1.0 + _SIGNS[:, cols] * ulp8                                       # (patterns, coeffs)
+    bumped = (factors[:, :, None] * flat[None]).transpose(1, 0, 2).reshape(len(live), -1)
+    rows = iter(bumped)
+    alt_polys = [tuple(x if _poly.is_zero(x) else next(rows) for x in p) for p in polys]
+    alt = _core(alt_polys[0], alt_polys[1:])[0]
+    ref = np.stack([np.broadcast_to(v, (size,)) for v in out])[:, None, :]       # (K, 1, size)
+    got = np.stack([np.broadcast_to(w, (n_pat * size,)) for w in alt]).reshape(len(out), n_pat, size)
     with np.errstate(invalid="ignore", divide="ignore"):
-        for v, w in zip(out, alt):
-            v = np.broadcast_to(v, (size,))
-            for k in range(n_pat):
-                part = w[k * size:(k + 1) * size]
-                same_inf = np.isinf(v) & np.isinf(part)
-                rel = np.where(same_inf, 0.0, np.abs(part / v - 1.0))
-                moved |= ~(rel <= ERROR_TOL)
-    return moved if np.ndim(out[0]) else bool(moved[0])
+        same_inf = np.isinf(ref) & np.isinf(got)
+        rel = np.where(same_inf, 0.0, np.abs(got / ref - 1.0))
+    return np.any(~(rel <= ERROR_TOL), axis=(0, 1))
 
 
 def _core(den, nums):
@@ -376,23 +389,21 @@ def _astrom_scalar(a, bs):
     feed = [b[0] != 0 for b in bs]
     if n == 0:
         return [inf if f else 0.0 for f in feed], True, inf
-    a0 = a[0]
-    a = [x / a0 for x in a]
-    bs = [[y / a0 for y in b[1:]] for b in bs]
+    # the same factors as the batch route (one per power: 1/a0 ws^-i)
+    a0inv = 1.0 / a[0]
     try:
-        ws = abs(a[-1]) ** (1.0 / n)
+        ws = abs(a[-1] * a0inv) ** (1.0 / n)
     except OverflowError:
         ws = inf
     if not 0.0 < ws < inf:
         ws = 1.0
-    inv, f = 1.0 / ws, 1.0
-    for i in range(n + 1):
-        a[i] *= f
-        if i < n:
-            for b in bs:
-                b[i] *= f * inv
-        f *= inv
-    scale = [abs(x) for x in a]
+    inv = 1.0 / ws
+    fac = [a0inv]
+    for i in range(n):
+        fac.append(fac[-1] * inv)
+    a = [1.0] + [x * f for x, f in zip(a[1:], fac[1:])]
+    bs = [[y * f for y, f in zip(b[1:], fac[1:])] for b in bs]
+    scale = [1.0] + [abs(x) for x in a[1:]]
     margin = inf
     totals = [0.0] * len(bs)
     for k in range(n, 0, -1):
@@ -406,7 +417,7 @@ def _astrom_scalar(a, bs):
         h = 0.5 / alpha
         betas = [b[0] / a1 for b in bs]
         for i, beta in enumerate(betas):
-            totals[i] += beta * beta * h
+            totals[i] += beta * (beta * h)
         if k == 1:
             break
         aa = abs(alpha)
@@ -429,44 +440,48 @@ def _astrom_array(a, bs):
     bs = [b[1:] for b in bs]
     if n == 0:
         return [_where(f, inf, 0.0) for f in feed], True, inf
-    a0 = a[0]
-    a = [x / a0 for x in a]
-    bs = [[y / a0 for y in b] for b in bs]
-    # Frequency scaling s = ws s~ brings the root magnitudes near one:
-    # a~_i = a_i ws^-i, b~_j = b_j ws^-(j+1); the integral is ws times that of a~, b~.
-    ws = abs(a[-1]) ** (1.0 / n)
+    # Normalization by a0 and frequency scaling s = ws s~ (root magnitudes near one) in one
+    # factor per power: a~_i = a_i/a0 ws^-i, b~_j = b_j/a0 ws^-(j+1); the integral is ws
+    # times that of a~, b~.
+    a0inv = 1.0 / a[0]
+    ws = abs(a[-1] * a0inv) ** (1.0 / n)
     ws = _where(ws > 0, ws, 1.0)
     inv = 1.0 / ws
-    f = 1.0
-    for i in range(n + 1):
-        a[i] = a[i] * f
-        if i < n:
-            for b in bs:
-                b[i] = b[i] * f * inv
-        f = f * inv
-    scale = [abs(x) for x in a]
+    fac = [a0inv]
+    for i in range(n):
+        fac.append(fac[-1] * inv)
+    a = [1.0] + [x * f for x, f in zip(a[1:], fac[1:])]
+    bs = [[y * f for y, f in zip(b, fac[1:])] for b in bs]
+    scale = [1.0] + [abs(x) for x in a[1:]]
     stable = True
     margin = inf
     totals = [0.0] * len(bs)
     for k in range(n, 0, -1):
         a1 = a[1]
-        # the smallest pivot over its scale, frozen at the first failing one
-        margin = _where(stable, np.minimum(margin, a1 / scale[1]), margin)
-        stable = stable & (a1 > _PIVOT_RTOL * scale[1])
-        # Once unstable, an entry's values no longer matter: keep them finite.
-        a1 = _where(stable, a1, 1.0)
-        alpha = _where(stable, a[0], 1.0) / a1
+        ratio = a1 / scale[1]
+        ok = a1 > _PIVOT_RTOL * scale[1]
+        if stable is True and np.all(ok):       # the common case: no entry has failed
+            margin = np.minimum(margin, ratio)
+            alpha = a[0] / a1
+        else:
+            # the smallest pivot over its scale, frozen at the first failing one
+            margin = _where(stable, np.minimum(margin, ratio), margin)
+            stable = stable & ok
+            # once unstable, an entry's values no longer matter: keep them finite
+            a1 = _where(stable, a1, 1.0)
+            alpha = _where(stable, a[0], 1.0) / a1
         half_inv_alpha = 0.5 / alpha
         betas = [b[0] / a1 for b in bs]
         for i, beta in enumerate(betas):
-            totals[i] = totals[i] + beta * beta * half_inv_alpha
+            totals[i] = totals[i] + beta * (beta * half_inv_alpha)
         if k == 1:
             break
+        abs_alpha = abs(alpha)
         new_a, new_s = [], []
         for i in range(k):
             if i % 2 and i + 2 <= k:
                 new_a.append(a[i + 1] - alpha * a[i + 2])
-                new_s.append(scale[i + 1] + abs(alpha) * scale[i + 2])
+                new_s.append(scale[i + 1] + abs_alpha * scale[i + 2])
             else:
                 new_a.append(a[i + 1])
                 new_s.append(scale[i + 1])
@@ -477,6 +492,8 @@ def _astrom_array(a, bs):
                 nb.append(b[i + 1] - beta * a[i + 2] if i % 2 else b[i + 1])
             new_bs.append(nb)
         a, scale, bs = new_a, new_s, new_bs
+    if stable is True:
+        stable = np.ones(np.shape(margin), bool) if np.ndim(margin) else True
     return [_where(f, inf, _where(stable, t * ws, inf)) for t, f in zip(totals, feed)], stable, margin
 
 
@@ -651,6 +668,42 @@ def _exact_fallback(car, values, road):
     return v
 
 
+def _lean_scalar(car, values, road):
+    """One design on the car's compiled evaluator, where it applies and float64 vouches for
+    the result (else None: the general route decides)."""
+    if not road.pole > 0.0:
+        return None
+    names, f = car.scalar_evaluator
+    args = [values[k] for k in names]
+    if 0.0 in args:                       # a zero element changes the structure
+        return None
+    var, stable, margin = f(*args, road.pole, road.noise_gain)
+    if var is None:
+        return None
+    if stable:
+        if not margin >= MARGIN_TOL:        # sign of a pivot not decided in float64
+            return None
+        if margin < 1.0 / COND_SAFE:        # cancelling pivots: the rounding check, compiled
+            for fb in _bump_factors(f.n_coefficients):
+                alt = f(*args, road.pole, road.noise_gain, fb)[0]
+                if alt is None:
+                    return None
+                for v, w in zip(var, alt):
+                    if not ((v == math.inf and w == math.inf) or abs(w / v - 1.0) <= ERROR_TOL):
+                        return None
+    elif not margin <= -MARGIN_TOL:        # sign of a failing pivot not decided
+        return None
+    return RMSResult(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]), car.name, "fast")
+
+
+@functools.lru_cache(maxsize=64)
+def _bump_factors(n):
+    """The factors of the rounding check for n live coefficients (as in _moved)."""
+    ulp8 = 8 * 2.220446049250313e-16
+    width = _SIGNS.shape[1]
+    return [tuple(1.0 + signs[j % width] * ulp8 for j in range(n)) for signs in _SIGN_LISTS]
+
+
 def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
     """RMS body acceleration, working space and tire load under the random road.
 
@@ -695,14 +748,19 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
     array([1220.4,  915.3,    inf])
     """
     car = as_car(layout)
-    check_choice("method", method, _METHODS)
-    check_choice("lyap_method", lyap_method, (None, "slycot", "scipy"))
+    if type(method) is not str or method not in _METHODS:
+        check_choice("method", method, _METHODS)
+    if lyap_method is not None:
+        check_choice("lyap_method", lyap_method, (None, "slycot", "scipy"))
     if road is None:
         road = _DEFAULT_ROAD
     elif not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
     values = car.resolve(params)
     if method == "fast" and all(type(v) is float for v in values.values()):
+        lean = _lean_scalar(car, values, road)
+        if lean is not None:
+            return lean
         den, nums = car.polynomials(values, road)
         var, suspect = variances_checked(den, nums)
         if suspect:

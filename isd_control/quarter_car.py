@@ -26,6 +26,7 @@ then minimal.
 """
 
 from dataclasses import dataclass
+import functools
 import math
 from types import MappingProxyType
 
@@ -280,18 +281,23 @@ class QuarterCar:
         """bool: whether the layout declares an eccentric inerter (see `eccentric`)."""
         return bool(self.eccentric)
 
-    @property
+    @functools.cached_property
     def geometry(self):
         """dict: eccentric inerter name -> names of its (e, p, m, r) parameters."""
-        return {b: geometry_keys(b, len(self.eccentric)) for b in self.eccentric}
+        return MappingProxyType({b: geometry_keys(b, len(self.eccentric)) for b in self.eccentric})
 
-    @property
+    @functools.cached_property
     def parameter_names(self):
         """tuple of str: every key :meth:`resolve` accepts."""
         names = list(CAR_KEYS) + [s for s in self.strut.symbols if s not in CAR_KEYS]
         for keys in self.geometry.values():
             names += list(keys)
         return tuple(names)
+
+    @functools.cached_property
+    def _base_values(self):
+        """The defaults every call starts from (the vehicle, passive damping, the layout's)."""
+        return {**DEFAULT_VEHICLE, "c": PASSIVE_DAMPING, **dict(self.defaults)}
 
     def resolve(self, params=None, *, scalar=False):
         """Complete and check a parameter mapping.
@@ -341,8 +347,7 @@ class QuarterCar:
                 raise ParameterError(b, params[b],
                                      f"give either {b} or the inerter geometry "
                                      f"({', '.join(given)}), not both")
-        merged = {**DEFAULT_VEHICLE, "c": PASSIVE_DAMPING}
-        merged.update(dict(self.defaults))
+        merged = dict(self._base_values)
         for b, keys in geometry.items():
             if b in params:
                 for key in keys:
@@ -392,6 +397,25 @@ class QuarterCar:
                     raise ParameterTypeError(key, v, "must be a scalar here (one design; "
                                              "use h2_rms or frequency_response for batches)")
         return values
+
+    @functools.cached_property
+    def scalar_evaluator(self):
+        """(names, f): the model of one design compiled to straight-line float code.
+
+        Traced once from :meth:`polynomials` and cached on the car; ``f(*[values[k] for
+        k in names], road.pole, road.noise_gain)`` returns (variances, stable, margin)
+        bit for bit as the general route. Valid only where no strut value is zero and the
+        road has a low-cut pole (see :mod:`isd_control._scalar`).
+
+        Examples
+        --------
+        >>> import isd_control as isd
+        >>> names, f = isd.get_layout("series").scalar_evaluator
+        >>> names
+        ('ms', 'mu', 'kt', 'k', 'b', 'c')
+        """
+        from ._scalar import compile_car
+        return compile_car(self)
 
     # -- model --------------------------------------------------------------
     def polynomials(self, values, road=None, *, input="noise", exact=False):

@@ -17,6 +17,7 @@ which the ISO gain reproduces. It stays available as ``gain="paper_eq10"``.
 """
 
 from dataclasses import dataclass
+import functools
 
 import numpy as np
 import scipy.signal
@@ -99,12 +100,12 @@ class RoadModel:
                                  f"must be one of {', '.join(ISO8608_CLASSES)}")
         return cls(gq=ISO8608_CLASSES[key], v=v, **kwargs)
 
-    @property
+    @functools.cached_property
     def pole(self):
         """float: filter pole a = cutoff · v [rad/s]."""
         return self.cutoff * self.v
 
-    @property
+    @functools.cached_property
     def noise_gain(self):
         """float: q [m/s per unit white noise], see the class docstring."""
         if self.gain == "paper_eq10":

@@ -35,3 +35,29 @@ def test_tf_algebra_baseline_computes_the_same_quantity():
     ours = isd.h2_rms("series", {"b": 400.0, "c": 1500.0}).as_array()
     # python-control's TF algebra + minreal loses digits: agreement to 1e-5 only
     np.testing.assert_allclose(tf_algebra_rms(1500.0, 400.0), ours, rtol=1e-5)
+
+
+@pytest.mark.slow
+def test_scaling_benchmark_quick_mode(tmp_path):
+    png = tmp_path / "scaling.png"
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", "scaling.py"), "--quick",
+                          "--plot", str(png)], capture_output=True, text=True, check=True,
+                         timeout=600)
+    assert "| elements | states |" in out.stdout and "ratio to floor" in out.stdout
+    assert png.stat().st_size > 10_000
+
+
+def test_the_old_monte_carlo_loop_estimates_the_same_rms():
+    # the baseline is a baseline of the same quantity: within 5 standard errors of H2
+    sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+    try:
+        from baselines import loop_monte_carlo, lyapunov_rms
+    finally:
+        sys.path.pop(0)
+    import numpy as np
+    import isd_control as isd
+    ref = isd.h2_rms("series").as_array()
+    np.testing.assert_allclose(lyapunov_rms("series"), ref, rtol=1e-9)
+    mc = isd.monte_carlo_rms("series", duration=100.0, seed=2)
+    old = loop_monte_carlo("series", duration=100.0, seed=2)
+    assert np.all(np.abs(old - ref) < 5 * mc.standard_error.as_array())

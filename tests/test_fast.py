@@ -108,3 +108,32 @@ def test_identical_lossless_branches_stay_finite_on_both_paths():
     # and equal to one resonator of twice the inertance and stiffness
     twice = parallel(Spring(), Damper(), series(Inerter(400.0), Spring(60000.0)))
     np.testing.assert_allclose(isd.h2_rms(twice).as_array(), fast, rtol=1e-12)
+
+
+def test_the_lean_scalar_route_equals_the_general_route():
+    # a single design runs on the car's compiled evaluator; the same design as a one-element
+    # batch runs the general array route: the same model, so equal to rounding
+    rng = np.random.default_rng(8)
+    for car in (isd.get_layout("passive"), isd.get_layout("series"), isd.get_layout("parallel"),
+                USER):
+        v0 = car.resolve()
+        for _ in range(40):
+            p = {k: float(v0[k] * 10.0 ** rng.uniform(-1, 1)) for k in ("ms", "mu", "kt", "c")}
+            one = isd.h2_rms(car, p).as_array()
+            batch = isd.h2_rms(car, {k: np.array([v]) for k, v in p.items()}).as_array()[0]
+            np.testing.assert_allclose(one, batch, rtol=1e-12)
+
+
+@pytest.mark.parametrize("case", ["zero element", "white velocity road", "nearly marginal"])
+def test_the_lean_route_hands_over_where_it_does_not_apply(case):
+    car = isd.QuarterCar(parallel(Spring("k"), Damper("c"), series(Inerter("b"), Damper("c2"))),
+                         {"b": 300.0, "c2": 800.0})
+    if case == "zero element":       # structure changes: the branch vanishes
+        got, ref = isd.h2_rms(car, {"c2": 0.0}), isd.h2_rms("passive")
+    elif case == "white velocity road":
+        road = isd.RoadModel(cutoff=0.0)
+        got, ref = isd.h2_rms(car, road=road), isd.h2_rms(car, road=road, method="control")
+    else:                            # a pivot at rounding level: decided on the exact route
+        p = {"ms": 0.3912, "mu": 17890.0, "kt": 621.9, "k": 2582000.0, "b": 80.49, "c": 669500.0}
+        got, ref = isd.h2_rms("series", p), isd.h2_rms("series", p, method="exact")
+    np.testing.assert_allclose(got.as_array(), ref.as_array(), rtol=1e-9)
