@@ -221,7 +221,7 @@ ERROR_TOL = 1e-11
 MARGIN_TOL = 1e-6
 
 
-def variances_checked(den, nums):
+def variances_checked(den, nums, *, defer=False):
     """Fast variances and, per entry, whether float64 cannot vouch for them.
 
     An entry is suspect when a Routh pivot is within :data:`MARGIN_TOL` of zero
@@ -234,6 +234,10 @@ def variances_checked(den, nums):
     ----------
     den, nums
         As for :func:`variance_from_polynomials`.
+
+    defer : bool
+        For a batch, leave the rerun to the caller: return the entries it would check
+        as a third value (a boolean array) instead of checking them.
 
     Returns
     -------
@@ -261,6 +265,8 @@ def variances_checked(den, nums):
     with np.errstate(invalid="ignore"):
         near = ~(np.abs(margin) >= MARGIN_TOL)         # undecided sign (NaN counts as near)
         check = stable & ~near & (margin < 1.0 / COND_SAFE)
+    if defer:
+        return out, near, check
     if not np.any(check):
         return out, near
     shape = np.shape(stable)
@@ -280,6 +286,20 @@ def variances_checked(den, nums):
 #: one row per pattern, one column per coefficient of the denominator then the numerators.
 _SIGNS = np.random.default_rng(20261214).choice([-1.0, 1.0], size=(4, 64))
 _SIGN_LISTS = _SIGNS.tolist()                  # plain floats, for the one-design route
+
+
+#: Up to this many cancelling designs in a chunk are re-checked one by one (compiled);
+#: more are re-checked together in one stacked pass.
+_FEW = 16
+
+
+def _recheck(den, nums, out, idx, size):
+    """The rounding check for the entries `idx` of a flat batch of `size`."""
+    def sub(p):
+        return tuple(x if _poly.is_zero(x) or np.ndim(x) == 0 else
+                     np.broadcast_to(x, (size,))[idx] for x in p)
+    return _moved(sub(den), [sub(n) for n in nums],
+                  [np.broadcast_to(v, (size,))[idx] for v in out])
 
 
 def _moved(den, nums, out):
@@ -786,9 +806,22 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
             stop = min(start + _CHUNK, size)
             chunk = {k: v[start:stop] for k, v in flat.items()}
             den, nums = car.polynomials(chunk, road)
-            out, suspect = variances_checked(den, nums)
+            out, suspect, check = variances_checked(den, nums, defer=True)
             for i, v in enumerate(out):
                 var[start:stop, i] = v
+            suspect = np.array(np.broadcast_to(suspect, (stop - start,)))
+            check = np.broadcast_to(check, (stop - start,))
+            idx = np.flatnonzero(check)
+            if 0 < idx.size <= _FEW and road.pole > 0.0:
+                # a few cancelling designs: the compiled one-design check, each
+                for j in idx:
+                    lean = _lean_scalar(car, {k: float(v[j]) for k, v in chunk.items()}, road)
+                    if lean is None:
+                        suspect[j] = True
+                    else:
+                        var[start + j] = lean.as_array() ** 2
+            elif idx.size:
+                suspect[idx] = _recheck(den, nums, out, idx, stop - start)
             # where float64 cannot vouch for a value, the exact route gives it
             for j in np.flatnonzero(np.broadcast_to(suspect, (stop - start,))):
                 var[start + j] = _exact_fallback(car, {k: float(v[j]) for k, v in chunk.items()},
