@@ -3,7 +3,18 @@
 import os
 import tempfile
 
-__all__ = ["atomic_write_bytes", "atomic_write_text", "umask"]
+__all__ = ["atomic_write_bytes", "atomic_write_text", "umask", "pid_alive"]
+
+
+def pid_alive(pid):
+    """Whether a process of this id exists (a leftover of a dead writer can be removed)."""
+    try:
+        os.kill(int(pid), 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def umask():

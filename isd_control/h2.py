@@ -286,6 +286,8 @@ def variances_checked(den, nums, *, defer=False):
 #: one row per pattern, one column per coefficient of the denominator then the numerators.
 _SIGNS = np.random.default_rng(20261214).choice([-1.0, 1.0], size=(4, 64))
 _SIGN_LISTS = _SIGNS.tolist()                  # plain floats, for the one-design route
+#: Size of each perturbation: 8 units in the last place.
+_ULP8 = 8 * 2.220446049250313e-16
 
 
 #: Up to this many cancelling designs in a chunk are re-checked one by one (compiled);
@@ -309,23 +311,14 @@ def _moved(den, nums, out):
     reruns the scalar recursion per pattern; a batch stacks the four perturbed copies along
     its axis and reruns once.
     """
-    ulp8 = 8 * 2.220446049250313e-16
     polys = [tuple(den)] + [tuple(n) for n in nums]
-    n_pat, width = _SIGNS.shape
+    n_pat = _SIGNS.shape[0]
     if np.ndim(out[0]) == 0:
-        for k in range(n_pat):
-            signs = _SIGN_LISTS[k]
-            j = 0
-            alt_polys = []
-            for p in polys:
-                q = []
-                for x in p:
-                    if _poly.is_zero(x):
-                        q.append(x)
-                    else:
-                        q.append(float(x) * (1.0 + signs[j % width] * ulp8))
-                        j += 1
-                alt_polys.append(tuple(q))
+        n_live = sum(1 for p in polys for x in p if not _poly.is_zero(x))
+        for factors in _bump_factors(n_live):
+            f = iter(factors)
+            alt_polys = [tuple(x if _poly.is_zero(x) else float(x) * next(f) for x in p)
+                         for p in polys]
             alt = _core(alt_polys[0], alt_polys[1:])[0]
             for v, w in zip(out, alt):
                 if not ((math.isinf(v) and math.isinf(w)) or abs(w / v - 1.0) <= ERROR_TOL):
@@ -334,8 +327,7 @@ def _moved(den, nums, out):
     size = int(np.size(out[0]))
     live = [(i, j) for i, p in enumerate(polys) for j, x in enumerate(p) if not _poly.is_zero(x)]
     flat = np.stack([np.broadcast_to(polys[i][j], (size,)) for i, j in live])   # (coeffs, size)
-    cols = np.arange(len(live)) % width
-    factors = 1.0 + _SIGNS[:, cols] * ulp8                                       # (patterns, coeffs)
+    factors = np.array(_bump_factors(len(live)))                                 # (patterns, coeffs)
     bumped = (factors[:, :, None] * flat[None]).transpose(1, 0, 2).reshape(len(live), -1)
     rows = iter(bumped)
     alt_polys = [tuple(x if _poly.is_zero(x) else next(rows) for x in p) for p in polys]
@@ -719,9 +711,8 @@ def _lean_scalar(car, values, road):
 @functools.lru_cache(maxsize=64)
 def _bump_factors(n):
     """The factors of the rounding check for n live coefficients (as in _moved)."""
-    ulp8 = 8 * 2.220446049250313e-16
     width = _SIGNS.shape[1]
-    return [tuple(1.0 + signs[j % width] * ulp8 for j in range(n)) for signs in _SIGN_LISTS]
+    return [tuple(1.0 + signs[j % width] * _ULP8 for j in range(n)) for signs in _SIGN_LISTS]
 
 
 def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):

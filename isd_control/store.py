@@ -35,7 +35,7 @@ import warnings
 
 import numpy as np
 
-from ._io import atomic_write_bytes, atomic_write_text, umask
+from ._io import atomic_write_bytes, atomic_write_text, pid_alive, umask
 from ._version import __version__
 from .errors import ParameterError
 
@@ -60,16 +60,6 @@ class StoreWarning(UserWarning):
 
 def _sha256(data):
     return hashlib.sha256(data).hexdigest()
-
-
-def _pid_alive(pid):
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
 
 
 class ChunkStore:
@@ -227,7 +217,7 @@ class ChunkStore:
                 pid = int(f.read().strip() or 0)
         except (OSError, ValueError):
             return False
-        return pid > 0 and _pid_alive(pid)
+        return pid > 0 and pid_alive(pid)
 
     def claim(self, i):
         """Take chunk `i` for computing; False if it is done or a live writer has it."""

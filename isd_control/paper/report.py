@@ -20,7 +20,7 @@ import tempfile
 
 import numpy as np
 
-from .._io import atomic_write_bytes, atomic_write_text, umask
+from .._io import atomic_write_bytes, atomic_write_text, pid_alive, umask
 from .._progress import Progress
 from ..errors import ParameterError
 from ..ga import optimize
@@ -316,15 +316,7 @@ def _remove_stale(parent, base):
             if not name.startswith(prefix):
                 continue
             pid = name[len(prefix):].split("-", 1)[0]
-            alive = True
-            if pid.isdigit():
-                try:
-                    os.kill(int(pid), 0)
-                except ProcessLookupError:
-                    alive = False
-                except PermissionError:
-                    pass
-            if not alive:
+            if pid.isdigit() and not pid_alive(pid):
                 shutil.rmtree(os.path.join(parent, name), ignore_errors=True)
 
 
