@@ -192,7 +192,7 @@ def _cmd_sweep(args):
     params = _parse_set(args.set)
     for n in names:
         if n in params:
-            raise ParameterError(n, params[n], f"is both fixed by --set and swept by --axis")
+            raise ParameterError(n, params[n], "is both fixed by --set and swept by --axis")
     car = as_car(args.layout)
     n_b = len([b for b in car.eccentric if b not in params and b not in names])
     check_sweep_size(tuple(s[1] for s in specs), 3 + n_b, args.store)   # before allocating

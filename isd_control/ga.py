@@ -15,7 +15,7 @@ from pymoo.core.termination import Termination
 import scipy.optimize
 
 from ._progress import Progress
-from .errors import ParameterError, ParameterTypeError, check_count, check_seed
+from .errors import ParameterTypeError, check_count, check_seed
 from .h2 import RMSResult, h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .objective import UnifiedObjective, equivalent_geometries, pymoo_problem

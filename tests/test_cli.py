@@ -1,9 +1,7 @@
 """The isd-control command line, called in-process through its entry point (one end-to-end
 subprocess test checks the installed console script)."""
 
-import hashlib
 import json
-import os
 import shutil
 import subprocess
 import sys
