@@ -272,3 +272,13 @@ def test_a_killed_runs_half_built_folder_is_removed(tmp_path, quick_study, monke
     with pytest.raises(KeyboardInterrupt):
         paper.write_report(quick_study, tmp_path / "report")
     assert not dead.exists() and live.exists()
+
+
+def test_a_report_folder_may_be_new_and_nested(tmp_path):
+    # the target's parents need not exist yet; they are created below the nearest one
+    from isd_control.paper.report import check_report_folder
+    assert check_report_folder(tmp_path / "a" / "b" / "report") == str(tmp_path / "a" / "b" / "report")
+    f = tmp_path / "file"
+    f.write_text("x")
+    with pytest.raises(isd.ParameterError, match="'out'"):
+        check_report_folder(f / "report")            # below a file: nothing can be made

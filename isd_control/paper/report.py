@@ -256,9 +256,11 @@ def check_report_folder(out):
         if entries and MANIFEST not in entries:
             raise ParameterError("out", out, "is a folder that holds other files and no report "
                                  f"({MANIFEST}); give an empty or new folder")
-    parent = os.path.dirname(os.path.abspath(out))
-    if not os.access(parent, os.W_OK):
-        raise ParameterError("out", out, f"cannot be written: the folder {parent} is not writable")
+    probe = os.path.dirname(os.path.abspath(out))
+    while not os.path.exists(probe):          # new folders are made below the nearest one
+        probe = os.path.dirname(probe)
+    if not os.path.isdir(probe) or not os.access(probe, os.W_OK | os.X_OK):
+        raise ParameterError("out", out, f"cannot be written: {probe} is not a writable folder")
     return out
 
 
