@@ -3,7 +3,16 @@
 import os
 import tempfile
 
-__all__ = ["atomic_write_bytes", "atomic_write_text", "umask", "pid_alive"]
+__all__ = ["atomic_write_bytes", "atomic_write_text", "umask", "pid_alive", "nearest_existing"]
+
+
+def nearest_existing(path):
+    """The path itself if it exists, else its nearest existing ancestor (where folders that
+    are still missing would be created)."""
+    probe = os.path.abspath(os.fspath(path))
+    while not os.path.exists(probe):
+        probe = os.path.dirname(probe)
+    return probe
 
 
 def pid_alive(pid):

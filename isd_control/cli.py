@@ -17,6 +17,7 @@ import sys
 
 import numpy as np
 
+from ._io import nearest_existing
 from ._version import __version__
 from .errors import ParameterError, ParameterTypeError
 from .road import ISO8608_CLASSES, ROAD_GAINS, RoadModel
@@ -105,9 +106,7 @@ def _check_output_folder(path, what):
     path = os.fspath(path)
     if os.path.exists(path) and not os.path.isdir(path):
         raise ParameterError(what, path, "is an existing file; give a folder")
-    probe = os.path.abspath(path)
-    while not os.path.exists(probe):
-        probe = os.path.dirname(probe)
+    probe = nearest_existing(path)
     if not os.access(probe, os.W_OK | os.X_OK):
         raise ParameterError(what, path, f"cannot be written (no write permission in {probe})")
     return path

@@ -269,16 +269,9 @@ def variances_checked(den, nums, *, defer=False):
         return out, near, check
     if not np.any(check):
         return out, near
-    shape = np.shape(stable)
     suspect = np.array(near)
-
-    def sub(p, at):
-        return tuple(x if _poly.is_zero(x) or np.ndim(x) == 0 else np.broadcast_to(x, shape)[at]
-                     for x in p)
-
     at = np.nonzero(check)                     # rerun only the entries to check
-    sub_out = [np.broadcast_to(v, shape)[at] for v in out]
-    suspect[at] = _moved(sub(den, at), [sub(n, at) for n in nums], sub_out)
+    suspect[at] = _recheck(den, nums, out, at, np.shape(stable))
     return out, suspect
 
 
@@ -295,13 +288,12 @@ _ULP8 = 8 * 2.220446049250313e-16
 _FEW = 16
 
 
-def _recheck(den, nums, out, idx, size):
-    """The rounding check for the entries `idx` of a flat batch of `size`."""
+def _recheck(den, nums, out, at, shape):
+    """The rounding check for the entries `at` (an index tuple) of a batch of `shape`."""
     def sub(p):
-        return tuple(x if _poly.is_zero(x) or np.ndim(x) == 0 else
-                     np.broadcast_to(x, (size,))[idx] for x in p)
-    return _moved(sub(den), [sub(n) for n in nums],
-                  [np.broadcast_to(v, (size,))[idx] for v in out])
+        return tuple(x if _poly.is_zero(x) or np.ndim(x) == 0 else np.broadcast_to(x, shape)[at]
+                     for x in p)
+    return _moved(sub(den), [sub(n) for n in nums], [np.broadcast_to(v, shape)[at] for v in out])
 
 
 def _moved(den, nums, out):
@@ -812,7 +804,7 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
                     else:
                         var[start + j] = lean.as_array() ** 2
             elif idx.size:
-                suspect[idx] = _recheck(den, nums, out, idx, stop - start)
+                suspect[idx] = _recheck(den, nums, out, (idx,), (stop - start,))
             # where float64 cannot vouch for a value, the exact route gives it
             for j in np.flatnonzero(np.broadcast_to(suspect, (stop - start,))):
                 var[start + j] = _exact_fallback(car, {k: float(v[j]) for k, v in chunk.items()},

@@ -21,6 +21,7 @@ import os
 
 import numpy as np
 
+from ._io import nearest_existing
 from ._progress import Progress
 from .errors import ParameterError, ParameterTypeError, check_count, check_path
 from .h2 import h2_rms
@@ -380,10 +381,7 @@ def check_sweep_size(shape, n_quantities, store=None):
                              "store folder (store=DIR, --store DIR) to keep it on disk")
     if store is not None:
         import shutil
-        probe = os.path.abspath(os.fspath(store))
-        while not os.path.exists(probe):
-            probe = os.path.dirname(probe)
-        free = shutil.disk_usage(probe).free
+        free = shutil.disk_usage(nearest_existing(store)).free
         if 2 * need > free:
             raise ParameterError("store", os.fspath(store),
                                  f"has {free / 1024**3:.3g} GiB free; a grid of {points:,} points "

@@ -20,7 +20,7 @@ import tempfile
 
 import numpy as np
 
-from .._io import atomic_write_bytes, atomic_write_text, pid_alive, umask
+from .._io import atomic_write_bytes, atomic_write_text, nearest_existing, pid_alive, umask
 from .._progress import Progress
 from ..errors import ParameterError
 from ..ga import optimize
@@ -256,9 +256,7 @@ def check_report_folder(out):
         if entries and MANIFEST not in entries:
             raise ParameterError("out", out, "is a folder that holds other files and no report "
                                  f"({MANIFEST}); give an empty or new folder")
-    probe = os.path.dirname(os.path.abspath(out))
-    while not os.path.exists(probe):          # new folders are made below the nearest one
-        probe = os.path.dirname(probe)
+    probe = nearest_existing(os.path.dirname(os.path.abspath(out)))   # new folders go below it
     if not os.path.isdir(probe) or not os.access(probe, os.W_OK | os.X_OK):
         raise ParameterError("out", out, f"cannot be written: {probe} is not a writable folder")
     return out
