@@ -25,8 +25,10 @@ from .layouts import LAYOUTS, as_car, design_list, get_layout, register_layout, 
 from .h2 import RMSResult, h2_rms, h2_variance_polynomial, h2_variance_statespace
 from .frequency import (GAIN_UNITS, FrequencyResponse, Peak, PeakPair, frequency_peaks,
                         frequency_response, natural_frequencies)
-from .objective import UnifiedObjective, equivalent_geometries
-from .ga import Certificate, OptimizationResult, certify, optimize
+from .design import DesignSpace, Variable
+from .objective import Goal, UnifiedObjective, equivalent_geometries
+from .certificate import Certificate, certify
+from .ga import OptimizationResult, optimize
 from .pareto import ParetoFront, pareto_front
 from .timedomain import MonteCarloRMS, Simulation, monte_carlo_rms, road_response, simulate
 from .sweeps import ROAD_AXES, SweepResult, sweep
@@ -44,7 +46,7 @@ __all__ = [
     "RMSResult", "h2_rms", "h2_variance_polynomial", "h2_variance_statespace",
     "FrequencyResponse", "frequency_response", "Peak", "PeakPair", "frequency_peaks",
     "natural_frequencies", "GAIN_UNITS",
-    "UnifiedObjective", "equivalent_geometries", "OptimizationResult", "Certificate",
+    "DesignSpace", "Variable", "Goal", "UnifiedObjective", "equivalent_geometries", "OptimizationResult", "Certificate",
     "optimize", "certify", "ParetoFront", "pareto_front",
     "Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS",
     "SweepResult", "sweep", "ROAD_AXES",

@@ -171,8 +171,8 @@ def _cmd_optimize(args):
                        "feasible": res.feasible, "ratios": res.ratios,
                        "rms": res.rms.as_dict(), "n_generations": res.n_generations,
                        "certificate": None if cert is None else
-                       {"b": cert.b, "c": cert.c, "objective": cert.objective,
-                        "feasible": cert.feasible}}))
+                       {"params": cert.params, "objective": cert.objective,
+                        "feasible": cert.feasible, "gap": res.gap}}))
     else:
         print(res.summary())
 

@@ -1,9 +1,11 @@
-"""The paper's GA (pymoo) on the unified objective, and an independent certified optimum.
+"""Global optimization of any layout: the paper's GA (pymoo) or differential evolution (scipy).
 
-The GA runs in the paper's design space X = [e, c, p]; the certificate, since only
-b(e, p) enters the dynamics, searches the (b, c) plane: a dense grid, then a
-local polish. The stall termination and the history of the best J are plain
-pymoo pieces at module level (:class:`StallTermination`, :class:`BestHistory`).
+The search runs in the objective's design space (:class:`isd_control.design.DesignSpace`;
+for the paper's layouts X = [e, c, p]); the certificate
+(:func:`isd_control.certificate.certify`), since only b(e, p) enters the dynamics,
+searches the dynamic space (b instead of e, p) by a batched multi-start local search,
+and the result reports the gap. The stall termination and the history of the best J
+are plain pymoo pieces at module level (:class:`StallTermination`, :class:`BestHistory`).
 """
 
 from dataclasses import dataclass
@@ -12,105 +14,21 @@ import time
 import numpy as np
 from pymoo.core.callback import Callback
 from pymoo.core.termination import Termination
-import scipy.optimize
 
 from ._progress import Progress
-from .errors import ParameterTypeError, check_count, check_seed
+from .certificate import certify
+from .errors import ParameterTypeError, check_choice, check_count, check_seed
 from .h2 import RMSResult, h2_rms
-from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
+from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS
 from .objective import UnifiedObjective, equivalent_geometries, pymoo_problem
-from .paper_data import GA_POPULATION, GA_STALL_GENERATIONS
+from .paper_data import GA_POPULATION, GA_STALL_GENERATIONS, PAPER_BOUNDS
 from .quarter_car import OUTPUTS
 
-__all__ = ["Certificate", "certify", "OptimizationResult", "optimize", "StallTermination",
-           "BestHistory", "CERTIFY_XATOL", "CERTIFY_FATOL"]
+__all__ = ["OptimizationResult", "optimize", "StallTermination", "BestHistory", "ALGORITHMS"]
 
-#: Polish tolerance of the certificate in (log b, c): Nelder-Mead ``xatol``.
-CERTIFY_XATOL = 1e-10
-#: Polish tolerance of the certificate in J: Nelder-Mead ``fatol``.
-CERTIFY_FATOL = 1e-12
-
-@dataclass(frozen=True)
-class Certificate:
-    """An independent optimum: dense (b, c) grid and local polish.
-
-    Attributes
-    ----------
-    b, c : float
-        Inertance [kg] and damping [N s/m] of the certified optimum.
-    objective : float
-        Its J.
-    feasible : bool
-        Whether any design in the bounds avoids the punishment.
-    max_ratio_min : float
-        The smallest, over the grid, of the worst RMS ratio to passive (> 1
-        means no design improves all three).
-    n_grid : int
-        Grid points evaluated.
-
-    Examples
-    --------
-    >>> certify(UnifiedObjective("parallel"), n_b=40, n_c=40).feasible
-    False
-    """
-
-    b: float
-    c: float
-    objective: float
-    feasible: bool
-    max_ratio_min: float
-    n_grid: int
-
-
-def certify(objective, n_b=300, n_c=300):
-    """Certify the optimum of a :class:`UnifiedObjective` by grid search and polish.
-
-    The grid spans b over its reachable range (log-spaced) and c over its
-    bounds; the best grid point is polished by Nelder-Mead in (log b, c),
-    clipped to the bounds.
-
-    Parameters
-    ----------
-    objective : UnifiedObjective
-    n_b, n_c : int
-        Grid points in b (log-spaced over :attr:`UnifiedObjective.b_range`) and in c.
-
-    Returns
-    -------
-    Certificate
-
-    Examples
-    --------
-    >>> cert = certify(UnifiedObjective("series"), n_b=60, n_c=60)
-    >>> cert.feasible, bool(2.78 < cert.objective < 2.80)
-    (True, True)
-    """
-    lb, ub = objective.bounds
-    b_lo, b_hi = objective.b_range
-    B = np.geomspace(b_lo, b_hi, int(n_b))[:, None]
-    c_lo = max(lb[1], ub[1] * 1e-4)
-    C = np.linspace(c_lo, ub[1], int(n_c))[None, :]
-    R = objective.ratios(b=B, c=C)
-    J = objective.combine(R)
-    i, j = np.unravel_index(np.argmin(J), J.shape)
-    worst = np.max(R, axis=-1)
-    feasible = bool(np.any(worst <= 1.0))
-
-    def f(z):
-        b = np.exp(np.clip(z[0], np.log(b_lo), np.log(b_hi)))
-        c = np.clip(z[1], c_lo, ub[1])
-        return float(objective(b=b, c=c))
-
-    z0 = np.array([np.log(B[i, 0]), C[0, j]])
-    res = scipy.optimize.minimize(f, z0, method="Nelder-Mead",
-                                  options={"xatol": CERTIFY_XATOL, "fatol": CERTIFY_FATOL, "maxiter": 4000,
-                                           "initial_simplex": [z0, z0 + [0.02, 0], z0 + [0, 20.0]]})
-    zb = res.x if res.fun <= J[i, j] else z0
-    b = float(np.exp(np.clip(zb[0], np.log(b_lo), np.log(b_hi))))
-    c = float(np.clip(zb[1], c_lo, ub[1]))
-    return Certificate(b, c, float(min(res.fun, J[i, j])), feasible, float(worst.min()),
-                       int(B.size * C.size))
-
+#: Global methods of :func:`optimize`: pymoo's GA (the paper's) and scipy's differential
+#: evolution (vectorized over the population).
+ALGORITHMS = ("ga", "de")
 
 @dataclass(frozen=True)
 class OptimizationResult:
@@ -120,11 +38,14 @@ class OptimizationResult:
     ----------
     layout : str
     x : dict
-        Best design: ``e`` [m], ``c`` [N s/m], ``p`` [m] and the inertance ``b`` [kg].
+        Best design: every design variable, and the inertance of each eccentric
+        inerter whose geometry is varied (for the paper's layouts ``e`` [m],
+        ``c`` [N s/m], ``p`` [m] and ``b`` [kg]).
     objective : float
         J at `x`.
     feasible : bool
-        True when no punishment applies (every RMS value better than passive).
+        True when the goal's constraints hold (eq. 11: every RMS value better than
+        passive, no punishment).
     rms : RMSResult
         RMS values at `x`.
     ratios : dict
@@ -132,19 +53,26 @@ class OptimizationResult:
     history : ndarray
         Best J after each generation.
     n_generations, n_evaluations : int
-    equivalent_geometries : ndarray
-        (e, p) pairs in the bounds with the same b: the optimum is this curve.
+    equivalent_geometries : ndarray or None
+        (e, p) pairs within the device's bounds with the same b (one eccentric
+        inerter): the optimum is this curve. None without an eccentric inerter.
     certificate : Certificate or None
-        The independent grid-and-polish optimum, if computed.
+        The independent multi-start optimum, if computed.
     seed : int or None
     wall_time : float
-        Seconds spent in the GA.
+        Seconds spent in the global search.
+    params : dict
+        The design variables at the optimum (usable in ``h2_rms`` with the fixed ones).
+    goal : str
+        What was minimized (:attr:`Goal.label`).
+    algorithm : str
+        ``"ga"`` or ``"de"``.
 
     Examples
     --------
     >>> res = optimize("series", seed=0, stall_generations=10, certify_result=False)
-    >>> sorted(res.x), res.feasible
-    (['b', 'c', 'e', 'p'], True)
+    >>> sorted(res.x), sorted(res.params), res.feasible
+    (['b', 'c', 'e', 'p'], ['c', 'e', 'p'], True)
     """
 
     layout: str
@@ -156,35 +84,44 @@ class OptimizationResult:
     history: np.ndarray
     n_generations: int
     n_evaluations: int
-    equivalent_geometries: np.ndarray
+    equivalent_geometries: object
     certificate: object
     seed: object
     wall_time: float
+    params: dict = None
+    goal: str = ""
+    algorithm: str = "ga"
 
     @property
     def gap(self):
-        """float: J of the GA minus the certified J (None without a certificate)."""
+        """float: J of the global search minus the certified J (None without a certificate)."""
         return None if self.certificate is None else self.objective - self.certificate.objective
 
     def summary(self):
         """A few lines of text: the optimum, its feasibility and the certification."""
-        x = self.x
-        lines = [f"{self.layout}: GA optimum e = {x['e']:.4g} m, c = {x['c']:.5g} N s/m, "
-                 f"p = {x['p']:.4g} m (b = {x['b']:.4g} kg), J = {self.objective:.5g} "
-                 f"after {self.n_generations} generations"]
+        units = {"e": "m", "p": "m", "c": "N s/m", "b": "kg", "k": "N/m"}
+
+        def fmt(d):
+            return ", ".join(f"{k} = {v:.5g} {units.get(k.rstrip('0123456789'), '')}".rstrip()
+                             for k, v in d.items())
+        x = dict(self.x)
+        derived = {k: x.pop(k) for k in list(x) if k not in (self.params or x)}
+        lines = [f"{self.layout}: {self.algorithm.upper()} optimum {fmt(x)}"
+                 + (f" ({fmt(derived)})" if derived else "")
+                 + f", J = {self.objective:.5g} after {self.n_generations} generations"]
         lines.append("  ratios to passive: " + ", ".join(f"{k} {v:.4f}" for k, v in self.ratios.items()))
         if not self.feasible:
-            lines.append("  NOT FEASIBLE: no design found that is better than passive in all three "
-                         "RMS values; J includes the punishment of 100")
+            lines.append("  NOT FEASIBLE: no design found that meets the constraints of the goal "
+                         f"({self.goal}); J includes the punishment of 100")
         if self.certificate is not None:
             cert = self.certificate
             if cert.feasible:
-                lines.append(f"  certified (grid {cert.n_grid} + polish): b = {cert.b:.4g} kg, "
-                             f"c = {cert.c:.5g} N s/m, J = {cert.objective:.5g}; "
-                             f"gap GA - certified = {self.gap:.2e}")
+                lines.append(f"  certified ({cert.n_evaluations} designs, {cert.n_starts} starts, "
+                             f"{cert.n_agree} agree): {fmt(cert.params)}, J = {cert.objective:.5g}; "
+                             f"gap global - certified = {self.gap:.2e}")
             else:
                 lines.append(f"  certified: no feasible design within the bounds (the best "
-                             f"worst-case RMS ratio over {cert.n_grid} grid designs is "
+                             f"worst-case RMS ratio over {cert.n_evaluations} designs is "
                              f"{cert.max_ratio_min:.3f} > 1)")
         return "\n".join(lines)
 
@@ -217,8 +154,11 @@ class StallTermination(Termination):
         self.best, self.last = np.inf, 0
 
     def _update(self, algorithm):
-        f = float(np.min(algorithm.opt.get("F")))
-        gen = algorithm.n_gen
+        return self.update_value(float(np.min(algorithm.opt.get("F"))), algorithm.n_gen)
+
+    def update_value(self, f, gen):
+        """Record the best J `f` of generation `gen`; return the progress towards stopping
+        (>= 1: stop)."""
         if f < self.best - self.tol:
             self.best, self.last = f, gen
         stall = gen - self.last
@@ -254,23 +194,87 @@ def _flag(name, value):
     return bool(value)
 
 
-def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULATION,
-             stall_generations=GA_STALL_GENERATIONS, max_generations=5000, tol=1e-12, seed=None, certify_result=True, progress=False):
-    """Minimize the paper's unified objective with a genetic algorithm (pymoo).
+def _geometry_curve(objective, x):
+    """The (e, p) curve of equal b for a layout with one eccentric inerter, else None."""
+    car, space = objective.layout, objective.space
+    if len(car.eccentric) != 1:
+        return None
+    b = car.eccentric[0]
+    e, p, m, r = car.geometry[b]
+    rng = {v.name: (v.lower, v.upper) for v in space.variables}
+    lb, ub = list(PAPER_BOUNDS[0]), list(PAPER_BOUNDS[1])
+    if e in rng:
+        lb[0], ub[0] = rng[e]
+    if p in rng:
+        lb[2], ub[2] = rng[p]
+    values = {**dict(car.defaults), **objective.params, **x}
+    b_value = values[b] if b in x else float(car.resolve({**objective.params, **x})[b])
+    return equivalent_geometries(b_value, (lb, ub), m=float(values.get(m, FLYWHEEL_MASS)),
+                                 r=float(values.get(r, FLYWHEEL_RADIUS)))
 
-    The whole population is evaluated in one vectorized call per generation.
-    The run stops after `stall_generations` generations without an
+
+def _run_ga(objective, pop_size, stall, seed, hist):
+    from pymoo.algorithms.soo.nonconvex.ga import GA
+    from pymoo.optimize import minimize
+    res = minimize(pymoo_problem(objective, 1), GA(pop_size=pop_size, eliminate_duplicates=True),
+                   stall, seed=seed, callback=hist, verbose=False, copy_termination=False)
+    return np.atleast_2d(res.X)[0], int(res.algorithm.evaluator.n_eval)
+
+
+def _run_de(objective, pop_size, stall, seed, hist):
+    """scipy's differential evolution, the population evaluated in one call per generation;
+    stopped by the same stall rule as the GA or by its own convergence (spread of J)."""
+    import scipy.optimize
+    space = objective.space
+    lo, hi = space.internal_bounds
+    n = len(lo)
+    count = [0]
+
+    def f(Z):
+        count[0] += Z.shape[1]
+        return objective(space.from_internal(Z.T))
+
+    class _Gen:                      # pymoo-like view for StallTermination and BestHistory
+        def __init__(self):
+            self.n_gen = 0
+
+    gen = _Gen()
+
+    def callback(intermediate_result):
+        gen.n_gen += 1
+        hist.best.append(float(intermediate_result.fun))
+        return stall.update_value(float(intermediate_result.fun), gen.n_gen) >= 1.0
+
+    res = scipy.optimize.differential_evolution(
+        f, list(zip(lo, hi)), popsize=max(1, -(-pop_size // n)), maxiter=stall.max_generations,
+        tol=1e-10, atol=0.0, polish=False, init="sobol", updating="deferred", vectorized=True,
+        rng=np.random.default_rng(seed), callback=callback)
+    return space.from_internal(res.x), count[0]
+
+
+def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULATION,
+             stall_generations=GA_STALL_GENERATIONS, max_generations=5000, tol=1e-12, seed=None,
+             certify_result=True, progress=False, variables=None, objective=None,
+             algorithm="ga"):
+    """Minimize an objective over the design variables of any layout.
+
+    By default the paper's problem: eq. (11) over X = [e, c, p] with a genetic
+    algorithm (pymoo). The whole population is evaluated in one vectorized call
+    per generation. The run stops after `stall_generations` generations without an
     improvement of the best J by more than `tol` (the paper: 200), or at
-    `max_generations`.
+    `max_generations` (differential evolution also when its population has
+    converged).
 
     Parameters
     ----------
     layout : str, Network or QuarterCar
-        ``"series"`` or ``"parallel"`` (or any layout using ``c`` and ``b``).
+        ``"series"`` or ``"parallel"``, or any layout with `variables`.
     params : mapping, optional
-        Fixed vehicle/flywheel parameters (``ms, mu, k, kt, m, r``).
+        Fixed parameters (vehicle ``ms, mu, k, kt``, flywheel ``m, r``, any strut
+        parameter not varied).
     bounds : (lb, ub), optional
-        Bounds of [e, c, p]; default the paper's (:data:`isd_control.paper.PAPER_BOUNDS`).
+        Bounds of the paper's [e, c, p]; default the paper's
+        (:data:`isd_control.paper.PAPER_BOUNDS`). Only without `variables`.
     road : RoadModel, optional
         Only the speed matters (J is independent of the roughness).
     pop_size : int
@@ -281,9 +285,20 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
     seed : int, optional
         The same seed gives the same result.
     certify_result : bool
-        Also compute the independent :func:`certify` optimum.
+        Also compute the independent :func:`certify` optimum and the gap.
     progress : bool
         Print a progress line on stderr.
+    variables : mapping, optional
+        Design variables and ranges, for example ``{"b": (87.7, 9475.0), "c": (0,
+        4000), "k1": (1e3, 1e6)}`` (SI units; log scale where a range spans a decade,
+        see :class:`isd_control.design.DesignSpace`); for an eccentric inerter its
+        geometry (``e``, ``p``) or its inertance. Default the paper's [e, c, p].
+    objective : str or mapping, optional
+        ``"eq11"`` (default), a mapping output -> weight (weighted sum of the ratios to
+        passive), or one output name (minimized with the other two not worse than
+        passive); see :class:`isd_control.objective.Goal`.
+    algorithm : {"ga", "de"}
+        pymoo's GA (the paper's method) or scipy's differential evolution.
 
     Returns
     -------
@@ -294,41 +309,39 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
     >>> res = optimize("series", seed=1, stall_generations=30, certify_result=False)
     >>> res.feasible, bool(res.objective < 2.80)
     (True, True)
+    >>> res = optimize("series", variables={"b": (87.7, 9475.0), "c": (0, 4000)},
+    ...                objective="body_acceleration", algorithm="de", seed=0)
+    >>> res.feasible, bool(res.ratios["body_acceleration"] < 0.97), bool(res.gap < 1e-6)
+    (True, True, True)
     """
-    from pymoo.algorithms.soo.nonconvex.ga import GA
-    from pymoo.optimize import minimize
-
     pop_size = check_count("pop_size", pop_size, 2)
     stall_generations = check_count("stall_generations", stall_generations, 1)
     max_generations = check_count("max_generations", max_generations, 1)
     seed = check_seed("seed", seed, generator=False)
     certify_result = _flag("certify_result", certify_result)
-    objective = UnifiedObjective(layout, params or {}, None, road, bounds)
-    name = objective.layout.name
-    bar = Progress(progress, f"GA {name}")
+    algorithm = check_choice("algorithm", algorithm, ALGORITHMS)
+    goal = UnifiedObjective(layout, params or {}, None, road, bounds, variables, objective)
+    name = goal.layout.name
+    bar = Progress(progress, f"{algorithm.upper()} {name}")
     hist = BestHistory()
     stall = StallTermination(stall_generations, max_generations, tol, bar)
     t0 = time.perf_counter()
-    res = minimize(pymoo_problem(objective, 1), GA(pop_size=pop_size, eliminate_duplicates=True),
-                   stall, seed=seed, callback=hist, verbose=False, copy_termination=False)
+    run = _run_ga if algorithm == "ga" else _run_de
+    X, n_eval = run(goal, pop_size, stall, seed, hist)
     wall = time.perf_counter() - t0
     bar.update(f"{len(hist.best)} generations, best J {stall.best:.6g}, {wall:.1f} s", final=True)
-    X = np.atleast_2d(res.X)[0]
-    e, c, p = (float(v) for v in X)
-    ratios = objective.ratios(X)
-    J = float(objective.combine(ratios))
-    rms = h2_rms(objective.layout, {**objective.params, "e": e, "c": c, "p": p}, road)
-    m = objective.params.get("m", FLYWHEEL_MASS)
-    r = objective.params.get("r", FLYWHEEL_RADIUS)
-    b = float(inertance(e, p, m, r))
-    cert = certify(objective) if certify_result else None
+    X = np.asarray(X, dtype=float)
+    space = goal.space
+    design = {k: float(v) for k, v in space.params(X).items()}
+    ratios = goal.ratios(X)
+    J = float(goal.value(ratios))
+    rms = h2_rms(goal.layout, {**goal.params, **design}, road)
+    x = {**design, **{b: float(v) for b, v in space.inertances(X).items()}}
+    cert = certify(goal, seed=0 if seed is None else seed) if certify_result else None
     return OptimizationResult(
-        layout=name, x={"e": e, "c": c, "p": p, "b": b}, objective=J,
-        feasible=bool(np.all(ratios <= 1.0)), rms=rms,
-        ratios=dict(zip(OUTPUTS, (float(x) for x in ratios))), history=np.array(hist.best),
+        layout=name, x=x, objective=J, feasible=bool(goal.goal.feasible(ratios)), rms=rms,
+        ratios=dict(zip(OUTPUTS, (float(v) for v in ratios))), history=np.array(hist.best),
         # pymoo increments n_gen once more after the last generation: count the history
-        n_generations=len(hist.best), n_evaluations=int(res.algorithm.evaluator.n_eval),
-        equivalent_geometries=equivalent_geometries(b, objective.bounds, m=m, r=r),
-        certificate=cert, seed=seed, wall_time=wall)
-
-
+        n_generations=len(hist.best), n_evaluations=n_eval,
+        equivalent_geometries=_geometry_curve(goal, x), certificate=cert, seed=seed,
+        wall_time=wall, params=design, goal=goal.goal.label, algorithm=algorithm)

@@ -1,7 +1,10 @@
-"""The unified objective of the paper's eq. (11), vectorized over designs.
+"""The objective of an optimization, vectorized over designs; by default the paper's eq. (11).
 
 J(X) = BA/BA_p + SWS/SWS_p + DTL/DTL_p + punishment, X = [e, c, p], with the
-punishment (100) when any RMS value is worse than the passive car's. Every RMS
+punishment (100) when any RMS value is worse than the passive car's. Other goals
+(:class:`Goal`): a weighted sum of the three ratios, or one ratio minimized with
+the other two not worse than passive; other layouts and variables through
+:class:`isd_control.design.DesignSpace`. Every RMS
 value is proportional to the road's noise gain q, so J does not depend on
 the road roughness Gq or on the gain convention (only on the speed, through
 the filter pole 0.111 v).
@@ -12,18 +15,20 @@ are the same car, so an optimum is a curve in the (e, p) plane
 """
 
 from dataclasses import dataclass, field
+import numbers
 
 import numpy as np
 
+from .design import DesignSpace
 from .errors import ParameterError, ParameterTypeError
 from .h2 import RMSResult, h2_rms
-from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
+from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance  # noqa: F401 (doctest)
 from .layouts import as_car
 from .paper_data import PAPER_BOUNDS, PUNISHMENT
-from .quarter_car import PASSIVE_DAMPING
+from .quarter_car import OUTPUTS, PASSIVE_DAMPING
 
-__all__ = ["UnifiedObjective", "equivalent_geometries", "check_bounds", "pymoo_problem",
-           "VARIABLES"]
+__all__ = ["UnifiedObjective", "Goal", "GOAL_KINDS", "equivalent_geometries", "check_bounds",
+           "pymoo_problem", "VARIABLES"]
 
 #: The design variables of the paper's layouts, in the order of X.
 VARIABLES = ("e", "c", "p")
@@ -58,28 +63,161 @@ def check_bounds(bounds):
     return lb, ub
 
 
+#: The forms of objective: eq. (11), a weighted sum of the ratios, one ratio constrained.
+GOAL_KINDS = ("eq11", "weighted", "constrained")
+
+
+@dataclass(frozen=True)
+class Goal:
+    """What an optimization minimizes, from the three RMS ratios r to the passive car.
+
+    * ``"eq11"``: J = r1 + r2 + r3, plus the punishment (100) where any r > 1;
+      feasible where every r <= 1 (the paper's eq. 11).
+    * weighted: J = sum of w_i r_i (weights >= 0); no constraint.
+    * constrained: J = r_i of one index, subject to the other two <= 1 (not worse
+      than passive); a design breaking a constraint carries the punishment and is
+      infeasible (the usual formulation in the literature).
+
+    An unbounded design (any r infinite) has J = inf and is infeasible in every form.
+
+    Parameters
+    ----------
+    kind : {"eq11", "weighted", "constrained"}
+    weights : tuple of float
+        Weights of (body acceleration, working space, tire load) for ``"weighted"``.
+    index : str
+        The output minimized by ``"constrained"`` (one of :data:`OUTPUTS`).
+
+    Examples
+    --------
+    >>> Goal.parse("body_acceleration").kind
+    'constrained'
+    >>> Goal.parse({"body_acceleration": 2.0, "dynamic_tire_load": 1.0}).weights
+    (2.0, 0.0, 1.0)
+    """
+
+    kind: str = "eq11"
+    weights: tuple = (1.0, 1.0, 1.0)
+    index: str = ""
+
+    @classmethod
+    def parse(cls, spec):
+        """A Goal from ``"eq11"`` (or None), a mapping output -> weight, or one output name
+        (minimized subject to the other two not worse than passive)."""
+        if spec is None or (isinstance(spec, str) and spec == "eq11"):
+            return cls()
+        if isinstance(spec, Goal):
+            return spec
+        if isinstance(spec, str):
+            if spec not in OUTPUTS:
+                raise ParameterError("objective", spec, "must be 'eq11', one of "
+                                     f"{', '.join(OUTPUTS)} (minimized subject to the others "
+                                     "not worse than passive), or a mapping output -> weight")
+            return cls("constrained", (1.0, 1.0, 1.0), spec)
+        if hasattr(spec, "items"):
+            for key, w in spec.items():
+                if key not in OUTPUTS:
+                    raise ParameterError("objective", key, f"weights are keyed by {', '.join(OUTPUTS)}")
+                if isinstance(w, bool) or not isinstance(w, numbers.Real) or not (
+                        np.isfinite(w) and w >= 0):
+                    raise ParameterError(f"objective[{key!r}]", w, "a weight is a finite number >= 0")
+            weights = tuple(float(spec.get(k, 0.0)) for k in OUTPUTS)
+            if not any(weights):
+                raise ParameterError("objective", spec, "needs at least one weight > 0")
+            return cls("weighted", weights)
+        raise ParameterTypeError("objective", spec, "must be 'eq11', an output name or a "
+                                 "mapping output -> weight")
+
+    @property
+    def label(self):
+        """str: a short description for reports."""
+        if self.kind == "eq11":
+            return "eq. (11): sum of the three ratios to passive, punished where any > 1"
+        if self.kind == "weighted":
+            return "weighted sum " + " + ".join(f"{w:g} {k}" for w, k in zip(self.weights, OUTPUTS) if w)
+        others = " and ".join(k for k in OUTPUTS if k != self.index)
+        return f"minimize {self.index} subject to {others} not worse than passive"
+
+    @property
+    def constrained(self):
+        """ndarray of bool, shape (3,): the ratios held to <= 1 (punished above)."""
+        if self.kind == "eq11":
+            return np.ones(3, dtype=bool)
+        if self.kind == "weighted":
+            return np.zeros(3, dtype=bool)
+        return np.array([k != self.index for k in OUTPUTS])
+
+    @property
+    def smooth_weights(self):
+        """ndarray, shape (3,): J = smooth_weights @ ratios where no constraint is broken."""
+        if self.kind == "constrained":
+            return np.array([float(k == self.index) for k in OUTPUTS])
+        return np.array(self.weights, dtype=float)
+
+    def value(self, ratios):
+        """J from ratios ``(..., 3)``: inf where any ratio is infinite, never NaN."""
+        R = np.asarray(ratios, dtype=float)
+        unbounded = np.any(~np.isfinite(R), axis=-1)
+        Rf = np.where(np.isfinite(R), R, 0.0)
+        if self.kind == "eq11":
+            J = Rf.sum(axis=-1)            # as the paper writes it (and bit for bit as before)
+        else:
+            J = Rf @ self.smooth_weights
+        J = J + PUNISHMENT * np.any((Rf > 1.0) & self.constrained, axis=-1)
+        return np.where(unbounded, np.inf, J)
+
+    def feasible(self, ratios):
+        """Whether designs meet the goal's constraints (and are bounded)."""
+        R = np.asarray(ratios, dtype=float)
+        ok = np.all(np.isfinite(R), axis=-1)
+        return ok & ~np.any((R > 1.0) & self.constrained, axis=-1)
+
+    def worst(self, ratios):
+        """The largest constrained ratio of each design (> 1: infeasible); -inf if none."""
+        R = np.asarray(ratios, dtype=float)
+        mask = self.constrained
+        if not mask.any():
+            return np.full(R.shape[:-1], -np.inf)
+        return np.max(np.where(mask, R, -np.inf), axis=-1)
+
+
 @dataclass(frozen=True, eq=False)
 class UnifiedObjective:
-    """The unified objective J of the paper's eq. (11), vectorized over designs.
+    """The objective of an optimization, vectorized over designs (default: eq. 11).
 
     Parameters
     ----------
     layout : str, Network or QuarterCar
-        The ISD layout (its strut must use ``c`` and ``b``).
+        The ISD layout.
     params : mapping, optional
-        Fixed parameters (vehicle: ``ms, mu, k, kt``; flywheel ``m, r``).
+        Fixed parameters (vehicle: ``ms, mu, k, kt``; flywheel ``m, r``; any
+        strut parameter not varied).
     passive : RMSResult, optional
         Reference RMS values; default the passive car with c = 1000 N s/m on
         the same vehicle and road.
     road : RoadModel, optional
     bounds : (lb, ub), optional
-        Bounds of [e, c, p]; default :data:`PAPER_BOUNDS`.
+        Bounds of the paper's X = [e, c, p] (default :data:`PAPER_BOUNDS`); only
+        without `variables`.
+    variables : mapping, optional
+        The design variables and their ranges (see :class:`DesignSpace`); default
+        the paper's [e, c, p], which needs a damper ``c`` and an eccentric inerter ``b``.
+    goal : str, mapping or Goal, optional
+        What is minimized (:meth:`Goal.parse`); default eq. (11).
+
+    Attributes
+    ----------
+    space : DesignSpace
+        The variables, in the order of X.
 
     Examples
     --------
     >>> J = UnifiedObjective("series")
     >>> round(float(J([0.046, 1317.0, 0.015])), 4)      # the paper's Table 2 design
     2.8217
+    >>> Jb = UnifiedObjective("series", variables={"b": (87.7, 9475.0), "c": (0, 4000)})
+    >>> Jb.space.names, round(float(Jb([499.43, 1317.0])), 4)
+    (('b', 'c'), 2.8217)
     """
 
     layout: object
@@ -87,22 +225,36 @@ class UnifiedObjective:
     passive: object = None
     road: object = None
     bounds: object = None
+    variables: object = None
+    goal: object = None
 
     def __post_init__(self):
         car = as_car(self.layout)
-        if "c" not in car.strut.symbols or "b" not in car.eccentric:
-            raise ParameterError("layout", car.name,
-                                 "the paper's objective optimizes [e, c, p]: the layout needs a "
-                                 "damper c and an eccentric inerter b (eccentric='b'); layout "
-                                 f"{car.name!r} has parameters {', '.join(car.strut.symbols)}")
         object.__setattr__(self, "layout", car)
         params = dict(self.params or {})
-        for key in VARIABLES + ("b",):
-            if key in params:
-                raise ParameterError(key, params[key], "is a design variable; give only fixed "
-                                     "vehicle and flywheel parameters")
+        if self.variables is None:
+            if "c" not in car.strut.symbols or "b" not in car.eccentric:
+                raise ParameterError("layout", car.name,
+                                     "the paper's objective optimizes [e, c, p]: the layout needs a "
+                                     "damper c and an eccentric inerter b (eccentric='b'); give "
+                                     "variables= for layout "
+                                     f"{car.name!r} (parameters {', '.join(car.strut.symbols)})")
+            for key in VARIABLES + ("b",):
+                if key in params:
+                    raise ParameterError(key, params[key], "is a design variable; give only fixed "
+                                         "vehicle and flywheel parameters")
+            lb, ub = check_bounds(self.bounds)
+            variables = {n: (lo, hi, "linear") for n, lo, hi in zip(VARIABLES, lb, ub)}
+        else:
+            if self.bounds is not None:
+                raise ParameterError("bounds", self.bounds, "give the ranges in variables= "
+                                     "(bounds is the paper's [e, c, p] form)")
+            variables = self.variables
+        space = DesignSpace(car, variables, params)
+        object.__setattr__(self, "space", space)
         object.__setattr__(self, "params", params)
-        object.__setattr__(self, "bounds", check_bounds(self.bounds))
+        object.__setattr__(self, "bounds", space.bounds)
+        object.__setattr__(self, "goal", Goal.parse(self.goal))
         if self.passive is None:
             vehicle = {k: v for k, v in params.items() if k in ("ms", "mu", "k", "kt")}
             ref = h2_rms("passive", {"c": PASSIVE_DAMPING, **vehicle}, self.road)
@@ -115,39 +267,56 @@ class UnifiedObjective:
             raise ParameterError("passive", arr, "reference RMS values must be finite and > 0")
         object.__setattr__(self, "passive", ref)
 
-    def ratios(self, X=None, *, b=None, c=None):
+    def with_space(self, space):
+        """The same objective (goal, reference, road) over another space of the same car."""
+        new = object.__new__(UnifiedObjective)
+        for key, value in self.__dict__.items():
+            object.__setattr__(new, key, value)
+        object.__setattr__(new, "space", space)
+        object.__setattr__(new, "bounds", space.bounds)
+        object.__setattr__(new, "params", dict(space.fixed))
+        return new
+
+    def ratios(self, X=None, *, params=None):
         """RMS values divided by the passive ones, shape ``(..., 3)``.
 
-        Give either `X` (``[..., 3]`` array of e [m], c [N s/m], p [m]) or
-        `b` [kg] and `c` [N s/m] directly.
+        Give either `X` (``[..., n]``: the variables of :attr:`space`, natural
+        units) or `params`, a mapping of parameter values (arrays broadcast).
         """
         if X is not None:
-            X = np.asarray(X, dtype=float)
-            if X.shape[-1:] != (3,):
-                raise ParameterError("X", X.shape, "last axis must be [e, c, p]")
-            design = {"e": X[..., 0], "c": X[..., 1], "p": X[..., 2]}
+            design = self.space.params(X)
+        elif params is not None:
+            design = dict(params)
         else:
-            design = {"b": np.asarray(b, dtype=float), "c": np.asarray(c, dtype=float)}
+            raise ParameterError("X", None, "give designs X or params")
         rms = h2_rms(self.layout, {**self.params, **design}, self.road).as_array()
         return rms / self.passive.as_array()
 
     @staticmethod
     def combine(ratios):
-        """J from ratios: their sum plus the punishment where any exceeds 1 (inf stays inf)."""
-        ratios = np.asarray(ratios, dtype=float)
-        return ratios.sum(axis=-1) + PUNISHMENT * np.any(ratios > 1.0, axis=-1)
+        """J of eq. (11) from ratios: their sum plus the punishment where any exceeds 1
+        (inf stays inf)."""
+        return Goal().value(ratios)
 
-    def __call__(self, X=None, *, b=None, c=None):
-        """J at designs `X` (``[..., 3]``: e, c, p) or at `b`, `c`; inf where unbounded."""
-        return self.combine(self.ratios(X, b=b, c=c))
+    def value(self, ratios):
+        """J of this objective's goal from ratios (:meth:`Goal.value`)."""
+        return self.goal.value(ratios)
+
+    def __call__(self, X=None, *, params=None):
+        """J at designs `X` (``[..., n]``) or at `params`; inf where unbounded."""
+        return self.value(self.ratios(X, params=params))
 
     @property
     def b_range(self):
-        """(b_min, b_max) [kg]: the inertances reachable within the bounds (eq. 2)."""
-        lb, ub = self.bounds
-        m = self.params.get("m", FLYWHEEL_MASS)
-        r = self.params.get("r", FLYWHEEL_RADIUS)
-        return float(inertance(lb[0], ub[2], m, r)), float(inertance(ub[0], lb[2], m, r))
+        """(b_min, b_max) [kg]: the inertances reachable within the bounds (eq. 2), for a
+        layout with one eccentric inerter whose geometry (or inertance) is a variable."""
+        for v in self.space.variables:
+            if v.name in self.layout.eccentric:
+                return v.lower, v.upper
+        if len(self.layout.eccentric) != 1:
+            raise ParameterError("layout", self.layout.name, "b_range needs exactly one "
+                                 "eccentric inerter")
+        return self.space.inertance_range(self.layout.eccentric[0])
 
 
 def equivalent_geometries(b, bounds=None, n=60, m=FLYWHEEL_MASS, r=FLYWHEEL_RADIUS):
@@ -187,10 +356,12 @@ def equivalent_geometries(b, bounds=None, n=60, m=FLYWHEEL_MASS, r=FLYWHEEL_RADI
 
 
 def pymoo_problem(objective, n_obj=1):
-    """A pymoo ``Problem`` over X = [e, c, p] evaluating a :class:`UnifiedObjective`.
+    """A pymoo ``Problem`` over the objective's design space.
 
-    The whole population is evaluated in one vectorized call per generation
-    (pymoo's ``Problem._evaluate``).
+    The problem's variables are the internal coordinates of
+    :attr:`UnifiedObjective.space` (the values themselves, logarithms for log-scaled
+    ranges; for the paper's [e, c, p] the values). The whole population is
+    evaluated in one vectorized call per generation (pymoo's ``Problem._evaluate``).
 
     Parameters
     ----------
@@ -211,14 +382,15 @@ def pymoo_problem(objective, n_obj=1):
     from pymoo.core.problem import Problem
     if n_obj not in (1, 3):
         raise ParameterError("n_obj", n_obj, "must be 1 (J) or 3 (the RMS ratios)")
-    lb, ub = objective.bounds
+    space = objective.space
+    lb, ub = space.internal_bounds
 
     class _UnifiedProblem(Problem):
         def __init__(self):
-            super().__init__(n_var=3, n_obj=n_obj, xl=lb, xu=ub)
+            super().__init__(n_var=len(lb), n_obj=n_obj, xl=lb, xu=ub)
 
         def _evaluate(self, X, out, *args, **kwargs):
-            R = objective.ratios(X)
-            out["F"] = objective.combine(R)[:, None] if n_obj == 1 else R
+            R = objective.ratios(space.from_internal(X))
+            out["F"] = objective.value(R)[:, None] if n_obj == 1 else R
 
     return _UnifiedProblem()

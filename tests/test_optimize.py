@@ -6,7 +6,7 @@ import pytest
 import isd_control as isd
 import isd_control.paper as paper
 from isd_control import RoadModel, UnifiedObjective
-from isd_control.ga import CERTIFY_FATOL
+from isd_control.certificate import CERTIFY_FATOL
 
 
 def test_objective_by_hand():
@@ -117,7 +117,7 @@ def test_parallel_layout_has_no_feasible_design():
     # independent check: BA grows with b and already exceeds passive at the smallest b
     J = UnifiedObjective("parallel")
     b_min, _ = J.b_range
-    r = J.ratios(b=np.array([b_min, 2 * b_min]), c=np.array([4000.0, 4000.0]))
+    r = J.ratios(params={"b": np.array([b_min, 2 * b_min]), "c": np.array([4000.0, 4000.0])})
     assert r[0, 0] > 1.0 and r[1, 0] > r[0, 0]
 
 

@@ -146,8 +146,9 @@ def compute_study(*, quick=False, seed=0, progress=False):
             {"layout": layout, "source": f"our GA (pymoo, seed {seed})", "e": res.x["e"],
              "c": res.x["c"], "p": res.x["p"], "b": res.x["b"], "J": res.objective,
              "feasible": res.feasible},
-            {"layout": layout, "source": "certified (grid + polish)", "e": "", "c": cert.c,
-             "p": "", "b": cert.b, "J": cert.objective, "feasible": cert.feasible},
+            {"layout": layout, "source": "certified (multi-start local search)", "e": "",
+             "c": cert.params["c"], "p": "", "b": cert.params["b"], "J": cert.objective,
+             "feasible": cert.feasible},
         ]
 
     bar.log("Table 5: frequency-response peaks")

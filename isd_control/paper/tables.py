@@ -286,7 +286,7 @@ def format_optimization_tables(tables):
     Examples
     --------
     >>> text = format_optimization_tables(optimization_tables(stall_generations=10))
-    >>> "certified (grid + polish)" in text
+    >>> "certified (multi-start)" in text
     True
     """
     lines = [f"{'layout':9s} {'source':27s} {'e [m]':>8s} {'c [N s/m]':>10s} {'p [m]':>7s} "
@@ -304,8 +304,9 @@ def format_optimization_tables(tables):
                      f"{x['p']:7.4g} {x['b']:8.4g} {ga.objective:9.5g}  "
                      f"{'yes' if ga.feasible else 'no'}")
         if cert is not None:
-            lines.append(f"{'':9s} {'certified (grid + polish)':27s} {'':>8s} {cert.c:10.5g} "
-                         f"{'':>7s} {cert.b:8.4g} {cert.objective:9.5g}  "
+            lines.append(f"{'':9s} {'certified (multi-start)':27s} {'':>8s} "
+                         f"{cert.params['c']:10.5g} {'':>7s} {cert.params['b']:8.4g} "
+                         f"{cert.objective:9.5g}  "
                          f"{'yes' if cert.feasible else 'no'}")
     lines += ["",
               "Only b enters the dynamics: every (e, p) on the curve b(e, p) = b is the same optimum.",
