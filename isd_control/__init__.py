@@ -3,7 +3,8 @@
 The general toolbox: mechanical networks of springs, dampers and inerters, the
 eccentric ball-screw inerter, the quarter car with any strut network, the ISO
 8608 shaping-filter road, the RMS responses as exact H2 norms, frequency
-responses and peaks, exact random-road simulation, optimization and sweeps.
+responses and peaks, exact random-road simulation, optimization of any network,
+the atlas of every series-parallel strut structure, and sweeps.
 The study of the paper it started from lives in :mod:`isd_control.paper`.
 
 Examples
@@ -32,7 +33,11 @@ from .ga import OptimizationResult, optimize
 from .pareto import ParetoFront, pareto_front
 from .timedomain import MonteCarloRMS, Simulation, monte_carlo_rms, road_response, simulate
 from .sweeps import ROAD_AXES, SweepResult, sweep
-from .plotting import gain_plot, pareto_plot, sweep_plot, time_response_plot
+from .structures import Structure, compact_name, enumerate_networks
+from .atlas import Atlas, AtlasEntry, atlas
+from .atlas_report import atlas_report, atlas_summary, write_atlas_report
+from .schematic import network_layout, network_plot
+from .plotting import atlas_plot, gain_plot, pareto_plot, sweep_plot, time_response_plot
 
 
 __all__ = [
@@ -50,5 +55,7 @@ __all__ = [
     "optimize", "certify", "ParetoFront", "pareto_front",
     "Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS",
     "SweepResult", "sweep", "ROAD_AXES",
-    "gain_plot", "time_response_plot", "pareto_plot", "sweep_plot",
+    "Structure", "enumerate_networks", "compact_name", "Atlas", "AtlasEntry", "atlas",
+    "atlas_summary", "write_atlas_report", "atlas_report", "network_layout", "network_plot",
+    "gain_plot", "time_response_plot", "pareto_plot", "sweep_plot", "atlas_plot",
 ]

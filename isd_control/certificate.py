@@ -25,11 +25,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import check_count, check_seed
+from .objective import FEASIBILITY_TOL
 
 __all__ = ["Certificate", "certify", "pattern_search", "CERTIFY_XTOL", "CERTIFY_FATOL"]
 
-#: Final step of the pattern search, in the unit cube of the internal coordinates.
-CERTIFY_XTOL = 1e-9
+#: Final step of the pattern search, in the unit cube of the internal coordinates (the SLSQP
+#: polish takes the best end points further where the goal is smooth).
+CERTIFY_XTOL = 1e-7
 #: J is quadratic at a smooth optimum: a step of CERTIFY_XTOL leaves J within about its
 #: square times the curvature; 1e-12 bounds what the search can miss in J there.
 CERTIFY_FATOL = 1e-12
@@ -66,7 +68,7 @@ def pattern_search(f, U0, *, step=0.125, xtol=CERTIFY_XTOL, max_iter=4000, seed=
     --------
     >>> f = lambda U: np.sum((U - 0.3) ** 2, axis=1)
     >>> U, F, n = pattern_search(f, [[0.9, 0.9], [0.1, 0.5]])
-    >>> bool(np.allclose(U, 0.3, atol=1e-8)), bool(F.max() < 1e-16)
+    >>> bool(np.allclose(U, 0.3, atol=1e-6)), bool(F.max() < 1e-12)
     (True, True)
     """
     U = np.array(U0, dtype=float, ndmin=2)
@@ -98,20 +100,23 @@ def pattern_search(f, U0, *, step=0.125, xtol=CERTIFY_XTOL, max_iter=4000, seed=
     return U, F, n_eval
 
 
+#: Weight of the constraint violation in the certificate's search (J alone is flat outside
+#: the feasible set); feasible designs are unaffected.
+VIOLATION_WEIGHT = 1000.0
 #: The best end points of the pattern search polished by SLSQP.
-POLISHED = 4
+POLISHED = 3
 #: Step of the central differences of the polish (unit cube): error ~ h^2 f''' ~ 1e-12.
 FD_STEP = 1e-6
 
 
-def _polish(obj, space, u0, f0):
+def _polish(obj, space, u0, f0, merit, constrained=True):
     """SLSQP from one end point on the smooth form of the goal (the constrained ratios as
     constraints <= 1, no punishment), with the gradients of each step from one batch of
     central differences; kept only if it improves the true J."""
     import scipy.optimize
     n = u0.size
     w = obj.goal.smooth_weights
-    mask = obj.goal.constrained
+    mask = obj.goal.constrained & constrained
     if not np.isfinite(f0):
         return u0, f0, 0
     cache = {}
@@ -124,6 +129,8 @@ def _polish(obj, space, u0, f0):
             P = np.clip(u + steps, 0.0, 1.0)
             R = obj.ratios(space.from_unit(P))
             used[0] += len(P)
+            if not np.all(np.isfinite(R)):
+                raise ValueError("an unbounded design beside the path: no gradient")
             dx = np.diag(P[1:n + 1] - P[n + 1:])
             G = (R[1:n + 1] - R[n + 1:]) / np.where(dx > 0, dx, 1.0)[:, None]
             cache.clear()
@@ -132,12 +139,12 @@ def _polish(obj, space, u0, f0):
 
     cons = []
     if mask.any():
-        cons = [{"type": "ineq", "fun": lambda u: 1.0 - at(u)[0][mask],
+        cons = [{"type": "ineq", "fun": lambda u: 1.0 + FEASIBILITY_TOL - at(u)[0][mask],
                  "jac": lambda u: -at(u)[1][mask]}]
     try:
         res = scipy.optimize.minimize(lambda u: float(w @ at(u)[0]), u0, jac=lambda u: w @ at(u)[1],
                                       method="SLSQP", bounds=[(0.0, 1.0)] * n, constraints=cons,
-                                      options={"maxiter": 200, "ftol": 1e-15})
+                                      options={"maxiter": 200, "ftol": 1e-12})
         u = np.clip(res.x, 0.0, 1.0)
     except (ValueError, np.linalg.LinAlgError):    # an unbounded design met on the way
         return u0, f0, used[0]
@@ -146,7 +153,7 @@ def _polish(obj, space, u0, f0):
     t = 1.0 - 0.5 ** np.arange(0, 50)
     t[0] = 1.0
     P = u0 + t[:, None] * (u - u0)
-    F = obj.value(obj.ratios(space.from_unit(P)))
+    F = merit(obj.ratios(space.from_unit(P)))
     used[0] += len(P)
     j = int(np.argmin(F))
     return (P[j], float(F[j]), used[0]) if F[j] < f0 else (u0, f0, used[0])
@@ -192,7 +199,7 @@ class Certificate:
     n_agree: int
 
 
-def certify(objective, *, n_starts=16, n_samples=None, seed=0):
+def certify(objective, *, n_starts=8, n_samples=None, seed=0):
     """Certify the optimum of a :class:`UnifiedObjective` by multi-start local search.
 
     Parameters
@@ -230,26 +237,55 @@ def certify(objective, *, n_starts=16, n_samples=None, seed=0):
     worst_min = [np.inf]
 
     def f(U):
+        # J, and where a constraint is broken also its violation: a search started outside
+        # the feasible set is led into it (J alone is flat there, the punishment plus a sum
+        # of ratios), and no infeasible point ranks above a feasible one
         R = obj.ratios(space.from_unit(U))
         worst_min[0] = min(worst_min[0], float(np.min(obj.goal.worst(R), initial=np.inf)))
-        return obj.value(R)
+        return merit(R)
+
+    def merit(R):
+        v = obj.goal.violation(R)
+        return obj.value(R) + VIOLATION_WEIGHT * np.where(np.isfinite(v), v, 0.0)
 
     F = f(U)
-    order = np.argsort(F, kind="stable")
-    starts = []
-    for i in order:
-        if len(starts) == n_starts:
-            break
-        if all(np.max(np.abs(U[i] - U[j])) > 1e-3 for j in starts):
-            starts.append(i)
+    starts = _distinct(U, np.argsort(F, kind="stable"), n_starts)
     Uf, Ff, n_eval = pattern_search(f, U[starts], seed=seed)
     for i in np.argsort(Ff, kind="stable")[:POLISHED]:
-        u, fu, used = _polish(obj, space, Uf[i], Ff[i])
+        u, fu, used = _polish(obj, space, Uf[i], Ff[i], merit)
         Uf[i], Ff[i], n_eval = u, fu, n_eval + used
     k = int(np.argmin(Ff))
-    best = float(Ff[k])
     X = space.from_unit(Uf[k])
     R = obj.ratios(X)
-    agree = int(np.sum(np.abs(Ff - best) <= 1e-9 * max(abs(best), 1.0))) if np.isfinite(best) else 0
-    return Certificate(space.params(X), best, bool(obj.goal.feasible(R)), float(worst_min[0]),
+    feasible = bool(obj.goal.feasible(R))
+    if not feasible:
+        # nothing feasible: the certified value is then the least J itself (punished), as the
+        # global search minimizes it; a second search on J from the sample's best J
+        def g(U):
+            return obj.value(obj.ratios(space.from_unit(U)))
+        G = g(U)
+        picks = _distinct(U, np.argsort(G, kind="stable"), n_starts)
+        Ug, Fg, used = pattern_search(g, U[picks], seed=seed + 1)
+        n_eval += U.shape[0] + used
+        for i in np.argsort(Fg, kind="stable")[:POLISHED]:   # the punishment is constant here
+            u, fu, used = _polish(obj, space, Ug[i], Fg[i], obj.value, constrained=False)
+            Ug[i], Fg[i], n_eval = u, fu, n_eval + used
+        Uf, Ff, k = Ug, Fg, int(np.argmin(Fg))
+        X = space.from_unit(Uf[k])
+        R = obj.ratios(X)
+    best = float(obj.value(R))                 # the goal's J (Ff may hold violations)
+    agree = int(np.sum(np.abs(Ff - Ff[k]) <= 1e-9 * max(abs(Ff[k]), 1.0))) if np.isfinite(
+        Ff[k]) else 0
+    return Certificate(space.params(X), best, feasible, float(worst_min[0]),
                        int(U.shape[0] + n_eval), len(starts), agree)
+
+
+def _distinct(U, order, n):
+    """The first `n` points of `order` at least 1e-3 apart (max norm, unit cube)."""
+    picks = []
+    for i in order:
+        if len(picks) == n:
+            break
+        if all(np.max(np.abs(U[i] - U[j])) > 1e-3 for j in picks):
+            picks.append(i)
+    return picks

@@ -241,6 +241,43 @@ def _cmd_reproduce(args):
         print(f"report written to {out}")
 
 
+def _cmd_atlas(args):
+    from .atlas_report import atlas_report
+    result, out = atlas_report(args.out, args.max_elements, max_inerters=args.max_inerters,
+                               objective=args.objective, seed=args.seed,
+                               progress=not args.no_progress)
+    if args.json:
+        print(to_json({"report": out, "settings": result.settings,
+                       "structures": [e.as_row() for e in result.entries]}))
+    else:
+        best = next((e for e in result.entries if e.feasible), None)
+        series = result.paper_layouts.get("series")
+        print(f"atlas of {result.settings['structures']} structures written to {out}")
+        if best is not None:
+            print(f"  best: {best.name}, J = {best.objective:.6g}" + (
+                "" if series is None else
+                f" (series layout {series.name}: J = {series.objective:.6g})"))
+
+
+def _objective(text):
+    from .objective import Goal
+    try:
+        Goal.parse(text)
+    except (ParameterError, ParameterTypeError) as err:
+        raise argparse.ArgumentTypeError(str(err))
+    return text
+
+
+def _count(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid value {text!r}: an integer >= 0")
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"invalid value {value}: an integer >= 0")
+    return value
+
+
 def _seed(text):
     try:
         value = int(text)
@@ -270,7 +307,7 @@ def build_parser():
     ['c=1200']
     """
     p = _Parser(prog="isd-control", description="Vehicle suspensions with inerters: exact RMS, "
-                "peaks, optimization, sweeps and the paper reproduction.")
+                "peaks, optimization, sweeps, the structure atlas and the paper reproduction.")
     p.add_argument("--version", action="version", version=f"isd-control {__version__}")
     p.add_argument("--traceback", action="store_true",
                    help="on an internal error, show the Python traceback (for developers)")
@@ -302,6 +339,21 @@ def build_parser():
                    help="stop after this many generations without improvement (default 200)")
     _add_progress(s)
     _add_json(s)
+    s = sub.add_parser("atlas", help="optimize and certify every series-parallel strut "
+                       "structure k ∥ X, ranked, into a report folder")
+    s.add_argument("--max-elements", type=_positive_int, default=4,
+                   help="largest network X besides the main spring (default 4)")
+    s.add_argument("--max-inerters", type=_count, default=1,
+                   help="at most this many inerters per structure (default 1)")
+    s.add_argument("--objective", type=_objective, default="eq11",
+                   help="eq11 (default), or an output minimized with the other two not worse "
+                        "than passive: body_acceleration, suspension_working_space, "
+                        "dynamic_tire_load")
+    s.add_argument("--out", required=True, help="report folder (new, empty, or a previous "
+                   "report, which is replaced whole at the end)")
+    s.add_argument("--seed", type=_seed, default=0, help="seed of the atlas (default 0)")
+    _add_progress(s)
+    _add_json(s)
     s = sub.add_parser("sweep", help="RMS values over a grid of parameters")
     _add_design(s)
     _add_road(s)
@@ -327,7 +379,7 @@ def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
     handler = {"reproduce": _cmd_reproduce, "rms": _cmd_rms, "peaks": _cmd_peaks,
-               "optimize": _cmd_optimize, "sweep": _cmd_sweep}[args.command]
+               "optimize": _cmd_optimize, "sweep": _cmd_sweep, "atlas": _cmd_atlas}[args.command]
     try:
         handler(args)
     except (ParameterError, ParameterTypeError) as err:

@@ -218,7 +218,8 @@ def _run_ga(objective, pop_size, stall, seed, hist):
     from pymoo.optimize import minimize
     res = minimize(pymoo_problem(objective, 1), GA(pop_size=pop_size, eliminate_duplicates=True),
                    stall, seed=seed, callback=hist, verbose=False, copy_termination=False)
-    return np.atleast_2d(res.X)[0], int(res.algorithm.evaluator.n_eval)
+    # the GA works in internal coordinates (logarithms of log-scaled variables)
+    return objective.space.from_internal(np.atleast_2d(res.X)[0]), int(res.algorithm.evaluator.n_eval)
 
 
 def _run_de(objective, pop_size, stall, seed, hist):
@@ -247,7 +248,7 @@ def _run_de(objective, pop_size, stall, seed, hist):
 
     res = scipy.optimize.differential_evolution(
         f, list(zip(lo, hi)), popsize=max(1, -(-pop_size // n)), maxiter=stall.max_generations,
-        tol=1e-10, atol=0.0, polish=False, init="sobol", updating="deferred", vectorized=True,
+        tol=1e-8, atol=0.0, polish=False, init="sobol", updating="deferred", vectorized=True,
         rng=np.random.default_rng(seed), callback=callback)
     return space.from_internal(res.x), count[0]
 

@@ -27,7 +27,7 @@ from .layouts import as_car
 from .paper_data import PAPER_BOUNDS, PUNISHMENT
 from .quarter_car import OUTPUTS, PASSIVE_DAMPING
 
-__all__ = ["UnifiedObjective", "Goal", "GOAL_KINDS", "equivalent_geometries", "check_bounds",
+__all__ = ["UnifiedObjective", "Goal", "GOAL_KINDS", "FEASIBILITY_TOL", "equivalent_geometries", "check_bounds",
            "pymoo_problem", "VARIABLES"]
 
 #: The design variables of the paper's layouts, in the order of X.
@@ -63,6 +63,11 @@ def check_bounds(bounds):
     return lb, ub
 
 
+#: A ratio up to 1 + FEASIBILITY_TOL counts as "not worse than passive": the RMS values are
+#: exact to about 1e-12 (the fast path's rounding check), so a difference below 1e-9 is not a
+#: worse design; the equality case (the passive car itself, c = 1000 N s/m) is then feasible.
+FEASIBILITY_TOL = 1e-9
+
 #: The forms of objective: eq. (11), a weighted sum of the ratios, one ratio constrained.
 GOAL_KINDS = ("eq11", "weighted", "constrained")
 
@@ -72,7 +77,8 @@ class Goal:
     """What an optimization minimizes, from the three RMS ratios r to the passive car.
 
     * ``"eq11"``: J = r1 + r2 + r3, plus the punishment (100) where any r > 1;
-      feasible where every r <= 1 (the paper's eq. 11).
+      feasible where every r <= 1 (the paper's eq. 11). "> 1" means beyond
+      :data:`FEASIBILITY_TOL` (1e-9), below which float64 cannot tell.
     * weighted: J = sum of w_i r_i (weights >= 0); no constraint.
     * constrained: J = r_i of one index, subject to the other two <= 1 (not worse
       than passive); a design breaking a constraint carries the punishment and is
@@ -163,14 +169,21 @@ class Goal:
             J = Rf.sum(axis=-1)            # as the paper writes it (and bit for bit as before)
         else:
             J = Rf @ self.smooth_weights
-        J = J + PUNISHMENT * np.any((Rf > 1.0) & self.constrained, axis=-1)
+        J = J + PUNISHMENT * np.any((Rf > 1.0 + FEASIBILITY_TOL) & self.constrained, axis=-1)
         return np.where(unbounded, np.inf, J)
 
     def feasible(self, ratios):
         """Whether designs meet the goal's constraints (and are bounded)."""
         R = np.asarray(ratios, dtype=float)
         ok = np.all(np.isfinite(R), axis=-1)
-        return ok & ~np.any((R > 1.0) & self.constrained, axis=-1)
+        return ok & ~np.any((R > 1.0 + FEASIBILITY_TOL) & self.constrained, axis=-1)
+
+    def violation(self, ratios):
+        """How far designs break the constraints: the sum of (ratio - 1) over the constrained
+        ratios above 1 (0 where feasible; inf where unbounded)."""
+        R = np.asarray(ratios, dtype=float)
+        over = np.where(self.constrained, np.maximum(R - 1.0 - FEASIBILITY_TOL, 0.0), 0.0)
+        return np.where(np.all(np.isfinite(R), axis=-1), over.sum(axis=-1), np.inf)
 
     def worst(self, ratios):
         """The largest constrained ratio of each design (> 1: infeasible); -inf if none."""

@@ -1,4 +1,4 @@
-"""Plots of the general toolbox: gains, time responses, Pareto fronts, sweeps.
+"""Plots of the general toolbox: gains, time responses, Pareto fronts, sweeps, the atlas.
 
 Compute and draw are kept apart: :func:`isd_control.frequency_response`
 returns the data, the functions here draw it and return the matplotlib
@@ -12,8 +12,8 @@ from .frequency import GAIN_UNITS, frequency_response
 from .layouts import design_list
 from .quarter_car import OUTPUTS
 
-__all__ = ["gain_plot", "time_response_plot", "pareto_plot", "sweep_plot", "TITLES",
-           "UNITS"]
+__all__ = ["gain_plot", "time_response_plot", "pareto_plot", "sweep_plot", "atlas_plot",
+           "TITLES", "UNITS"]
 
 #: Axis titles of the three responses.
 TITLES = {"body_acceleration": "Body acceleration", "suspension_working_space":
@@ -260,3 +260,73 @@ def sweep_plot(result, name, *, kind="contour", mark=None, ax=None, levels=20):
     ax.set_ylabel(f"{yname}")
     ax.set_title(f"{result.layout}: {label}", fontsize="medium")
     return fig, ax
+
+
+def atlas_plot(result, top=12, *, axes=None):
+    """Ranking chart of an atlas: J and the three RMS ratios of the best structures.
+
+    The best `top` feasible structures, and the paper's layouts wherever they rank
+    (an infeasible one is listed with its J written out, beyond the axis).
+
+    Parameters
+    ----------
+    result : Atlas
+        From :func:`isd_control.atlas`.
+    top : int
+        Structures shown besides the paper's layouts.
+    axes : pair of matplotlib Axes, optional
+        J panel and ratio panel; new figure when omitted.
+
+    Returns
+    -------
+    fig, axes
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import isd_control as isd
+    >>> fig, axes = atlas_plot(isd.atlas(1))
+    >>> len(axes)
+    2
+    """
+    import matplotlib.pyplot as plt
+    paper = {e.name: lay for lay, e in result.paper_layouts.items()}
+    rows = [e for e in result.entries if e.feasible][:int(top)]
+    for e in result.entries:
+        if e.name in paper and e not in rows:
+            rows.append(e)
+    rows = rows[::-1]
+    if axes is None:
+        fig, axes = plt.subplots(1, 2, figsize=(11, 0.8 + 0.38 * len(rows)), sharey=True,
+                                 gridspec_kw={"width_ratios": [1, 1.3]})
+    else:
+        axes = np.atleast_1d(np.asarray(axes, dtype=object))
+        if axes.size != 2:
+            raise ParameterError("axes", axes.size, "needs 2 axes (J, ratios)")
+        fig = axes[0].figure
+    y = np.arange(len(rows))
+    finite = [e.objective for e in rows if e.feasible]
+    hi = 1.08 * max(finite) if finite else 1.0
+    colors = ["tab:orange" if e.name in paper else "tab:blue" for e in rows]
+    J = np.array([min(e.objective, hi) for e in rows])
+    axes[0].barh(y, J, color=colors)
+    lo = 0.97 * min(finite) if finite else 0.0
+    axes[0].set_xlim(lo, hi)
+    for yi, e in zip(y, rows):
+        if not e.feasible:
+            axes[0].text(hi, yi, f" J = {e.objective:.4g} (infeasible) ", ha="right",
+                         va="center", fontsize=8, color="w")
+    labels = [f"{e.name}  [{paper[e.name]}]" if e.name in paper else e.name for e in rows]
+    axes[0].set_yticks(y, labels, fontsize=8)
+    axes[0].set_xlabel("J")
+    axes[0].set_title(f"Atlas ranking ({result.settings['structures']} structures)", fontsize=10)
+    h = 0.26
+    for i, (k, c) in enumerate(zip(OUTPUTS, ("tab:green", "tab:purple", "tab:red"))):
+        vals = [min(e.ratios[k], 2.0) for e in rows]
+        axes[1].barh(y + (i - 1) * h, vals, height=h, color=c, label=TITLES[k])
+    axes[1].axvline(1.0, color="k", lw=0.8, ls="--")
+    axes[1].set_xlim(0.5, 1.5)
+    axes[1].set_xlabel("RMS ratio to passive")
+    axes[1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.tight_layout()
+    return fig, axes

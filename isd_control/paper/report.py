@@ -10,19 +10,12 @@ content is deterministic.
 """
 
 from dataclasses import dataclass
-import csv
-import hashlib
-import io
-import json
 import os
-import shutil
-import tempfile
 
 import numpy as np
 
-from .._io import atomic_write_bytes, atomic_write_text, nearest_existing, pid_alive, umask
 from .._progress import Progress
-from ..errors import ParameterError
+from .._report import MANIFEST, check_report_folder, md_table, write_report_folder
 from ..ga import optimize
 from ..h2 import h2_rms
 from ..objective import UnifiedObjective
@@ -39,9 +32,6 @@ from .tables import (design_inertance, design_objective, design_vector, paper_ob
 
 __all__ = ["PaperStudy", "compute_study", "write_report", "reproduce", "check_report_folder",
            "MANIFEST"]
-
-#: Name of the manifest file in a report folder.
-MANIFEST = "manifest.json"
 
 _LAYOUTS = ("series", "parallel")
 
@@ -183,86 +173,6 @@ def compute_study(*, quick=False, seed=0, progress=False):
                       sweeps, sim, fronts)
 
 
-def _plain(v):
-    if isinstance(v, (np.floating, float)):
-        v = float(v)
-        return v if np.isfinite(v) else str(v)
-    if isinstance(v, np.integer):
-        return int(v)
-    if isinstance(v, np.bool_):
-        return bool(v)
-    return v
-
-
-def _md_table(rows, cols, fmt=None):
-    fmt = fmt or {}
-    head = "| " + " | ".join(cols) + " |\n|" + "---|" * len(cols) + "\n"
-    body = ""
-    for r in rows:
-        cells = [format(r[c], fmt.get(c, ".6g")) if isinstance(r[c], float) else str(r[c])
-                 for c in cols]
-        body += "| " + " | ".join(cells) + " |\n"
-    return head + body
-
-
-class _Folder:
-    """Files of one report, written into a private folder."""
-
-    def __init__(self, path):
-        self.path, self.files = path, {}
-
-    def write(self, name, data):
-        atomic_write_bytes(os.path.join(self.path, name), data)
-        self.files[name] = hashlib.sha256(data).hexdigest()
-
-    def table(self, name, rows):
-        rows = [{k: _plain(v) for k, v in r.items()} for r in rows]
-        buf = io.StringIO()
-        w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
-        w.writeheader()
-        w.writerows(rows)
-        self.write(f"{name}.csv", buf.getvalue().encode())
-        self.write(f"{name}.json", (json.dumps(rows, indent=1) + "\n").encode())
-
-    def figure(self, name, fig):
-        import matplotlib.pyplot as plt
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=90, metadata={"Software": None})
-        plt.close(fig)
-        self.write(f"{name}.png", buf.getvalue())
-        return f"{name}.png"
-
-
-def check_report_folder(out):
-    """Refuse a target that is not a report folder: a file, or a folder of other files.
-
-    An existing folder is replaced only when it is empty or holds a previous
-    report (its :data:`MANIFEST`), so that no unrelated file is ever removed.
-
-    Examples
-    --------
-    >>> import tempfile, os
-    >>> d = tempfile.mkdtemp(); open(os.path.join(d, "notes.txt"), "w").close()
-    >>> try:
-    ...     check_report_folder(d)
-    ... except ParameterError as err:
-    ...     print(err.name)
-    out
-    """
-    out = os.fspath(out)
-    if os.path.exists(out):
-        if not os.path.isdir(out):
-            raise ParameterError("out", out, "is an existing file; give a folder for the report")
-        entries = os.listdir(out)
-        if entries and MANIFEST not in entries:
-            raise ParameterError("out", out, "is a folder that holds other files and no report "
-                                 f"({MANIFEST}); give an empty or new folder")
-    probe = nearest_existing(os.path.dirname(os.path.abspath(out)))   # new folders go below it
-    if not os.path.isdir(probe) or not os.access(probe, os.W_OK | os.X_OK):
-        raise ParameterError("out", out, f"cannot be written: {probe} is not a writable folder")
-    return out
-
-
 def write_report(study, out):
     """Render a :class:`PaperStudy` into the folder `out`, replacing it whole.
 
@@ -282,43 +192,9 @@ def write_report(study, out):
     >>> write_report(compute_study(quick=True), "report")   # doctest: +SKIP
     '.../report/report.md'
     """
-    import matplotlib
-    matplotlib.use("Agg")
     from .._version import __version__
-    out = os.path.abspath(check_report_folder(out))
-    parent = os.path.dirname(out)
-    os.makedirs(parent, exist_ok=True)
-    _remove_stale(parent, os.path.basename(out))
-    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.building-{os.getpid()}-",
-                           dir=parent)
-    try:
-        os.chmod(tmp, 0o777 & ~umask())
-        _render(study, _Folder(tmp), __version__)
-        old = None
-        if os.path.exists(out):
-            old = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.old-{os.getpid()}-",
-                                   dir=parent)
-            os.rmdir(old)
-            os.rename(out, old)
-        os.rename(tmp, out)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    out = write_report_folder(out, lambda F: _render(study, F, __version__))
     return os.path.join(out, "report.md")
-
-
-def _remove_stale(parent, base):
-    """Half-built or half-swapped folders of runs that were killed (their pid is gone)."""
-    for name in os.listdir(parent):
-        for kind in ("building", "old"):
-            prefix = f".{base}.{kind}-"
-            if not name.startswith(prefix):
-                continue
-            pid = name[len(prefix):].split("-", 1)[0]
-            if pid.isdigit() and not pid_alive(pid):
-                shutil.rmtree(os.path.join(parent, name), ignore_errors=True)
 
 
 def _render(study, F, version):
@@ -382,23 +258,23 @@ def _render(study, F, version):
               f"{'agrees' if f['agrees'] else 'DISAGREES'}: {f['statement']} ({f['detail']})"
               for f in study.findings) + ".",
           "", "## Table 4: RMS values", "",
-          _md_table(study.table4, ["layout", "response", "unit", "paper", "ours", "diff_percent"],
+          md_table(study.table4, ["layout", "response", "unit", "paper", "ours", "diff_percent"],
                     {"diff_percent": "+.2f"}),
           f"## Tables 2-3: optimum (eq. 11; lb = {list(lb)}, ub = {list(ub)})", "",
-          _md_table(study.optimization_rows, ["layout", "source", "e", "c", "p", "b", "J",
+          md_table(study.optimization_rows, ["layout", "source", "e", "c", "p", "b", "J",
                                               "feasible"]),
           "## Table 5: peak gains per unit road displacement", "",
-          _md_table(study.table5, ["response", "peak", "frequency_hz_passive", "passive_paper",
+          md_table(study.table5, ["response", "peak", "frequency_hz_passive", "passive_paper",
                                    "passive_ours", "series_paper", "series_ours",
                                    "improvement_paper", "improvement_ours"],
                     {"frequency_hz_passive": ".3f", "improvement_ours": ".1f"}),
           "The paper's peaks are below our exact maxima at low frequency, likely read from a coarse "
           "or estimated response.", "",
           "## Analytic vs Monte Carlo", "",
-          _md_table(study.monte_carlo, ["layout", "response", "h2", "monte_carlo",
+          md_table(study.monte_carlo, ["layout", "response", "h2", "monte_carlo",
                                         "standard_error", "z"], {"z": "+.2f"}),
           "## Section 5 statements", "",
-          _md_table(study.findings, ["statement", "agrees", "detail"]),
+          md_table(study.findings, ["statement", "agrees", "detail"]),
           "## Figures", ""]
     captions = {4: "body acceleration, time domain", 5: "suspension working space, time domain",
                 6: "dynamic tire load, time domain", 7: "body acceleration gain",
@@ -415,9 +291,7 @@ def _render(study, F, version):
     names = sorted(F.files) + ["report.md", MANIFEST]
     md += ["## Files", ""] + [f"* `{f}`" for f in names] + [""]
     F.write("report.md", "\n".join(md).encode())
-    manifest = {"generator": "isd_control", "version": version, "settings": s,
-                "files": dict(sorted(F.files.items()))}
-    atomic_write_text(os.path.join(F.path, MANIFEST), json.dumps(manifest, indent=1) + "\n")
+    F.manifest({"generator": "isd_control", "version": version, "settings": s})
 
 
 def reproduce(out, *, quick=False, seed=0, progress=False):

@@ -1,0 +1,178 @@
+"""Report folders, complete or absent: built beside the target, swapped in whole (private helper).
+
+A report is a folder of files (markdown, CSV/JSON tables, PNG figures) and a
+``manifest.json`` with the SHA-256 of every file. :func:`write_report_folder` builds it
+in ``.NAME.building-<pid>-*`` beside the target and renames it into place at the end,
+so that an interrupted run leaves the previous report intact and a finished one is never
+a mix of two runs; leftovers of killed runs (their pid gone) are removed.
+:func:`check_report_folder` refuses a target that is not a report folder, before any
+work is done.
+"""
+
+import csv
+import hashlib
+import io
+import json
+import os
+import shutil
+import tempfile
+
+import numpy as np
+
+from ._io import atomic_write_bytes, atomic_write_text, nearest_existing, pid_alive, umask
+from .errors import ParameterError
+
+__all__ = ["MANIFEST", "ReportFolder", "check_report_folder", "write_report_folder", "plain",
+           "md_table"]
+
+#: Name of the manifest file in a report folder.
+MANIFEST = "manifest.json"
+
+
+def plain(v):
+    """A table cell as a plain JSON/CSV value (numpy scalars to Python, inf/nan as text)."""
+    if isinstance(v, (np.floating, float)):
+        v = float(v)
+        return v if np.isfinite(v) else str(v)
+    if isinstance(v, np.integer):
+        return int(v)
+    if isinstance(v, np.bool_):
+        return bool(v)
+    return v
+
+
+def md_table(rows, cols, fmt=None):
+    """A markdown table of `rows` (dicts) in the columns `cols` (floats by `fmt`, default .6g)."""
+    fmt = fmt or {}
+    head = "| " + " | ".join(cols) + " |\n|" + "---|" * len(cols) + "\n"
+    body = ""
+    for r in rows:
+        cells = [format(r[c], fmt.get(c, ".6g")) if isinstance(r[c], float) else str(r[c])
+                 for c in cols]
+        body += "| " + " | ".join(cells) + " |\n"
+    return head + body
+
+
+class ReportFolder:
+    """Files of one report, written into a private folder, each checksummed.
+
+    Parameters
+    ----------
+    path : str
+        The (private, still being built) folder.
+    """
+
+    def __init__(self, path):
+        self.path, self.files = path, {}
+
+    def write(self, name, data):
+        """Write bytes `data` as file `name` (atomically) and record its SHA-256."""
+        atomic_write_bytes(os.path.join(self.path, name), data)
+        self.files[name] = hashlib.sha256(data).hexdigest()
+
+    def table(self, name, rows):
+        """Write `rows` (dicts with the same keys) as ``name.csv`` and ``name.json``."""
+        rows = [{k: plain(v) for k, v in r.items()} for r in rows]
+        buf = io.StringIO()
+        w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+        self.write(f"{name}.csv", buf.getvalue().encode())
+        self.write(f"{name}.json", (json.dumps(rows, indent=1) + "\n").encode())
+
+    def figure(self, name, fig):
+        """Write a matplotlib figure as ``name.png`` (no timestamp: deterministic) and close it."""
+        import matplotlib.pyplot as plt
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=90, metadata={"Software": None})
+        plt.close(fig)
+        self.write(f"{name}.png", buf.getvalue())
+        return f"{name}.png"
+
+    def manifest(self, content):
+        """Write :data:`MANIFEST`: `content` plus the checksums of every file written."""
+        data = {**content, "files": dict(sorted(self.files.items()))}
+        atomic_write_text(os.path.join(self.path, MANIFEST), json.dumps(data, indent=1) + "\n")
+
+
+def check_report_folder(out):
+    """Refuse a target that is not a report folder: a file, or a folder of other files.
+
+    An existing folder is replaced only when it is empty or holds a previous
+    report (its :data:`MANIFEST`), so that no unrelated file is ever removed.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> d = tempfile.mkdtemp(); open(os.path.join(d, "notes.txt"), "w").close()
+    >>> try:
+    ...     check_report_folder(d)
+    ... except ParameterError as err:
+    ...     print(err.name)
+    out
+    """
+    out = os.fspath(out)
+    if os.path.exists(out):
+        if not os.path.isdir(out):
+            raise ParameterError("out", out, "is an existing file; give a folder for the report")
+        entries = os.listdir(out)
+        if entries and MANIFEST not in entries:
+            raise ParameterError("out", out, "is a folder that holds other files and no report "
+                                 f"({MANIFEST}); give an empty or new folder")
+    probe = nearest_existing(os.path.dirname(os.path.abspath(out)))   # new folders go below it
+    if not os.path.isdir(probe) or not os.access(probe, os.W_OK | os.X_OK):
+        raise ParameterError("out", out, f"cannot be written: {probe} is not a writable folder")
+    return out
+
+
+def write_report_folder(out, render):
+    """Build a report with ``render(folder)`` beside `out` and swap it in whole.
+
+    Parameters
+    ----------
+    out : str or path
+        Report folder: created, or replaced if it holds a previous report.
+    render : callable
+        ``render(ReportFolder)`` writes every file (and the manifest).
+
+    Returns
+    -------
+    str
+        The absolute path of the folder.
+    """
+    import matplotlib
+    matplotlib.use("Agg")
+    out = os.path.abspath(check_report_folder(out))
+    parent = os.path.dirname(out)
+    os.makedirs(parent, exist_ok=True)
+    _remove_stale(parent, os.path.basename(out))
+    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.building-{os.getpid()}-",
+                           dir=parent)
+    try:
+        os.chmod(tmp, 0o777 & ~umask())
+        render(ReportFolder(tmp))
+        old = None
+        if os.path.exists(out):
+            old = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.old-{os.getpid()}-",
+                                   dir=parent)
+            os.rmdir(old)
+            os.rename(out, old)
+        os.rename(tmp, out)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out
+
+
+def _remove_stale(parent, base):
+    """Half-built or half-swapped folders of runs that were killed (their pid is gone)."""
+    for name in os.listdir(parent):
+        for kind in ("building", "old"):
+            prefix = f".{base}.{kind}-"
+            if not name.startswith(prefix):
+                continue
+            pid = name[len(prefix):].split("-", 1)[0]
+            if pid.isdigit() and not pid_alive(pid):
+                shutil.rmtree(os.path.join(parent, name), ignore_errors=True)

@@ -1,0 +1,199 @@
+"""The structure atlas: both routes agree, every optimum checked, reductions, groups, report."""
+
+import hashlib
+import json
+import os
+
+import numpy as np
+import pytest
+
+import isd_control as isd
+from isd_control import UnifiedObjective
+from isd_control.atlas import SAME_J, optimize_structure
+from isd_control.cli import main
+from isd_control.h2 import CONTROL_TOL
+from isd_control.structures import Structure
+
+
+@pytest.fixture(scope="module")
+def atlas3():
+    return isd.atlas(3)
+
+
+@pytest.mark.slow
+def test_paper_layouts_agree_with_the_paper_optimizer(atlas3):
+    paper = atlas3.paper_layouts
+    series = isd.certify(UnifiedObjective("series"))          # the paper-layout route, (e, c, p)
+    assert paper["series"].feasible and series.feasible
+    # two searches (DE + certificate over (b, c); certificate over (e, c, p)) reach one optimum:
+    # agreement to the certificate's polish, far below any difference that could matter
+    assert paper["series"].objective == pytest.approx(series.objective, rel=1e-9)
+    assert not paper["parallel"].feasible and not isd.certify(UnifiedObjective("parallel")).feasible
+    assert paper["passive"].feasible and paper["passive"].objective == pytest.approx(3.0, abs=1e-7)
+    for row in isd.atlas_summary(atlas3)["agreement"]:
+        assert abs(row["difference"]) <= 1e-9 * row["paper_route_J"]
+
+
+@pytest.mark.slow
+def test_every_optimum_is_reevaluated(atlas3):
+    for e in atlas3.entries:
+        if np.isfinite(e.objective):
+            assert e.reference in ("control", "exact")
+            assert e.control_error <= CONTROL_TOL, e.name
+            # J is the goal applied to the reported RMS values (nothing stale)
+            ref = isd.h2_rms("passive").as_array()
+            ratios = np.array(list(e.rms.values())) / ref
+            assert e.objective == pytest.approx(float(isd.Goal().value(ratios)), rel=1e-13)
+            # and those RMS values are h2_rms at the reported parameters
+            np.testing.assert_array_equal(
+                list(e.rms.values()), isd.h2_rms(e.structure.car(), e.params).as_array())
+        else:
+            assert "lossless" in e.reduction and "c" not in e.structure.kinds.values()
+
+
+@pytest.mark.slow
+def test_certificate_certifies_feasible_optima(atlas3):
+    for e in atlas3.entries:
+        if e.feasible:
+            # the multi-start search is never beaten by the global one beyond its polish
+            assert e.gap >= -1e-9 * e.objective, e.name
+
+
+@pytest.mark.slow
+def test_exact_reductions_equal_the_smaller_structure(atlas3):
+    found = 0
+    for e in atlas3.entries:
+        if e.reduces_to and "(open, exact)" in e.reduction and e.reduction.count("=") == 1:
+            small = atlas3[e.reduces_to]
+            # the larger structure contains the smaller as a limit within its bounds, and its
+            # optimum sits there: both optima are one J, to the certificates' precision
+            assert e.objective == pytest.approx(small.objective, rel=1e-8), e.name
+            found += 1
+    assert found >= 2
+
+
+@pytest.mark.slow
+def test_groups_share_one_optimum(atlas3):
+    groups = {}
+    for e in atlas3.entries:
+        groups.setdefault(e.group, []).append(e)
+    for members in groups.values():
+        J = [m.objective for m in members]
+        if len(members) > 1:
+            assert max(J) - min(J) <= SAME_J * min(J) * len(members)
+            leader = atlas3[members[0].group_leader]
+            assert leader.n_elements == min(m.n_elements for m in members)
+    # the series layout leads a group holding the structures that reduce to it
+    assert atlas3["k ∥ (c1 — (c2 ∥ b))"].effective == "k ∥ (b — c)"
+
+
+@pytest.mark.slow
+def test_the_tuned_structure_beats_the_series_layout(atlas3):
+    s = isd.atlas_summary(atlas3)
+    best = s["distinct"][0]
+    assert best["effective"] == "k ∥ (b — (c ∥ k1))"
+    assert best["dJ"] < -0.1
+    # an independent route: the same structure optimized by the GA from its own network
+    net = isd.parallel(isd.Spring("k"), isd.series(isd.Inerter("b"),
+                                                    isd.parallel(isd.Damper("c"), isd.Spring("k1"))))
+    lo, hi = UnifiedObjective("series").b_range
+    res = isd.optimize(net, variables={"b": (lo, hi), "c": (0, 4000), "k1": (1e3, 1e6)},
+                       seed=3, stall_generations=60, certify_result=False)
+    assert res.objective >= atlas3["k ∥ (b — (c ∥ k1))"].objective - 1e-9
+    assert res.objective - atlas3["k ∥ (b — (c ∥ k1))"].objective < 1e-3
+
+
+def test_a_lossless_structure_is_unbounded():
+    e = optimize_structure(Structure.from_tree("b"))
+    assert np.isposinf(e.objective) and not e.feasible and "lossless" in e.reduction
+
+
+def test_constrained_objective_in_the_atlas():
+    s = Structure.from_tree(("S", ("b", "c")))
+    e = optimize_structure(s, objective="body_acceleration")
+    lo, hi = UnifiedObjective("series").b_range
+    ref = isd.optimize("series", variables={"b": (lo, hi), "c": (0.0, 4000.0)},
+                       objective="body_acceleration", algorithm="de", seed=0)
+    assert e.feasible and e.objective == pytest.approx(ref.certificate.objective, rel=1e-9)
+    assert e.ratios["suspension_working_space"] <= 1 + 1e-9
+    assert e.ratios["dynamic_tire_load"] <= 1 + 1e-9
+
+
+@pytest.mark.slow
+def test_dask_gives_the_same_atlas_to_the_last_bit():
+    distributed = pytest.importorskip("distributed")
+    local = isd.atlas(2)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        remote = isd.atlas(2, client=client)
+    assert [e.name for e in local.entries] == [e.name for e in remote.entries]
+    for a, b in zip(local.entries, remote.entries):
+        assert a.params == b.params and a.rms == b.rms and a.objective == b.objective
+    assert remote.settings["workers"] == 2
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"max_elements": 0}, "max_elements"),
+    ({"objective": "comfort"}, "objective"),
+    ({"bounds": {"x": (0, 1)}}, "bounds"),
+    ({"bounds": {"b": (1, 2), "e": (0, 0.1)}}, "bounds"),
+    ({"bounds": [(0, 1)]}, "bounds"),
+    ({"seed": -1}, "seed"),
+])
+def test_atlas_bad_input(kwargs, match):
+    with pytest.raises((isd.ParameterError, isd.ParameterTypeError), match=match):
+        isd.atlas(**{"max_elements": 1, **kwargs})
+
+
+def test_report_folder_is_complete_and_checksummed(tmp_path):
+    a = isd.atlas(2)
+    out = tmp_path / "atlas"
+    path = isd.write_atlas_report(a, out)
+    text = open(path, encoding="utf-8").read()
+    assert "Both routes agree" in text and "k ∥ (b — c)" in text
+    manifest = json.loads((out / "manifest.json").read_text())
+    for name, digest in manifest["files"].items():
+        assert hashlib.sha256((out / name).read_bytes()).hexdigest() == digest
+    for name in ("atlas.csv", "atlas.json", "ranking.png", "networks.png", "agreement.csv"):
+        assert name in manifest["files"]
+    rows = json.loads((out / "atlas.json").read_text())
+    assert [r["name"] for r in rows] == [e.name for e in a.entries]
+    # replaced whole: a stray file of the old report does not survive
+    (out / "stray.txt").write_text("old")
+    isd.write_atlas_report(a, out)
+    assert not (out / "stray.txt").exists()
+    assert not [p for p in os.listdir(tmp_path) if p.startswith(".atlas.")]
+
+
+def test_cli_atlas(tmp_path, capsys):
+    out = tmp_path / "rep"
+    assert main(["atlas", "--max-elements", "2", "--out", str(out), "--json",
+                 "--no-progress"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["report"].endswith("report.md") and len(data["structures"]) == 6
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "notes.txt").write_text("mine")
+    assert main(["atlas", "--max-elements", "1", "--out", str(other)]) == 2
+    assert "holds other files" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:         # argparse: a usage error, no traceback
+        main(["atlas", "--max-elements", "1", "--out", str(out), "--objective", "x"])
+    assert exc.value.code == 2 and "objective" in capsys.readouterr().err
+
+
+def test_atlas_plot_and_schematics():
+    import matplotlib
+    matplotlib.use("Agg")
+    a = isd.atlas(2)
+    fig, axes = isd.atlas_plot(a)
+    labels = [t.get_text() for t in axes[0].get_yticklabels()]
+    assert any("[series]" in t for t in labels) and any("[parallel]" in t for t in labels)
+    # the schematic's extent follows the network: parallel widths add, series heights add
+    lay = isd.network_layout(isd.get_layout("parallel").strut)
+    assert (lay.width, lay.height) == (3.0, 1.4)
+    lay = isd.network_layout(Structure.from_tree(("S", ("b", ("P", ("c", "k"))))).strut)
+    assert lay.width == 3.0 and lay.height == pytest.approx(2.8)
+    assert sorted(t for *_, t in lay.labels) == ["b", "c", "k", "k1"]
+    with pytest.raises(isd.ParameterTypeError, match="network"):
+        isd.network_layout("k ∥ c")
