@@ -35,7 +35,8 @@ def atlas_summary(result):
         ``series``: the series layout's entry (None below 2 elements); ``beats_series``: rows (dicts) of every
         feasible structure with a lower J, with ``dJ``, the change of each RMS value
         in percent, and the ``effective`` structure (its reduction or group leader);
-        ``distinct``: the distinct effective structures among them, best first;
+        ``distinct``: the distinct effective structures among them, best first, each with
+        its own optimum and the elements it has beyond the series layout's b and c;
         ``agreement``: the paper layouts in the atlas against the paper-layout
         optimizer; ``control_error``: the largest relative difference to the
         reference route over all finite optima.
@@ -49,19 +50,31 @@ def atlas_summary(result):
     """
     paper = result.paper_layouts
     series = paper.get("series")
-    rows = []
-    for e in (result.better_than(series.name) if series is not None else []):
-        row = {"name": e.name, "effective": e.effective, "n_elements": e.n_elements,
+    names = {e.name for e in result.entries}
+
+    def row_of(e, effective):
+        row = {"name": e.name, "effective": effective, "n_elements": e.n_elements,
                "J": e.objective, "dJ": e.objective - series.objective,
                "dJ_percent": 100 * (e.objective / series.objective - 1)}
         for k in OUTPUTS:
             row[f"d{_SHORT[k]}_percent"] = 100 * (e.rms[k] / series.rms[k] - 1)
         row["params"] = "; ".join(f"{k} = {v:.5g}" for k, v in e.params.items())
-        rows.append(row)
+        kinds = list(e.structure.kinds.values())
+        extra = {"k": kinds.count("k"), "c": kinds.count("c") - 1, "b": kinds.count("b") - 1}
+        words = {"k": "spring", "c": "damper", "b": "inerter"}
+        row["beyond_series"] = ", ".join(
+            f"{'+' if n > 0 else ''}{n} {words[k]}{'s' if abs(n) > 1 else ''}"
+            for k, n in extra.items() if n) or "same elements, other arrangement"
+        return row
+
+    rows = [row_of(e, e.effective)
+            for e in (result.better_than(series.name) if series is not None else [])]
     distinct = []
     for r in rows:
         if r["effective"] not in [d["effective"] for d in distinct]:
-            distinct.append(r)
+            own = r["effective"]
+            # the effective structure's own optimum, where the atlas holds it
+            distinct.append(row_of(result[own], own) if own in names else r)
     agreement = []
     for lay in ("series", "parallel"):
         if lay not in paper:
@@ -127,7 +140,7 @@ def _render(result, F, version, top):
                f"series layout's optimum.", ""]
         md += [md_table(summ["distinct"], ["effective", "n_elements", "J", "dJ_percent",
                                            "dBA_percent", "dSWS_percent", "dDTL_percent",
-                                           "params"],
+                                           "beyond_series", "params"],
                         {"J": ".5f", "dJ_percent": "+.2f", "dBA_percent": "+.2f",
                          "dSWS_percent": "+.2f", "dDTL_percent": "+.2f"}), ""]
         md += ["Which elements make the difference: each row is the *effective* structure of "
