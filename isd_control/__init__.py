@@ -24,6 +24,8 @@ from .quarter_car import (CAR_KEYS, DEFAULT_VEHICLE, INERTER_KEYS, OUTPUT_UNITS,
                           PASSIVE_DAMPING, QuarterCar, car_polynomials, geometry_keys)
 from .layouts import LAYOUTS, as_car, design_list, get_layout, register_layout, unregister_layout
 from .h2 import RMSResult, h2_rms, h2_variance_polynomial, h2_variance_statespace
+from .comfort import (COMFORT_BANDS, WEIGHTINGS, RecordComfort, VibrationDose, comfort_reaction,
+                      record_comfort, vibration_dose, weighting_coefficients, weighting_filter)
 from .frequency import (GAIN_UNITS, FrequencyResponse, Peak, PeakPair, frequency_peaks,
                         frequency_response, natural_frequencies)
 from .design import DesignSpace, Variable
@@ -49,6 +51,8 @@ __all__ = [
     "DEFAULT_VEHICLE", "PASSIVE_DAMPING", "CAR_KEYS", "INERTER_KEYS",
     "LAYOUTS", "register_layout", "unregister_layout", "get_layout", "as_car", "design_list",
     "RMSResult", "h2_rms", "h2_variance_polynomial", "h2_variance_statespace",
+    "WEIGHTINGS", "weighting_filter", "weighting_coefficients", "COMFORT_BANDS",
+    "comfort_reaction", "VibrationDose", "vibration_dose", "RecordComfort", "record_comfort",
     "FrequencyResponse", "frequency_response", "Peak", "PeakPair", "frequency_peaks",
     "natural_frequencies", "GAIN_UNITS",
     "DesignSpace", "Variable", "Goal", "UnifiedObjective", "equivalent_geometries", "OptimizationResult", "Certificate",

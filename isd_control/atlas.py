@@ -27,7 +27,8 @@ import zlib
 import numpy as np
 
 from ._progress import Progress
-from .errors import AccuracyWarning, ParameterError, ParameterTypeError, check_count, check_seed
+from .errors import (AccuracyWarning, ParameterError, ParameterTypeError, check_choice,
+                     check_count, check_seed)
 from .h2 import h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .objective import Goal, equivalent_geometries
@@ -240,7 +241,7 @@ def _structure_seed(seed, name):
 
 
 def optimize_structure(structure, *, objective=None, bounds=None, params=None, road=None,
-                       seed=0, pop_size=40, stall_generations=50):
+                       seed=0, pop_size=40, stall_generations=50, weighting=None):
     """Optimize and certify one structure (one task of :func:`atlas`).
 
     Parameters
@@ -256,6 +257,8 @@ def optimize_structure(structure, *, objective=None, bounds=None, params=None, r
     seed : int
     pop_size, stall_generations : int
         Of the differential evolution.
+    weighting : {None, "Wk", "Wd", "We"}
+        ISO 2631-1 weighting of the body acceleration in the objective.
 
     Returns
     -------
@@ -274,11 +277,11 @@ def optimize_structure(structure, *, objective=None, bounds=None, params=None, r
     # products differently, and the atlas must be the same to the last bit everywhere
     with threadpool_limits(limits=1, user_api="blas"):
         return _optimize_structure(structure, objective, bounds, params, road, seed, pop_size,
-                                   stall_generations)
+                                   stall_generations, weighting)
 
 
 def _optimize_structure(structure, objective, bounds, params, road, seed, pop_size,
-                        stall_generations):
+                        stall_generations, weighting):
     from .ga import optimize
     t0 = time.perf_counter()
     params = dict(params or {})
@@ -287,32 +290,33 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
     kinds = structure.kinds
     variables = {p: rng[k] for p, k in kinds.items()}
     if "c" not in kinds.values():
-        return _lossless(structure, car, variables, params, road, objective, t0)
+        return _lossless(structure, car, variables, params, road, weighting, t0)
     res = optimize(car, params=params, road=road, variables=variables, objective=objective,
                    algorithm="de", seed=_structure_seed(seed, structure.name), pop_size=pop_size,
-                   stall_generations=stall_generations)
+                   stall_generations=stall_generations, weighting=weighting)
     cert = res.certificate
     if cert.objective <= res.objective:
         design, J = dict(cert.params), cert.objective
     else:
         design, J = dict(res.params), res.objective
     full = {**params, **design}
-    rms = h2_rms(car, full, road)
+    rms = h2_rms(car, full, road, weighting=weighting)
     goal = Goal.parse(objective)
     passive = h2_rms("passive", {"c": PASSIVE_DAMPING, **{k: v for k, v in params.items()
-                                                           if k in ("ms", "mu", "k", "kt")}}, road)
+                                                           if k in ("ms", "mu", "k", "kt")}},
+                     road, weighting=weighting)
     ratios = rms.as_array() / passive.as_array()
     fast = rms.as_array()
     control_error, reference = 0.0, "control"
     if np.all(np.isfinite(fast)):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", AccuracyWarning)
-            ctrl = h2_rms(car, full, road, method="control").as_array()
+            ctrl = h2_rms(car, full, road, method="control", weighting=weighting).as_array()
         if any(issubclass(w.category, AccuracyWarning) for w in caught):
             # python-control cannot solve this design (a zero element leaves a mode without
             # damping or input): the exact reference of the reliability work instead
             reference = "exact"
-            ctrl = h2_rms(car, full, road, method="exact").as_array()
+            ctrl = h2_rms(car, full, road, method="exact", weighting=weighting).as_array()
         control_error = float(np.max(np.abs(ctrl - fast) / fast))
     at = []
     for p in structure.parameters:
@@ -339,12 +343,12 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
                       control_error, reference, tuple(at))
 
 
-def _lossless(structure, car, variables, params, road, objective, t0):
+def _lossless(structure, car, variables, params, road, weighting, t0):
     """A strut without a damper: the car has no dissipation at all (the tire is undamped),
     so every RMS value is unbounded whatever the parameters; checked at the range centres."""
     design = {p: float(np.sqrt(lo * hi)) if lo > 0 else 0.5 * (lo + hi)
               for p, (lo, hi) in variables.items()}
-    rms = h2_rms(car, {**params, **design}, road)
+    rms = h2_rms(car, {**params, **design}, road, weighting=weighting)
     if not np.all(np.isposinf(rms.as_array())):
         raise AssertionError(f"{structure.name}: a lossless car with finite RMS values")
     inf = float("inf")
@@ -427,7 +431,7 @@ def _group(entries):
 
 
 def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params=None,
-          road=None, seed=0, client=None, progress=False):
+          road=None, seed=0, client=None, progress=False, weighting=None):
     """Optimize and certify every strut k ∥ X with X of 1 to `max_elements` elements.
 
     Parameters
@@ -452,6 +456,9 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
         Run the structures on a Dask cluster (same results to the last bit).
     progress : bool
         Progress lines on stderr.
+    weighting : {None, "Wk", "Wd", "We"}
+        Judge the body acceleration ISO 2631-1 weighted (Wk for vertical comfort), in
+        every structure and in the passive reference.
 
     Returns
     -------
@@ -468,11 +475,15 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
     seed = check_seed("seed", seed, generator=False)
     seed = 0 if seed is None else seed
     Goal.parse(objective)                              # errors before any work
+    if weighting is not None:
+        from .comfort import WEIGHTINGS
+        check_choice("weighting", weighting, tuple(WEIGHTINGS))
     params = dict(params or {})
     rng = _bounds(bounds, params)
     structures = [s for n in range(1, max_elements + 1)
                   for s in enumerate_networks(n, max_inerters=max_inerters)]
-    kw = dict(objective=objective, bounds=bounds, params=params, road=road, seed=seed)
+    kw = dict(objective=objective, bounds=bounds, params=params, road=road, seed=seed,
+              weighting=weighting)
     bar = Progress(progress, "atlas")
     t0 = time.perf_counter()
     results = [None] * len(structures)
@@ -501,16 +512,18 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
     ranked = tuple(sorted(results, key=lambda e: (e.objective, e.n_elements, e.name)))
     passive = h2_rms("passive", {"c": PASSIVE_DAMPING, **{k: v for k, v in params.items()
                                                            if k in ("ms", "mu", "k", "kt")}},
-                     road).as_dict()
+                     road, weighting=weighting).as_dict()
     settings = {"max_elements": max_elements, "max_inerters": max_inerters,
-                "objective": Goal.parse(objective).label, "bounds": {k: list(v) for k, v in rng.items()},
+                "objective": Goal.parse(objective).label, "weighting": weighting,
+                "bounds": {k: list(v) for k, v in rng.items()},
                 "seed": seed, "structures": len(structures),
                 "wall_time_s": time.perf_counter() - t0,
                 "workers": 1 if client is None else len(client.scheduler_info()["workers"])}
-    return Atlas(ranked, settings, passive, _paper_route(objective, bounds, rng, params, road))
+    return Atlas(ranked, settings, passive, _paper_route(objective, bounds, rng, params, road,
+                                                         weighting))
 
 
-def _paper_route(objective, bounds, rng, params, road):
+def _paper_route(objective, bounds, rng, params, road, weighting=None):
     """The paper's two layouts through the paper-layout optimizer and its certificate."""
     from .certificate import certify
     from .objective import UnifiedObjective
@@ -520,7 +533,8 @@ def _paper_route(objective, bounds, rng, params, road):
             variables = {"b": rng["b"], "c": rng["c"]}
         else:
             variables = {"e": rng["e"], "c": rng["c"], "p": rng["p"]}
-        cert = certify(UnifiedObjective(layout, params, None, road, None, variables, objective))
+        cert = certify(UnifiedObjective(layout, params, None, road, None, variables, objective,
+                                        weighting))
         out[layout] = {"J": cert.objective, "feasible": cert.feasible, "params": cert.params}
     return out
 

@@ -117,8 +117,10 @@ def _render(result, F, version, top):
     if summ["agreement"]:
         F.table("agreement", summ["agreement"])
     md = [f"# Structure atlas: every strut k ∥ X with X of 1 to {s['max_elements']} elements",
-          "", f"isd_control {version}. Objective: {s['objective']}. "
-          f"{s['structures']} structures (at most {s['max_inerters']} inerter(s)), seed "
+          "", f"isd_control {version}. Objective: {s['objective']}"
+          + (f", body acceleration ISO 2631-1 weighted {s['weighting']} (at the strut, no seat "
+             f"model)" if s.get("weighting") else "") + ". "
+          + f"{s['structures']} structures (at most {s['max_inerters']} inerter(s)), seed "
           f"{s['seed']}, {s['wall_time_s']:.1f} s on {s['workers']} worker(s).",
           "", "Bounds: " + ", ".join(f"{k} in [{lo:g}, {hi:g}]" for k, (lo, hi) in
                                      s["bounds"].items()) + " (SI units; b from the eccentric "

@@ -139,7 +139,8 @@ def _add_progress(p):
 def _cmd_rms(args):
     from .h2 import h2_rms
     from .quarter_car import OUTPUT_UNITS
-    r = h2_rms(args.layout, _parse_set(args.set), _road(args), method=args.method)
+    r = h2_rms(args.layout, _parse_set(args.set), _road(args), method=args.method,
+               weighting=args.weighting)
     d = r.as_dict()
     if args.json:
         print(to_json(d))
@@ -245,6 +246,7 @@ def _cmd_atlas(args):
     from .atlas_report import atlas_report
     result, out = atlas_report(args.out, args.max_elements, max_inerters=args.max_inerters,
                                objective=args.objective, seed=args.seed,
+                               weighting=args.weighting,
                                progress=not args.no_progress)
     if args.json:
         print(to_json({"report": out, "settings": result.settings,
@@ -325,6 +327,8 @@ def build_parser():
     s.add_argument("--method", default="fast", choices=("fast", "control"),
                    help="fast: batched polynomial path; control: python-control state space and "
                         "Lyapunov (default fast)")
+    s.add_argument("--weighting", choices=("Wk", "Wd", "We"), default=None,
+                   help="report the body acceleration ISO 2631-1 weighted (Wk: vertical comfort)")
     _add_json(s)
     s = sub.add_parser("peaks", help="body-mode and wheel-hop peaks of the three gains per unit "
                        "road displacement (road-independent)")
@@ -352,6 +356,8 @@ def build_parser():
     s.add_argument("--out", required=True, help="report folder (new, empty, or a previous "
                    "report, which is replaced whole at the end)")
     s.add_argument("--seed", type=_seed, default=0, help="seed of the atlas (default 0)")
+    s.add_argument("--weighting", choices=("Wk", "Wd", "We"), default=None,
+                   help="judge the body acceleration ISO 2631-1 weighted (Wk: vertical comfort)")
     _add_progress(s)
     _add_json(s)
     s = sub.add_parser("sweep", help="RMS values over a grid of parameters")

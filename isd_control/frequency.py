@@ -14,7 +14,7 @@ import numpy as np
 import scipy.optimize
 
 from . import _poly
-from .errors import ParameterError, check_count, check_positive
+from .errors import ParameterError, check_choice, check_count, check_positive
 from .layouts import as_car
 from .network import Damper, Parallel, Series
 from .quarter_car import OUTPUTS, QuarterCar
@@ -84,7 +84,7 @@ def _omega_grid(omega, hz):
     return 2 * np.pi * w if hz else w
 
 
-def frequency_response(layout, params=None, omega=None, *, hz=False):
+def frequency_response(layout, params=None, omega=None, *, hz=False, weighting=None):
     """Frequency response of the three outputs to the road displacement.
 
     Parameters
@@ -99,6 +99,9 @@ def frequency_response(layout, params=None, omega=None, *, hz=False):
         1000 points log-spaced from 0.1 to 100 Hz.
     hz : bool
         Interpret `omega` as frequencies in Hz.
+    weighting : {None, "Wk", "Wd", "We"}
+        ISO 2631-1 frequency weighting of the body acceleration
+        (:func:`isd_control.weighting_filter`), appended to the model exactly.
 
     Returns
     -------
@@ -114,10 +117,17 @@ def frequency_response(layout, params=None, omega=None, *, hz=False):
     car = as_car(layout)
     values = car.resolve(params)
     w = _omega_grid(omega, hz)
-    den, nums = car.polynomials(values, input="displacement")
+    den, nums = car.polynomials(values, input="displacement", weighting=_weighting(weighting))
     s = 1j * w
     d = _polyval(den, s)
     return FrequencyResponse(w, {k: _polyval(n, s) / d for k, n in zip(OUTPUTS, nums)}, car.name)
+
+
+def _weighting(weighting):
+    if weighting is not None:
+        from .comfort import WEIGHTINGS
+        check_choice("weighting", weighting, tuple(WEIGHTINGS))
+    return weighting
 
 
 def _polyval(p, s):
@@ -241,7 +251,8 @@ class PeakPair(NamedTuple):
     high: Peak
 
 
-def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000):
+def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000,
+                    weighting=None):
     """Body-mode and wheel-hop peaks of the three gains, located to machine precision.
 
     The gain on a log grid is split at the geometric mean of the lowest and the
@@ -258,6 +269,9 @@ def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000
         Search range [Hz].
     n_grid : int
         Points of the initial log grid.
+    weighting : {None, "Wk", "Wd", "We"}
+        ISO 2631-1 frequency weighting of the body acceleration
+        (:func:`isd_control.weighting_filter`), appended to the model exactly.
 
     Returns
     -------
@@ -282,7 +296,7 @@ def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000
     if np.ndim(f_min) or np.ndim(f_max) or f_max <= f_min:
         raise ParameterError("f_max", f_max, f"must be a number above f_min = {f_min} Hz")
     n_grid = check_count("n_grid", n_grid, 16)
-    den, nums = car.polynomials(values, input="displacement")
+    den, nums = car.polynomials(values, input="displacement", weighting=_weighting(weighting))
     fn = natural_frequencies(car, params)
     split = np.sqrt(fn[0] * fn[-1]) if fn.size >= 2 else np.sqrt(f_min * f_max)
     if not f_min < split < f_max:

@@ -256,7 +256,7 @@ def _run_de(objective, pop_size, stall, seed, hist):
 def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULATION,
              stall_generations=GA_STALL_GENERATIONS, max_generations=5000, tol=1e-12, seed=None,
              certify_result=True, progress=False, variables=None, objective=None,
-             algorithm="ga"):
+             algorithm="ga", weighting=None):
     """Minimize an objective over the design variables of any layout.
 
     By default the paper's problem: eq. (11) over X = [e, c, p] with a genetic
@@ -300,6 +300,9 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
         passive); see :class:`isd_control.objective.Goal`.
     algorithm : {"ga", "de"}
         pymoo's GA (the paper's method) or scipy's differential evolution.
+    weighting : {None, "Wk", "Wd", "We"}
+        Optimize the ISO 2631-1 weighted body acceleration (against the weighted
+        passive car) instead of the raw one.
 
     Returns
     -------
@@ -321,7 +324,8 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
     seed = check_seed("seed", seed, generator=False)
     certify_result = _flag("certify_result", certify_result)
     algorithm = check_choice("algorithm", algorithm, ALGORITHMS)
-    goal = UnifiedObjective(layout, params or {}, None, road, bounds, variables, objective)
+    goal = UnifiedObjective(layout, params or {}, None, road, bounds, variables, objective,
+                            weighting)
     name = goal.layout.name
     bar = Progress(progress, f"{algorithm.upper()} {name}")
     hist = BestHistory()
@@ -336,7 +340,7 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
     design = {k: float(v) for k, v in space.params(X).items()}
     ratios = goal.ratios(X)
     J = float(goal.value(ratios))
-    rms = h2_rms(goal.layout, {**goal.params, **design}, road)
+    rms = h2_rms(goal.layout, {**goal.params, **design}, road, weighting=weighting)
     x = {**design, **{b: float(v) for b, v in space.inertances(X).items()}}
     cert = certify(goal, seed=0 if seed is None else seed) if certify_result else None
     return OptimizationResult(

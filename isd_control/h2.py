@@ -55,7 +55,9 @@ class RMSResult:
     layout : str
         Name of the layout evaluated.
     method : str
-        ``"fast"`` or ``"control"``.
+        ``"fast"``, ``"control"`` or ``"exact"``.
+    weighting : str or None
+        The ISO 2631-1 weighting carried by `body_acceleration` (``"Wk"``, ...), or None.
 
     Examples
     --------
@@ -70,6 +72,7 @@ class RMSResult:
     dynamic_tire_load: object
     layout: str = ""
     method: str = ""
+    weighting: object = None
 
     def as_dict(self):
         """The three RMS values keyed by :data:`isd_control.OUTPUTS`."""
@@ -85,7 +88,8 @@ class RMSResult:
             v = getattr(self, name)
             txt = f"{v:.6g}" if np.ndim(v) == 0 else f"array{np.shape(v)}"
             parts.append(f"{name}={txt} {OUTPUT_UNITS[name]}")
-        return f"RMSResult({self.layout!r}: " + ", ".join(parts) + ")"
+        w = f", body acceleration weighted {self.weighting}" if self.weighting else ""
+        return f"RMSResult({self.layout!r}: " + ", ".join(parts) + w + ")"
 
 
 def h2_variance_statespace(A, B, C, D=None, *, lyap_method=None):
@@ -501,7 +505,7 @@ def _astrom_array(a, bs):
     return [_where(f, inf, _where(stable, t * ws, inf)) for t, f in zip(totals, feed)], stable, margin
 
 
-def variance_exact(car, values, road=None, digits=EXACT_DIGITS, *, cancel=False):
+def variance_exact(car, values, road=None, digits=EXACT_DIGITS, *, cancel=False, weighting=None):
     """Output variances of one resolved design in high-precision arithmetic (the reference).
 
     The same model polynomials (:meth:`QuarterCar.polynomials`) are formed from the
@@ -523,6 +527,8 @@ def variance_exact(car, values, road=None, digits=EXACT_DIGITS, *, cancel=False)
         series branches cancelled numerically (as the control path does), then run
         the recursion at `digits`: for a design whose uncancelled model has a
         common factor on the imaginary axis.
+    weighting : {None, "Wk", "Wd", "We"}
+        ISO 2631-1 weighting of the body acceleration (its float64 coefficients).
 
     Returns
     -------
@@ -541,12 +547,13 @@ def variance_exact(car, values, road=None, digits=EXACT_DIGITS, *, cancel=False)
     road = road if road is not None else _DEFAULT_ROAD
     with mpmath.workdps(int(digits)):
         if cancel:
-            den, nums = car.polynomials({k: float(v) for k, v in values.items()}, road, exact=True)
+            den, nums = car.polynomials({k: float(v) for k, v in values.items()}, road, exact=True,
+                                        weighting=weighting)
             den = [x if _poly.is_zero(x) else mpmath.mpf(float(x)) for x in den]
             nums = [[x if _poly.is_zero(x) else mpmath.mpf(float(x)) for x in b] for b in nums]
         else:
             mv = {k: mpmath.mpf(float(v)) for k, v in values.items()}
-            den, nums = car.polynomials(mv, road)
+            den, nums = car.polynomials(mv, road, weighting=weighting)
         den = [mpmath.mpf(0) if _poly.is_zero(x) else x for x in den]
         nums = [[mpmath.mpf(0) if _poly.is_zero(x) else x for x in b] for b in nums]
         n1 = max([len(den)] + [len(b) for b in nums])
@@ -557,7 +564,8 @@ def variance_exact(car, values, road=None, digits=EXACT_DIGITS, *, cancel=False)
     if pivot is not None and pivot != 0 and digits < 3 * EXACT_DIGITS:
         # a failing pivot that is tiny but not zero: decide it at three times the precision
         # (a structural zero, such as c = 0, is exactly 0 and stays unbounded)
-        return variance_exact(car, values, road, 3 * int(digits), cancel=cancel)
+        return variance_exact(car, values, road, 3 * int(digits), cancel=cancel,
+                              weighting=weighting)
     return [+v for v in out]
 
 
@@ -623,7 +631,7 @@ def _disagree(x, y, tol):
     return bool(np.any(np.abs(x[fin] - y[fin]) > tol * scale))
 
 
-def _control_checked(car, values, road, lyap_method):
+def _control_checked(car, values, road, lyap_method, weighting=None):
     """The python-control variance of one design, never silently wrong.
 
     The state space and Lyapunov Gramian give the value; it is accepted when it agrees
@@ -634,7 +642,7 @@ def _control_checked(car, values, road, lyap_method):
     import warnings
     from .errors import AccuracyWarning
     try:
-        A, B, C, D = car.statespace_matrices(values, road)
+        A, B, C, D = car.statespace_matrices(values, road, weighting=weighting)
         v = h2_variance_statespace(A, B, C, D, lyap_method=lyap_method)
         failure = None
     except (ParameterError, ParameterTypeError):
@@ -642,11 +650,11 @@ def _control_checked(car, values, road, lyap_method):
     except Exception as exc:                # slycot's SlycotError, LinAlgError, ...
         v, failure = None, f"the Lyapunov solver failed ({type(exc).__name__}: {exc})"
     if v is not None:
-        den, nums = car.polynomials(values, road)
+        den, nums = car.polynomials(values, road, weighting=weighting)
         ref, suspect = variances_checked(den, nums)
         if not suspect and not _disagree(v, ref, CONTROL_TOL):
             return v
-    exact = _exact_fallback(car, values, road)
+    exact = _exact_fallback(car, values, road, weighting)
     if v is not None and not _disagree(v, exact, CONTROL_TOL):
         return v
     if failure is None:
@@ -658,16 +666,18 @@ def _control_checked(car, values, road, lyap_method):
     return exact
 
 
-def _exact_fallback(car, values, road):
+def _exact_fallback(car, values, road, weighting=None):
     """The exact route for one design; where it finds the uncancelled model unbounded, the
     same with shared branch factors cancelled (finite there only if they were common)."""
-    v = np.array([float(x) for x in variance_exact(car, values, road)])
+    v = np.array([float(x) for x in variance_exact(car, values, road, weighting=weighting)])
     if np.any(np.isinf(v)):
         # only if cancelling shared branch factors really removes one (the degree drops)
-        plain = len(_poly.trim(car.polynomials(values, road)[0]))
-        cancelled = len(_poly.trim(car.polynomials(values, road, exact=True)[0]))
+        plain = len(_poly.trim(car.polynomials(values, road, weighting=weighting)[0]))
+        cancelled = len(_poly.trim(car.polynomials(values, road, exact=True,
+                                                   weighting=weighting)[0]))
         if cancelled < plain:
-            w = np.array([float(x) for x in variance_exact(car, values, road, cancel=True)])
+            w = np.array([float(x) for x in variance_exact(car, values, road, cancel=True,
+                                                           weighting=weighting)])
             v = np.where(np.isinf(v) & np.isfinite(w), w, v)
     return v
 
@@ -707,7 +717,7 @@ def _bump_factors(n):
     return [tuple(1.0 + signs[j % width] * _ULP8 for j in range(n)) for signs in _SIGN_LISTS]
 
 
-def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
+def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, weighting=None):
     """RMS body acceleration, working space and tire load under the random road.
 
     Parameters
@@ -734,6 +744,11 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
         one design at a time, slow.
     lyap_method : {None, "slycot", "scipy"}
         Lyapunov solver for ``method="control"``.
+    weighting : {None, "Wk", "Wd", "We"}
+        Report the body acceleration frequency-weighted by ISO 2631-1
+        (:func:`isd_control.weighting_filter`; Wk for vertical comfort), exactly: the
+        filter appended to the model, on every method. The weighted acceleration is
+        the body's at the strut (no seat model). The other outputs are unchanged.
 
     Returns
     -------
@@ -759,16 +774,21 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
         road = _DEFAULT_ROAD
     elif not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
+    if weighting is not None:
+        from .comfort import WEIGHTINGS
+        check_choice("weighting", weighting, (None,) + tuple(WEIGHTINGS))
+    w = weighting
     values = car.resolve(params)
     if method == "fast" and all(type(v) is float for v in values.values()):
-        lean = _lean_scalar(car, values, road)
+        lean = _lean_scalar(car, values, road) if w is None else None
         if lean is not None:
             return lean
-        den, nums = car.polynomials(values, road)
+        den, nums = car.polynomials(values, road, weighting=w)
         var, suspect = variances_checked(den, nums)
         if suspect:
-            var = [float(x) for x in _exact_fallback(car, values, road)]
-        return RMSResult(*[math.sqrt(v) for v in var], layout=car.name, method=method)
+            var = [float(x) for x in _exact_fallback(car, values, road, w)]
+        return RMSResult(*[math.sqrt(v) for v in var], layout=car.name, method=method,
+                         weighting=w)
     if all(type(v) is float for v in values.values()):
         shape, size, flat = (), 1, {k: [v] for k, v in values.items()}
     else:
@@ -778,24 +798,24 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
     var = np.empty((size, len(OUTPUTS)))
     if method == "exact":
         for i in range(size):
-            v = variance_exact(car, {k: float(x[i]) for k, x in flat.items()}, road)
+            v = variance_exact(car, {k: float(x[i]) for k, x in flat.items()}, road, weighting=w)
             var[i] = [float(x) for x in v]
     elif method == "control":
         for i in range(size):
             var[i] = _control_checked(car, {k: float(v[i]) for k, v in flat.items()}, road,
-                                      lyap_method)
+                                      lyap_method, w)
     else:
         for start in range(0, size, _CHUNK):
             stop = min(start + _CHUNK, size)
             chunk = {k: v[start:stop] for k, v in flat.items()}
-            den, nums = car.polynomials(chunk, road)
+            den, nums = car.polynomials(chunk, road, weighting=w)
             out, suspect, check = variances_checked(den, nums, defer=True)
             for i, v in enumerate(out):
                 var[start:stop, i] = v
             suspect = np.array(np.broadcast_to(suspect, (stop - start,)))
             check = np.broadcast_to(check, (stop - start,))
             idx = np.flatnonzero(check)
-            if 0 < idx.size <= _FEW and road.pole > 0.0:
+            if 0 < idx.size <= _FEW and road.pole > 0.0 and w is None:
                 # a few cancelling designs: the compiled one-design check, each
                 for j in idx:
                     lean = _lean_scalar(car, {k: float(v[j]) for k, v in chunk.items()}, road)
@@ -808,7 +828,7 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None):
             # where float64 cannot vouch for a value, the exact route gives it
             for j in np.flatnonzero(np.broadcast_to(suspect, (stop - start,))):
                 var[start + j] = _exact_fallback(car, {k: float(v[j]) for k, v in chunk.items()},
-                                                 road)
+                                                 road, w)
     rms = np.sqrt(var).reshape(shape + (len(OUTPUTS),))
     cols = [rms[..., i] if shape else float(rms[i]) for i in range(len(OUTPUTS))]
-    return RMSResult(*cols, layout=car.name, method=method)
+    return RMSResult(*cols, layout=car.name, method=method, weighting=w)

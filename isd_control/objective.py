@@ -217,6 +217,9 @@ class UnifiedObjective:
         the paper's [e, c, p], which needs a damper ``c`` and an eccentric inerter ``b``.
     goal : str, mapping or Goal, optional
         What is minimized (:meth:`Goal.parse`); default eq. (11).
+    weighting : {None, "Wk", "Wd", "We"}
+        ISO 2631-1 weighting of the body acceleration, in the design's RMS values and
+        in the passive reference alike (ratios of weighted to weighted).
 
     Attributes
     ----------
@@ -240,6 +243,7 @@ class UnifiedObjective:
     bounds: object = None
     variables: object = None
     goal: object = None
+    weighting: object = None
 
     def __post_init__(self):
         car = as_car(self.layout)
@@ -270,7 +274,8 @@ class UnifiedObjective:
         object.__setattr__(self, "goal", Goal.parse(self.goal))
         if self.passive is None:
             vehicle = {k: v for k, v in params.items() if k in ("ms", "mu", "k", "kt")}
-            ref = h2_rms("passive", {"c": PASSIVE_DAMPING, **vehicle}, self.road)
+            ref = h2_rms("passive", {"c": PASSIVE_DAMPING, **vehicle}, self.road,
+                         weighting=self.weighting)
         elif isinstance(self.passive, RMSResult):
             ref = self.passive
         else:
@@ -302,7 +307,8 @@ class UnifiedObjective:
             design = dict(params)
         else:
             raise ParameterError("X", None, "give designs X or params")
-        rms = h2_rms(self.layout, {**self.params, **design}, self.road).as_array()
+        rms = h2_rms(self.layout, {**self.params, **design}, self.road,
+                     weighting=self.weighting).as_array()
         return rms / self.passive.as_array()
 
     @staticmethod

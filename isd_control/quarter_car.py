@@ -418,7 +418,7 @@ class QuarterCar:
         return compile_car(self)
 
     # -- model --------------------------------------------------------------
-    def polynomials(self, values, road=None, *, input="noise", exact=False):
+    def polynomials(self, values, road=None, *, input="noise", exact=False, weighting=None):
         """Common denominator and the three numerators, from resolved values.
 
         Parameters
@@ -433,6 +433,11 @@ class QuarterCar:
         exact : bool
             Also cancel non-structural common factors of the admittance
             (identical branches), numerically (scalar values only).
+        weighting : {None, "Wk", "Wd", "We"}
+            Append an ISO 2631-1 weighting (:func:`isd_control.weighting_filter`) to the
+            body acceleration: the common denominator takes the filter's poles, the
+            body-acceleration numerator its zeros (the other outputs are unchanged: their
+            numerators take the same poles).
 
         Returns
         -------
@@ -446,6 +451,11 @@ class QuarterCar:
         num, den = self.strut.admittance_polynomials(values, exact=exact)
         P, nums = car_polynomials(num, den, values["ms"], values["mu"], values["kt"])
         _check_representable(values, P, nums)
+        if weighting is not None:
+            from .comfort import weighting_coefficients
+            wn, wd = (tuple(float(x) for x in c) for c in weighting_coefficients(weighting))
+            P = _poly.polymul(P, wd)
+            nums = [_poly.polymul(nums[0], wn)] + [_poly.polymul(n, wd) for n in nums[1:]]
         if input == "noise":
             P, nums = _with_road(P, nums, road if road is not None else RoadModel())
         return P, nums
@@ -484,7 +494,7 @@ class QuarterCar:
         return control.ss(A, B, C, D, inputs=["w" if input == "noise" else "zr"],
                           outputs=list(OUTPUTS), name=self.name)
 
-    def statespace_matrices(self, values, road=None, *, input="noise"):
+    def statespace_matrices(self, values, road=None, *, input="noise", weighting=None):
         """State-space matrices (A, B, C, D) of one resolved design, minimal.
 
         The one entry point of every state-space route (the python-control
@@ -500,6 +510,8 @@ class QuarterCar:
             For ``input="noise"`` (default: class C at 20 m/s).
         input : {"noise", "displacement"}
             As for :meth:`system`.
+        weighting : {None, "Wk", "Wd", "We"}
+            The body acceleration frequency-weighted (see :meth:`polynomials`).
 
         Returns
         -------
@@ -515,7 +527,7 @@ class QuarterCar:
         >>> A.shape, C.shape
         ((4, 4), (3, 4))
         """
-        den, nums = self.polynomials(values, road, input=input, exact=True)
+        den, nums = self.polynomials(values, road, input=input, exact=True, weighting=weighting)
         n = len(den)
         return simo_statespace(_poly.to_array(den), [_poly.to_array(_poly.pad_front(x, n))
                                                      for x in nums])

@@ -23,7 +23,7 @@ import numpy as np
 
 from ._io import nearest_existing
 from ._progress import Progress
-from .errors import ParameterError, ParameterTypeError, check_count, check_path
+from .errors import ParameterError, ParameterTypeError, check_choice, check_count, check_path
 from .h2 import h2_rms
 from .layouts import as_car
 from .quarter_car import OUTPUTS
@@ -148,7 +148,8 @@ def _evaluate_chunk(spec, start, stop):
             road = RoadModel(gq=fields["gq"], v=fields["v"], n0=base_road.n0,
                              cutoff=base_road.cutoff, gain=base_road.gain)
         sub = {k: (v[rows] if np.ndim(v) else v) for k, v in params.items()}
-        out[rows, :len(OUTPUTS)] = h2_rms(car, sub, road).as_array().reshape(len(rows), -1)
+        out[rows, :len(OUTPUTS)] = h2_rms(car, sub, road, weighting=spec.get("weighting")
+                                          ).as_array().reshape(len(rows), -1)
     if extra:
         full = car.resolve(params)
         for j, b in enumerate(extra):
@@ -162,7 +163,7 @@ def _reported_inertances(car, base, names):
 
 
 def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=None, store=None,
-          progress=False, **axes):
+          progress=False, weighting=None, **axes):
     """RMS values (and b) over the Cartesian grid of any parameters.
 
     Parameters
@@ -180,6 +181,9 @@ def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=Non
         Directory for the chunks: finished chunks are reused on a rerun.
     progress : bool
         Progress line on stderr.
+    weighting : {None, "Wk", "Wd", "We"}
+        ISO 2631-1 frequency weighting of the body acceleration
+        (:func:`isd_control.weighting_filter`), appended to the model exactly.
     **axes : array_like
         One 1-D array per swept parameter, e.g. ``e=np.linspace(0, 0.1, 201)``.
 
@@ -198,7 +202,11 @@ def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=Non
     if not axes:
         raise ParameterError("axes", None, "give at least one axis, e.g. e=np.linspace(0, 0.1, 11)")
     road = road if road is not None else RoadModel()
+    if weighting is not None:
+        from .comfort import WEIGHTINGS
+        check_choice("weighting", weighting, tuple(WEIGHTINGS))
     spec = _spec(car, dict(base_params or {}), axes, road, chunk_size)
+    spec["weighting"] = weighting
     shape = tuple(len(spec["coords"][n]) for n in spec["names"])
     total = int(np.prod(shape))
     bounds = [(s, min(s + spec["chunk_size"], total)) for s in range(0, total, spec["chunk_size"])]
@@ -326,7 +334,8 @@ def _description(spec, names):
             "base": {k: np.asarray(v).tolist() for k, v in spec["base"].items()},
             "road": {"gq": road.gq, "v": road.v, "n0": road.n0, "cutoff": road.cutoff,
                      "gain": road.gain},
-            "chunk_size": spec["chunk_size"], "method": "fast", "quantities": names}
+            "chunk_size": spec["chunk_size"], "method": "fast", "quantities": names,
+            "weighting": spec.get("weighting")}
 
 
 #: Largest sweep result held in memory without a store [bytes]; beyond it, pass ``store=``.

@@ -32,7 +32,14 @@ __all__ = ["Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteC
 _DEFAULT_ROAD = RoadModel()
 
 
-def _joint_system(designs, road):
+def _weighting(weighting):
+    if weighting is not None:
+        from .comfort import WEIGHTINGS
+        check_choice("weighting", weighting, tuple(WEIGHTINGS))
+    return weighting
+
+
+def _joint_system(designs, road, weighting=None):
     """Road filter and all designs in one state space driven by the road noise w."""
     a, q = road.pole, road.noise_gain
     if a <= 0:
@@ -41,7 +48,7 @@ def _joint_system(designs, road):
     for label, layout, params in designs:
         car = as_car(layout)
         A, B, C, D = car.statespace_matrices(car.resolve(params, scalar=True),
-                                             input="displacement")
+                                             input="displacement", weighting=weighting)
         blocks.append((A, B, C, D))
     n = 1 + sum(b[0].shape[0] for b in blocks)
     A_j = np.zeros((n, n))
@@ -127,7 +134,7 @@ class Simulation:
 
 
 def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replicates=None,
-             outputs=None, decimate=1):
+             outputs=None, decimate=1, weighting=None):
     """Exact simulation of several designs on the same random road.
 
     Parameters
@@ -149,6 +156,9 @@ def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replic
         not stored.
     decimate : int
         Keep every `decimate`-th sample (the simulation still steps at `dt`).
+    weighting : {None, "Wk", "Wd", "We"}
+        ISO 2631-1 frequency weighting of the body acceleration
+        (:func:`isd_control.weighting_filter`), appended to the model exactly.
 
     Returns
     -------
@@ -171,7 +181,7 @@ def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replic
     for name in keep:
         check_choice("outputs", name, OUTPUTS)
     decimate = check_count("decimate", decimate, 1)
-    A, B, C = _joint_system(designs, road)
+    A, B, C = _joint_system(designs, road, _weighting(weighting))
     duration, dt = _check_timing(duration, dt, A, designs)
     seed = check_seed("seed", seed)
     if n_replicates is not None:
@@ -399,6 +409,8 @@ class MonteCarloRMS:
         Independent replicates.
     layout : str
         Name of the layout simulated.
+    weighting : str or None
+        The ISO 2631-1 weighting carried by `body_acceleration`, or None.
 
     Examples
     --------
@@ -415,6 +427,7 @@ class MonteCarloRMS:
     duration: float
     n_replicates: int
     layout: str = ""
+    weighting: object = None
 
     def as_dict(self):
         """The three RMS estimates keyed by :data:`isd_control.OUTPUTS`."""
@@ -436,7 +449,7 @@ class MonteCarloRMS:
 
 
 def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, seed=None,
-                    n_replicates=20):
+                    n_replicates=20, weighting=None):
     """RMS responses estimated by simulation, with standard errors.
 
     The estimate of each RMS is the square root of the mean square over all
@@ -458,6 +471,9 @@ def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, 
         The same seed gives the same result.
     n_replicates : int
         Number of independent replicates (>= 2).
+    weighting : {None, "Wk", "Wd", "We"}
+        ISO 2631-1 frequency weighting of the body acceleration
+        (:func:`isd_control.weighting_filter`), appended to the model exactly.
 
     Returns
     -------
@@ -477,7 +493,7 @@ def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, 
     if not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
     designs = [(car.name, car, params)]
-    A, B, C = _joint_system(designs, road)
+    A, B, C = _joint_system(designs, road, _weighting(weighting))
     duration, dt = _check_timing(duration, dt, A, designs)
     seed = check_seed("seed", seed)
     n_t = int(np.floor(duration / dt + 1e-9)) + 1
@@ -494,5 +510,7 @@ def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, 
         rms = float(np.sqrt(ms.mean()))
         est.append(rms)
         se.append(float(ms.std(ddof=1) / np.sqrt(n_replicates) / (2 * rms)))
-    return MonteCarloRMS(*est, standard_error=RMSResult(*se, layout=car.name, method="monte carlo"),
-                         duration=float(duration), n_replicates=n_replicates, layout=car.name)
+    return MonteCarloRMS(*est, standard_error=RMSResult(*se, layout=car.name, method="monte carlo",
+                                                        weighting=weighting),
+                         duration=float(duration), n_replicates=n_replicates, layout=car.name,
+                         weighting=weighting)

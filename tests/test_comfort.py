@@ -1,0 +1,175 @@
+"""ISO 2631-1 comfort: the weightings, the weighted RMS through every path, bands and doses."""
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+import isd_control as isd
+from isd_control.cli import main
+
+#: ISO 2631-1:1997, Table 3, weighting factors x 1000 of Wk at the nominal one-third-octave
+#: band centres [Hz], 0.1-160 Hz (entered by hand; see the closing note of issue 14).
+WK_TABLE = [(0.1, 31.2), (0.125, 48.6), (0.16, 79.0), (0.2, 121), (0.25, 182), (0.315, 263),
+            (0.4, 352), (0.5, 418), (0.63, 459), (0.8, 477), (1.0, 482), (1.25, 484),
+            (1.6, 494), (2.0, 531), (2.5, 631), (3.15, 804), (4.0, 967), (5.0, 1039),
+            (6.3, 1054), (8.0, 1036), (10.0, 988), (12.5, 902), (16.0, 768), (20.0, 636),
+            (25.0, 513), (31.5, 405), (40.0, 314), (50.0, 246), (63.0, 186), (80.0, 132),
+            (100.0, 88.7), (125.0, 54.0), (160.0, 28.5)]
+
+
+def _unit(x):
+    """One unit of the last of the three significant digits the table prints."""
+    return 10.0 ** (np.floor(np.log10(x)) - 2)
+
+
+@pytest.mark.parametrize("f, table", WK_TABLE)
+def test_wk_against_the_standards_table(f, table):
+    W = isd.weighting_filter("Wk")
+    ours = 1000 * abs(W(2j * np.pi * f))
+    # the table rounds to three significant digits (and was computed at the nominal or the
+    # exact band frequency): within one unit of its last digit, side by side
+    assert abs(ours - table) <= _unit(table), f"{f} Hz: ISO {table}, ours {ours:.4g}"
+
+
+def _annex_a(name, f):
+    """|W| from the Annex A formulas written out section by section (independent of the
+    polynomial products of weighting_coefficients)."""
+    p = isd.WEIGHTINGS[name]
+    s = 2j * np.pi * np.asarray(f)
+    w = lambda x: 2 * np.pi * x                                            # noqa: E731
+    q = 1 / np.sqrt(2)
+    hh = 1 / (1 + w(p["f1"]) / (q * s) + (w(p["f1"]) / s) ** 2)
+    hl = 1 / (1 + s / (q * w(p["f2"])) + (s / w(p["f2"])) ** 2)
+    ht = (1 + s / w(p["f3"])) / (1 + s / (p["Q4"] * w(p["f4"])) + (s / w(p["f4"])) ** 2)
+    hs = 1.0
+    if "f5" in p:
+        hs = ((1 + s / (p["Q5"] * w(p["f5"])) + (s / w(p["f5"])) ** 2)
+              / (1 + s / (p["Q6"] * w(p["f6"])) + (s / w(p["f6"])) ** 2)) * (p["f5"] / p["f6"]) ** 2
+    return np.abs(hh * hl * ht * hs)
+
+
+@pytest.mark.parametrize("name", ["Wk", "Wd", "We"])
+def test_weightings_are_the_annex_a_products(name):
+    f = np.geomspace(0.05, 500, 300)
+    W = isd.weighting_filter(name)
+    np.testing.assert_allclose(np.abs(W(2j * np.pi * f)), _annex_a(name, f), rtol=1e-12)
+    # band limited: falls at both ends; Wd and We have no upward step (gain -> 1 in band)
+    assert _annex_a(name, 0.05) < 0.05 and _annex_a(name, 500) < 0.05
+    if name != "Wk":
+        assert _annex_a(name, 1.2 if name == "Wd" else 0.6) == pytest.approx(1.0, abs=0.15)
+    with pytest.raises(isd.ParameterError, match="weighting"):
+        isd.weighting_filter("Wz")
+
+
+@pytest.mark.parametrize("layout", ["passive", "series", "parallel"])
+def test_weighted_rms_every_route_and_a_frequency_integral(layout):
+    fast = isd.h2_rms(layout, weighting="Wk")
+    assert fast.weighting == "Wk"
+    for method in ("control", "exact"):
+        other = isd.h2_rms(layout, weighting="Wk", method=method)
+        np.testing.assert_allclose(other.as_array(), fast.as_array(), rtol=1e-9)
+    # independent: |W(jω)|² |G_ba(jω)|² S_zr(ω) integrated, with W from python-control and G
+    # from the unweighted frequency response (no weighted polynomial involved)
+    road = isd.RoadModel()
+    W = isd.weighting_filter("Wk")
+
+    def integrand(w):
+        g = isd.frequency_response(layout, omega=[w]).gain["body_acceleration"][0]
+        zr = road.noise_gain ** 2 / (w ** 2 + road.pole ** 2)   # road displacement PSD (two-sided)
+        return abs(W(1j * w)) ** 2 * g ** 2 * zr
+
+    edges = [0.0, 1.0, 5.0, 20.0, 60.0, 200.0, 2000.0, 2e4]
+    var = sum(quad(integrand, a, b, limit=400, epsrel=1e-10)[0] for a, b in zip(edges, edges[1:]))
+    # quad to 1e-10 per piece; the tail beyond 2e4 rad/s is below 1e-12 of the total
+    assert np.sqrt(var / np.pi) == pytest.approx(fast.body_acceleration, rel=1e-7)
+    # the other outputs do not change
+    plain = isd.h2_rms(layout)
+    np.testing.assert_allclose(fast.as_array()[1:], plain.as_array()[1:], rtol=1e-12)
+
+
+def test_weighted_batch_equals_one_by_one():
+    c = np.linspace(300.0, 3500.0, 7)
+    batch = isd.h2_rms("series", {"c": c}, weighting="Wk").body_acceleration
+    one = [isd.h2_rms("series", {"c": float(x)}, weighting="Wk").body_acceleration for x in c]
+    np.testing.assert_allclose(batch, one, rtol=1e-13)
+
+
+@pytest.mark.slow
+def test_weighted_monte_carlo_is_calibrated():
+    ref = isd.h2_rms("series", weighting="Wk")
+    z = [isd.monte_carlo_rms("series", duration=100.0, seed=s, n_replicates=10,
+                             weighting="Wk").z_scores(ref)[0] for s in range(6)]
+    assert np.all(np.abs(z) < 4) and abs(np.mean(z)) < 2.5
+
+
+@pytest.mark.slow
+def test_vibration_dose_against_the_simulated_fourth_power():
+    # E[∫ a_w^4 dt] = 3 T a_w^4 for the stationary Gaussian response: the simulated mean over
+    # replicates within its standard error
+    a_w = isd.h2_rms("series", weighting="Wk").body_acceleration
+    T, dt = 60.0, 0.002
+    sim = isd.simulate(["series"], duration=T, dt=dt, seed=4, n_replicates=40, weighting="Wk",
+                       outputs=["body_acceleration"])
+    a = sim.outputs["series"]["body_acceleration"]                      # (replicates, t)
+    fourth = np.sum(a ** 4, axis=1) * dt
+    expected = isd.vibration_dose(a_w, T).expected ** 4
+    assert abs(fourth.mean() - expected) < 4 * fourth.std(ddof=1) / np.sqrt(len(fourth))
+    # the standard's estimate is 1.4 / 3^(1/4) = 1.064 times the exact Gaussian value
+    d = isd.vibration_dose(a_w, T)
+    assert d.estimated / d.expected == pytest.approx(1.4 / 3 ** 0.25, rel=1e-14)
+    rc = isd.record_comfort(a[0], dt)
+    assert rc.rms == pytest.approx(a_w, rel=0.1) and 2.5 < rc.crest_factor < 6
+    assert rc.mtvv > rc.rms
+
+
+def test_record_comfort_closed_forms():
+    dt = 1e-3
+    t = np.arange(0, 4.0, dt)
+    a = np.where(t < 2.0, 1.0, 3.0)          # a step: the 1 s running RMS peaks at 3
+    rc = isd.record_comfort(a, dt)
+    assert rc.mtvv == pytest.approx(3.0, rel=1e-12)
+    assert rc.rms == pytest.approx(np.sqrt(5.0), rel=1e-12)
+    assert rc.vdv == pytest.approx((2.0 * 1 + 2.0 * 81) ** 0.25, rel=1e-12)
+    with pytest.raises(isd.ParameterError, match="a_w"):
+        isd.record_comfort(a[:10], dt)
+
+
+@pytest.mark.parametrize("a_w, bands", [
+    (0.1, ("not uncomfortable",)), (0.4, ("a little uncomfortable",)),
+    (0.55, ("a little uncomfortable", "fairly uncomfortable")),
+    (0.9, ("fairly uncomfortable", "uncomfortable")), (1.3, ("uncomfortable", "very uncomfortable")),
+    (2.2, ("very uncomfortable", "extremely uncomfortable")), (5.0, ("extremely uncomfortable",)),
+])
+def test_comfort_bands_overlap_as_in_annex_c(a_w, bands):
+    # ISO 2631-1 Annex C: < 0.315 not uncomfortable; 0.315-0.63 a little; 0.5-1 fairly;
+    # 0.8-1.6 uncomfortable; 1.25-2.5 very; > 2 extremely uncomfortable
+    assert isd.comfort_reaction(a_w) == bands
+
+
+def test_comfort_bad_input():
+    for bad in (-1.0, float("nan")):
+        with pytest.raises(isd.ParameterError, match="a_w"):
+            isd.comfort_reaction(bad)
+    with pytest.raises(isd.ParameterError, match="duration"):
+        isd.vibration_dose(1.0, 0.0)
+    with pytest.raises(isd.ParameterError, match="weighting"):
+        isd.h2_rms("series", weighting="wk")
+    with pytest.raises(isd.ParameterError, match="weighting"):
+        isd.monte_carlo_rms("series", weighting="A")
+
+
+def test_weighted_objective_is_weighted_over_weighted():
+    J = isd.UnifiedObjective("series", weighting="Wk")
+    X = [0.046, 1317.0, 0.015]
+    r = isd.h2_rms("series", {"e": 0.046, "c": 1317.0, "p": 0.015}, weighting="Wk").as_array()
+    p = isd.h2_rms("passive", weighting="Wk").as_array()
+    assert float(J(X)) == pytest.approx(float(isd.Goal().value(r / p)), rel=1e-14)
+    # the paper's series design worsens the weighted comfort: a finding, by two routes
+    assert r[0] > p[0] and isd.h2_rms("series").body_acceleration < isd.h2_rms("passive").body_acceleration
+
+
+def test_cli_rms_weighting(capsys):
+    assert main(["rms", "series", "--weighting", "Wk", "--json"]) == 0
+    import json
+    d = json.loads(capsys.readouterr().out)
+    assert d["body_acceleration"] == pytest.approx(isd.h2_rms("series", weighting="Wk").body_acceleration)
