@@ -39,7 +39,8 @@ from .structures import Structure, compact_name, enumerate_networks
 from .atlas import Atlas, AtlasEntry, atlas
 from .atlas_report import atlas_report, atlas_summary, write_atlas_report
 from .schematic import network_layout, network_plot
-from .plotting import atlas_plot, gain_plot, pareto_plot, sweep_plot, time_response_plot
+from .plotting import (atlas_plot, gain_plot, pareto_plot, sweep_plot, time_response_plot,
+                       weighting_plot)
 
 
 __all__ = [
@@ -62,4 +63,5 @@ __all__ = [
     "Structure", "enumerate_networks", "compact_name", "Atlas", "AtlasEntry", "atlas",
     "atlas_summary", "write_atlas_report", "atlas_report", "network_layout", "network_plot",
     "gain_plot", "time_response_plot", "pareto_plot", "sweep_plot", "atlas_plot",
+    "weighting_plot",
 ]

@@ -205,6 +205,12 @@ class RecordComfort:
         max |a| / a_w.
     duration : float
         Record length [s].
+
+    Examples
+    --------
+    >>> rc = record_comfort([1.0, -1.0] * 1000, 0.001)
+    >>> rc.rms, rc.crest_factor, rc.duration
+    (1.0, 1.0, 2.0)
     """
 
     rms: float

@@ -13,7 +13,7 @@ from .layouts import design_list
 from .quarter_car import OUTPUTS
 
 __all__ = ["gain_plot", "time_response_plot", "pareto_plot", "sweep_plot", "atlas_plot",
-           "TITLES", "UNITS"]
+           "weighting_plot", "TITLES", "UNITS"]
 
 #: Axis titles of the three responses.
 TITLES = {"body_acceleration": "Body acceleration", "suspension_working_space":
@@ -328,5 +328,57 @@ def atlas_plot(result, top=12, *, axes=None):
     axes[1].set_xlim(0.5, 1.5)
     axes[1].set_xlabel("RMS ratio to passive")
     axes[1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.tight_layout()
+    return fig, axes
+
+
+def weighting_plot(designs, weighting="Wk", omega=None, *, axes=None):
+    """An ISO 2631-1 weighting's gain, and each design's body-acceleration gain with and
+    without it.
+
+    Parameters
+    ----------
+    designs : sequence or dict
+        As for :func:`gain_plot`.
+    weighting : {"Wk", "Wd", "We"}
+    omega : array_like, optional
+        Frequencies [Hz] (default 0.1-100 Hz).
+    axes : pair of matplotlib Axes, optional
+        Weighting panel and gain panel; new figure when omitted.
+
+    Returns
+    -------
+    fig, axes
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> fig, axes = weighting_plot(["passive", "series"])
+    >>> len(axes[1].get_lines())
+    4
+    """
+    import matplotlib.pyplot as plt
+    from .comfort import weighting_filter
+    f = np.geomspace(0.1, 100.0, 800) if omega is None else np.asarray(omega, dtype=float)
+    if axes is None:
+        fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    else:
+        axes = np.atleast_1d(np.asarray(axes, dtype=object))
+        if axes.size != 2:
+            raise ParameterError("axes", axes.size, "needs 2 axes (weighting, gains)")
+        fig = axes[0].figure
+    W = weighting_filter(weighting)
+    axes[0].loglog(f, np.abs(W(2j * np.pi * f)), color="k")
+    axes[0].set_ylabel(f"|{weighting}|")
+    axes[0].set_title(f"ISO 2631-1 weighting {weighting} and body-acceleration gains", fontsize=10)
+    for label, layout, params in design_list(designs):
+        plain = frequency_response(layout, params, f, hz=True).gain["body_acceleration"]
+        weighted = frequency_response(layout, params, f, hz=True,
+                                      weighting=weighting).gain["body_acceleration"]
+        line, = axes[1].loglog(f, plain, label=f"{label}")
+        axes[1].loglog(f, weighted, ls="--", color=line.get_color(), label=f"{label}, {weighting}")
+    axes[1].set_xlabel("frequency [Hz]")
+    axes[1].set_ylabel(f"BA gain [{GAIN_UNITS['body_acceleration']}]")
+    axes[1].legend(fontsize=7)
     fig.tight_layout()
     return fig, axes

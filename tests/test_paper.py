@@ -203,14 +203,15 @@ def test_reproduce_end_to_end_quick_deterministic_and_verified(tmp_path):
     paper.reproduce(a, quick=True)
     files = sorted(os.listdir(a))
     for t in ("table4_rms", "tables2_3_optimum", "table5_peaks", "monte_carlo_check",
-              "section5_findings"):
+              "section5_findings", "comfort_iso2631"):
         assert f"{t}.csv" in files and f"{t}.json" in files
     for num in range(4, 17):
         assert any(f.startswith(f"figure_{num:02d}") and f.endswith(".png") for f in files), num
     assert not [f for f in os.listdir(tmp_path) if f.startswith(".")]     # nothing left beside
     report = (a / "report.md").read_text()
     for needle in ("Road gain", "Passive damping", "no feasible design", "Table 4", "Table 5",
-                   "Monte Carlo", "paper", "ours"):
+                   "Monte Carlo", "paper", "ours", "Ride comfort by ISO 2631-1",
+                   "the series design worsens the weighted a_w"):
         assert needle in report
     rows = json.loads((a / "table4_rms.json").read_text())
     assert all(abs(r["diff_percent"]) < 3 for r in rows)
@@ -282,3 +283,12 @@ def test_a_report_folder_may_be_new_and_nested(tmp_path):
     f.write_text("x")
     with pytest.raises(isd.ParameterError, match="'out'"):
         check_report_folder(f / "report")            # below a file: nothing can be made
+
+
+def test_comfort_rows_by_independent_routes():
+    # the weighted a_w of each design: the control route and the VDV identity E[VDV^4] = 3 T a_w^4
+    for row in paper.comfort_rows():
+        ref = isd.h2_rms(row["layout"], weighting="Wk", method="control").body_acceleration
+        assert row["a_w_Wk"] == pytest.approx(ref, rel=1e-9)
+        assert row["vdv_1h_expected"] ** 4 == pytest.approx(3 * 3600.0 * ref ** 4, rel=1e-9)
+        assert row["bands"].split(" / ") == list(isd.comfort_reaction(ref))

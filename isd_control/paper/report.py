@@ -17,6 +17,7 @@ import numpy as np
 from .._progress import Progress
 from .._report import MANIFEST, check_report_folder, md_table, write_report_folder
 from ..ga import optimize
+from ..comfort import comfort_reaction, vibration_dose
 from ..h2 import h2_rms
 from ..objective import UnifiedObjective
 from ..pareto import pareto_front
@@ -31,7 +32,7 @@ from .tables import (design_inertance, design_objective, design_vector, paper_ob
                      peak_deficits, table4_comparison, table5_comparison)
 
 __all__ = ["PaperStudy", "compute_study", "write_report", "reproduce", "check_report_folder",
-           "MANIFEST"]
+           "MANIFEST", "comfort_rows", "COMFORT_EXPOSURE"]
 
 _LAYOUTS = ("series", "parallel")
 
@@ -64,6 +65,9 @@ class PaperStudy:
         The three designs on one road (Figures 4-6).
     pareto : dict
         Per ISD layout, ``(ParetoFront, {label: ratios})``.
+    comfort : list of dict
+        Beyond the paper: per design (passive, series, parallel) the ISO 2631-1 Wk
+        weighted a_w at the strut, the Annex C bands, the vibration dose over one hour.
 
     Examples
     --------
@@ -83,6 +87,7 @@ class PaperStudy:
     sweeps: dict
     time_simulation: object
     pareto: dict
+    comfort: list = ()
 
 
 def compute_study(*, quick=False, seed=0, progress=False):
@@ -169,8 +174,43 @@ def compute_study(*, quick=False, seed=0, progress=False):
         obj = UnifiedObjective(layout)
         fronts[layout] = (front, {"paper design": obj.ratios(design_vector(layout)),
                                   "our GA optimum": np.array(list(results[layout].ratios.values()))})
+    bar.log("beyond the paper: ISO 2631-1 comfort")
     return PaperStudy(settings, table4, float(eq10), results, opt_rows, table5, mc_rows, findings,
-                      sweeps, sim, fronts)
+                      sweeps, sim, fronts, comfort_rows())
+
+
+#: Exposure of the vibration dose in the report [s].
+COMFORT_EXPOSURE = 3600.0
+
+
+def comfort_rows():
+    """The paper's designs judged by ISO 2631-1 (Wk at the strut, no seat model).
+
+    Returns
+    -------
+    list of dict
+        ``layout``, unweighted and weighted RMS body acceleration [m/s²], each
+        against passive [%], the Annex C bands, the vibration dose over one hour
+        (exact Gaussian and the standard's estimate) [m/s^1.75].
+
+    Examples
+    --------
+    >>> [r["layout"] for r in comfort_rows()]
+    ['passive', 'series', 'parallel']
+    """
+    rows = []
+    plain_p = h2_rms("passive").body_acceleration
+    weighted_p = h2_rms("passive", weighting="Wk").body_acceleration
+    for layout in ("passive", "series", "parallel"):
+        plain = h2_rms(layout).body_acceleration
+        a_w = h2_rms(layout, weighting="Wk").body_acceleration
+        dose = vibration_dose(a_w, COMFORT_EXPOSURE)
+        rows.append({"layout": layout, "ba_rms": plain,
+                     "ba_vs_passive_percent": 100 * (plain / plain_p - 1), "a_w_Wk": a_w,
+                     "a_w_vs_passive_percent": 100 * (a_w / weighted_p - 1),
+                     "bands": " / ".join(comfort_reaction(a_w)),
+                     "vdv_1h_expected": dose.expected, "vdv_1h_estimated": dose.estimated})
+    return rows
 
 
 def write_report(study, out):
@@ -220,6 +260,11 @@ def _render(study, F, version):
     F.table("table5_peaks", study.table5)
     F.table("monte_carlo_check", study.monte_carlo)
     F.table("section5_findings", study.findings)
+    if study.comfort:
+        F.table("comfort_iso2631", list(study.comfort))
+        from ..plotting import weighting_plot
+        figs["comfort"] = F.figure("comfort_wk_gain", weighting_plot(
+            [("passive", "passive"), ("series", "series"), ("parallel", "parallel")])[0])
 
     ser, par = study.optimization["series"], study.optimization["parallel"]
     deficit = peak_deficits(study.table5)
@@ -275,7 +320,7 @@ def _render(study, F, version):
                                         "standard_error", "z"], {"z": "+.2f"}),
           "## Section 5 statements", "",
           md_table(study.findings, ["statement", "agrees", "detail"]),
-          "## Figures", ""]
+          ] + _comfort_section(study, figs) + ["## Figures", ""]
     captions = {4: "body acceleration, time domain", 5: "suspension working space, time domain",
                 6: "dynamic tire load, time domain", 7: "body acceleration gain",
                 8: "working space gain", 9: "tire load gain", 10: "inertance b(e, p)",
@@ -292,6 +337,42 @@ def _render(study, F, version):
     md += ["## Files", ""] + [f"* `{f}`" for f in names] + [""]
     F.write("report.md", "\n".join(md).encode())
     F.manifest({"generator": "isd_control", "version": version, "settings": s})
+
+
+def _comfort_section(study, figs):
+    if not study.comfort:
+        return []
+    rows = {r["layout"]: r for r in study.comfort}
+    from ..frequency import frequency_response
+    f = np.geomspace(0.5, 10.0, 400)
+    ratio = (frequency_response("series", omega=f, hz=True).gain["body_acceleration"]
+             / frequency_response("passive", omega=f, hz=True).gain["body_acceleration"])
+    band = (f >= 4.0) & (f <= 8.0)
+    low = f <= 2.0
+    verdict = []
+    for lay in ("series", "parallel"):
+        r = rows[lay]
+        better = r["a_w_vs_passive_percent"] < 0
+        verdict.append(f"the {lay} design {'improves' if better else 'worsens'} the weighted "
+                       f"a_w by {abs(r['a_w_vs_passive_percent']):.1f} % "
+                       f"(unweighted body acceleration: {r['ba_vs_passive_percent']:+.1f} %)")
+    return ["## Ride comfort by ISO 2631-1 (beyond the paper)", "",
+            "The body acceleration at the strut (no seat model) weighted by Wk (ISO 2631-1 "
+            "Annex A), exactly: the filter appended to the model. Against the passive car, "
+            + "; ".join(verdict) + ". The weighting moves the emphasis to 4-8 Hz: there the "
+            f"series design's body-acceleration gain is {100 * (ratio[band].min() - 1):+.0f} to "
+            f"{100 * (ratio[band].max() - 1):+.0f} % against passive, while below 2 Hz (the body "
+            f"resonance, which Wk weighs about half) it is down to {100 * (ratio[low].min() - 1):+.0f} "
+            "%. Bands: ISO 2631-1 Annex C (they "
+            f"overlap); vibration dose over {COMFORT_EXPOSURE / 3600:g} h: the exact Gaussian "
+            "value (3T)^(1/4) a_w and the standard's estimate 1.4 a_w T^(1/4).", "",
+            md_table(list(study.comfort), ["layout", "ba_rms", "ba_vs_passive_percent", "a_w_Wk",
+                                           "a_w_vs_passive_percent", "bands", "vdv_1h_expected",
+                                           "vdv_1h_estimated"],
+                     {"ba_vs_passive_percent": "+.2f", "a_w_vs_passive_percent": "+.2f",
+                      "ba_rms": ".4f", "a_w_Wk": ".4f", "vdv_1h_expected": ".3f",
+                      "vdv_1h_estimated": ".3f"}), "",
+            f"![Wk and the body-acceleration gains]({figs['comfort']})", ""]
 
 
 def reproduce(out, *, quick=False, seed=0, progress=False):
