@@ -60,6 +60,12 @@ def inertance(e, p, m=FLYWHEEL_MASS, r=FLYWHEEL_RADIUS):
             b = math.inf
         if math.isfinite(b):
             return b
+    try:
+        np.broadcast_shapes(*(np.shape(x) for x in (e, p, m, r)))
+    except ValueError:
+        raise ParameterError("params", {k: np.shape(x) for k, x in zip("epmr", (e, p, m, r))},
+                             "arrays of e, p, m, r do not broadcast together (numpy rules: "
+                             "trailing axes equal or 1)") from None
     with np.errstate(over="ignore", invalid="ignore"):
         e2, r2 = np.square(np.float64(e) if np.ndim(e) == 0 else e), np.square(r)
         b = (0.5 * m * r2 + m * e2) * np.square(2.0 * np.pi / np.asarray(p, dtype=float))
