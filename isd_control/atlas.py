@@ -302,9 +302,7 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
     full = {**params, **design}
     rms = h2_rms(car, full, road, weighting=weighting)
     goal = Goal.parse(objective)
-    passive = h2_rms("passive", {"c": PASSIVE_DAMPING, **{k: v for k, v in params.items()
-                                                           if k in ("ms", "mu", "k", "kt")}},
-                     road, weighting=weighting)
+    passive = _passive(params, road, weighting)
     ratios = rms.as_array() / passive.as_array()
     fast = rms.as_array()
     control_error, reference = 0.0, "control"
@@ -341,6 +339,12 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
                       bool(goal.feasible(ratios)), float(res.objective - cert.objective),
                       int(res.n_evaluations + cert.n_evaluations), time.perf_counter() - t0,
                       control_error, reference, tuple(at))
+
+
+def _passive(params, road, weighting):
+    """The reference of every ratio: the passive car (c = 1000 N s/m) on the same vehicle."""
+    vehicle = {k: v for k, v in params.items() if k in ("ms", "mu", "k", "kt")}
+    return h2_rms("passive", {"c": PASSIVE_DAMPING, **vehicle}, road, weighting=weighting)
 
 
 def _lossless(structure, car, variables, params, road, weighting, t0):
@@ -386,9 +390,7 @@ def _reduction(entry, J_of):
 
 
 def _admittance(entry, omega):
-    from .layouts import as_car
-    car = as_car(entry.structure.car())
-    values = car.resolve(entry.params)
+    values = entry.structure.car().resolve(entry.params)
     num, den = entry.structure.strut.admittance_polynomials(values)
     s = 1j * omega
     return np.polyval([float(x) for x in num], s) / np.polyval([float(x) for x in den], s)
@@ -510,9 +512,7 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
             lead = results[leader].name if len(members) > 1 else ""
             results[i] = _with_group(results[i], g_id, lead)
     ranked = tuple(sorted(results, key=lambda e: (e.objective, e.n_elements, e.name)))
-    passive = h2_rms("passive", {"c": PASSIVE_DAMPING, **{k: v for k, v in params.items()
-                                                           if k in ("ms", "mu", "k", "kt")}},
-                     road, weighting=weighting).as_dict()
+    passive = _passive(params, road, weighting).as_dict()
     settings = {"max_elements": max_elements, "max_inerters": max_inerters,
                 "objective": Goal.parse(objective).label, "weighting": weighting,
                 "bounds": {k: list(v) for k, v in rng.items()},
