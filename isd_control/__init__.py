@@ -24,6 +24,7 @@ from .quarter_car import (CAR_KEYS, DEFAULT_VEHICLE, INERTER_KEYS, OUTPUT_UNITS,
                           PASSIVE_DAMPING, QuarterCar, car_polynomials, geometry_keys)
 from .layouts import LAYOUTS, as_car, design_list, get_layout, register_layout, unregister_layout
 from .h2 import RMSResult, h2_rms, h2_variance_polynomial, h2_variance_statespace
+from .loads import ElementLoad, InerterLoad, StrutLoads, strut_loads
 from .comfort import (COMFORT_BANDS, WEIGHTINGS, RecordComfort, VibrationDose, comfort_reaction,
                       record_comfort, vibration_dose, weighting_coefficients, weighting_filter)
 from .frequency import (GAIN_UNITS, FrequencyResponse, Peak, PeakPair, frequency_peaks,
@@ -54,6 +55,7 @@ __all__ = [
     "RMSResult", "h2_rms", "h2_variance_polynomial", "h2_variance_statespace",
     "WEIGHTINGS", "weighting_filter", "weighting_coefficients", "COMFORT_BANDS",
     "comfort_reaction", "VibrationDose", "vibration_dose", "RecordComfort", "record_comfort",
+    "ElementLoad", "InerterLoad", "StrutLoads", "strut_loads",
     "FrequencyResponse", "frequency_response", "Peak", "PeakPair", "frequency_peaks",
     "natural_frequencies", "GAIN_UNITS",
     "DesignSpace", "Variable", "Goal", "UnifiedObjective", "equivalent_geometries", "OptimizationResult", "Certificate",

@@ -30,7 +30,8 @@ from .quarter_car import OUTPUT_UNITS, OUTPUTS
 from .road import RoadModel
 
 __all__ = ["RMSResult", "h2_rms", "h2_variance_statespace", "h2_variance_polynomial",
-           "variance_from_polynomials", "variances_checked", "variance_exact", "EXACT_DIGITS",
+           "variance_from_polynomials", "variances_checked", "variance_exact",
+           "variance_exact_polynomials", "EXACT_DIGITS",
            "COND_SAFE", "ERROR_TOL", "MARGIN_TOL"]
 
 _CHUNK = 1 << 16
@@ -545,15 +546,46 @@ def variance_exact(car, values, road=None, digits=EXACT_DIGITS, *, cancel=False,
     """
     import mpmath
     road = road if road is not None else _DEFAULT_ROAD
-    with mpmath.workdps(int(digits)):
+
+    def build():
         if cancel:
             den, nums = car.polynomials({k: float(v) for k, v in values.items()}, road, exact=True,
                                         weighting=weighting)
             den = [x if _poly.is_zero(x) else mpmath.mpf(float(x)) for x in den]
             nums = [[x if _poly.is_zero(x) else mpmath.mpf(float(x)) for x in b] for b in nums]
-        else:
-            mv = {k: mpmath.mpf(float(v)) for k, v in values.items()}
-            den, nums = car.polynomials(mv, road, weighting=weighting)
+            return den, nums
+        mv = {k: mpmath.mpf(float(v)) for k, v in values.items()}
+        return car.polynomials(mv, road, weighting=weighting)
+    return variance_exact_polynomials(build, digits)
+
+
+def variance_exact_polynomials(build, digits=EXACT_DIGITS):
+    """Variances of polynomials built in high-precision arithmetic (the exact route's core).
+
+    Parameters
+    ----------
+    build : callable
+        ``build()`` returns (den, nums), formed from mpmath numbers; it is called inside
+        the working precision, and again at three times the precision where a failing
+        pivot is tiny but not zero.
+    digits : int
+        Working precision [decimal digits].
+
+    Returns
+    -------
+    list of mpmath.mpf
+        One variance per numerator (``mpmath.inf`` where unbounded).
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> v = variance_exact_polynomials(lambda: ((mpmath.mpf(1), mpmath.mpf(2)), [(mpmath.mpf(3),)]))
+    >>> float(v[0])                          # 9 / (2 * 2): 3/(s + 2) under unit white noise
+    2.25
+    """
+    import mpmath
+    with mpmath.workdps(int(digits)):
+        den, nums = build()
         den = [mpmath.mpf(0) if _poly.is_zero(x) else x for x in den]
         nums = [[mpmath.mpf(0) if _poly.is_zero(x) else x for x in b] for b in nums]
         n1 = max([len(den)] + [len(b) for b in nums])
@@ -564,8 +596,7 @@ def variance_exact(car, values, road=None, digits=EXACT_DIGITS, *, cancel=False,
     if pivot is not None and pivot != 0 and digits < 3 * EXACT_DIGITS:
         # a failing pivot that is tiny but not zero: decide it at three times the precision
         # (a structural zero, such as c = 0, is exactly 0 and stays unbounded)
-        return variance_exact(car, values, road, 3 * int(digits), cancel=cancel,
-                              weighting=weighting)
+        return variance_exact_polynomials(build, 3 * int(digits))
     return [+v for v in out]
 
 

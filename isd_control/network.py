@@ -157,6 +157,50 @@ class Network:
         """
         return self._coefficients(values, exact)
 
+    def element_polynomials(self, values):
+        """Admittance N/D and, for every element, its velocity and force as shares of the
+        velocity across the network: the network's *internal* outputs.
+
+        For the relative velocity V across the network, the element ``i`` (in the order of
+        :meth:`elements`) has velocity ``(a_i / D) V`` and force ``(f_i / D) V``, with
+        polynomials a_i, f_i found without any division: a parallel group passes its
+        velocity to every part, a series group its force (each part's velocity is its share
+        of the impedance). (N, D) are those of :meth:`admittance_polynomials` (the same
+        structural cancellations), so the shares belong to the same model.
+
+        Parameters
+        ----------
+        values : mapping
+            Output of :meth:`check_values`; every element nonzero (an element of value 0
+            is an open circuit that changes the structure: leave it out of the network).
+
+        Returns
+        -------
+        num, den : tuple
+            As :meth:`admittance_polynomials`.
+        shares : list of (tuple, tuple)
+            (a_i, f_i) per element.
+
+        Examples
+        --------
+        >>> from isd_control import Spring, Damper, series
+        >>> num, den, shares = series(Spring(), Damper()).element_polynomials({"k": 4.0, "c": 2.0})
+        >>> num, den                     # Y = kc / (c s + k)
+        ((8.0,), (2.0, 4.0))
+        >>> shares[1]                    # the damper: velocity k/(cs+k) V, force kc/(cs+k) V
+        ((4.0,), (8.0,))
+        """
+        for el in self.elements():
+            if np.any(np.asarray(el._value(values)) == 0):
+                raise ParameterError(el.symbol or type(el).__name__, 0.0,
+                                     "an element of value 0 is an open circuit: leave it out "
+                                     "of the network to get the loads of the others")
+        return self._shares(values)
+
+    def _shares(self, values):
+        num, den = self._coefficients(values, False)
+        return num, den, [(den, num)]
+
     @functools.cached_property
     def _symbol_checks(self):
         """Symbol -> range check: > 0 if any spring uses it, else >= 0."""
@@ -335,6 +379,9 @@ class Inerter(_Element):
 class _Composite(Network):
     _joiner = ""
 
+    def _shares(self, values):
+        return _composite_shares(self, values)
+
     def __post_init__(self):
         parts = tuple(self.parts)
         if len(parts) < 2:
@@ -391,6 +438,39 @@ class _Composite(Network):
         return num, den
 
 
+def _composite_shares(self, values):
+    """(num, den, shares) of a series or parallel network, combined exactly as
+    ``_coefficients`` combines (num, den): identical parts grouped, then pairwise."""
+    groups = []                                  # [part, indices of its identical copies]
+    for i, part in enumerate(self.parts):
+        for g in groups:
+            if g[0].canonical_key == part.canonical_key:
+                g[1].append(i)
+                break
+        else:
+            groups.append([part, [i]])
+    num = den = None
+    by_part = {}
+    for part, idx in groups:
+        n2, d2, s2 = part._shares(values)
+        if len(idx) > 1:
+            # m equal parts: (m N, D) in parallel, (N, m D) in series; each copy's share of
+            # the group's velocity is then unchanged (the same velocity, or V/m over m D)
+            n2, d2 = self._repeat(n2, d2, float(len(idx)))
+        if num is None:
+            num, den = n2, d2
+            for i in idx:
+                by_part[i] = list(s2)
+            continue
+        m1, m2 = self._share_factors(num, den, n2, d2)
+        num, den = self._combine(num, den, n2, d2, False)
+        for i in by_part:
+            by_part[i] = [(_poly.polymul(a, m1), _poly.polymul(f, m1)) for a, f in by_part[i]]
+        for i in idx:
+            by_part[i] = [(_poly.polymul(a, m2), _poly.polymul(f, m2)) for a, f in s2]
+    return num, den, [sh for i in range(len(self.parts)) for sh in by_part[i]]
+
+
 def _split_common(p, q, exact):
     """Write p = g p1 and q = g q1 for their common factor g; return p1, q1.
 
@@ -430,6 +510,12 @@ class Parallel(_Composite):
         return _poly.polyscale(num, count), den
 
     @staticmethod
+    def _share_factors(n1, d1, n2, d2):
+        # the combined denominator is D1 D2r = D2 D1r: shares over D1 (D2) take D2r (D1r)
+        d1r, d2r = _split_common(d1, d2, False)
+        return d2r, d1r
+
+    @staticmethod
     def _combine(n1, d1, n2, d2, exact):
         # N1/D1 + N2/D2 over the least common denominator: only the factors
         # shared by D1 and D2 can be common to the sum's numerator and
@@ -462,6 +548,13 @@ class Series(_Composite):
     @staticmethod
     def _repeat(num, den, count):
         return num, _poly.polyscale(den, count)
+
+    @staticmethod
+    def _share_factors(n1, d1, n2, d2):
+        # one force: part j's velocity is (D_j N_other_r / D) V, so shares over D1 (D2)
+        # take N2r (N1r)
+        n1r, n2r = _split_common(n1, n2, False)
+        return n2r, n1r
 
     @staticmethod
     def _combine(n1, d1, n2, d2, exact):

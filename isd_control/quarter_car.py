@@ -99,7 +99,7 @@ def geometry_keys(inerter, n_eccentric=1):
     return tuple(f"{k}_{inerter}" for k in INERTER_KEYS)
 
 
-def car_polynomials(num, den, ms, mu, kt):
+def car_polynomials(num, den, ms, mu, kt, shares=None):
     """Road-displacement transfer polynomials of the quarter car.
 
     Parameters
@@ -111,6 +111,11 @@ def car_polynomials(num, den, ms, mu, kt):
         Sprung and unsprung mass [kg].
     kt : float or ndarray
         Tire stiffness [N/m].
+    shares : list of (tuple, tuple), optional
+        The strut's internal outputs (:meth:`Network.element_polynomials`): each
+        element's velocity and force as (a/D) and (f/D) times the velocity across
+        the strut, which is s (z_s - z_u). Given, they are returned as further
+        numerators over the same P: velocity -kt ms s³ a, force -kt ms s³ f.
 
     Returns
     -------
@@ -119,6 +124,9 @@ def car_polynomials(num, den, ms, mu, kt):
     nums : list of tuple
         Numerators in the order of :data:`OUTPUTS` (body acceleration
         [m/s² per m], working space [m/m], tire load [N/m]).
+    internal : list of (tuple, tuple)
+        Only with `shares`: per element, the numerators of its velocity [m/s per m]
+        and force [N per m] over P.
 
     Examples
     --------
@@ -138,7 +146,12 @@ def car_polynomials(num, den, ms, mu, kt):
     inner = _poly.polyadd(_poly.polyscale(_poly.shift(den, 2), ms * mu),
                           _poly.polyscale(sN, ms + mu))
     n_dtl = _poly.polyscale(_poly.shift(inner, 2), -kt)
-    return _cancel_s(P, [n_ba, n_sws, n_dtl])
+    if shares is None:
+        return _cancel_s(P, [n_ba, n_sws, n_dtl])
+    # the strut velocity is s n_sws / P = -kt ms s^3 D / P; an element's share is a/D, f/D
+    flat = [_poly.polyscale(_poly.shift(x, 3), -kt * ms) for a, f in shares for x in (a, f)]
+    P, out = _cancel_s(P, [n_ba, n_sws, n_dtl] + flat)
+    return P, out[:3], [(out[3 + 2 * i], out[4 + 2 * i]) for i in range(len(shares))]
 
 
 def _check_representable(values, P, nums):
@@ -459,6 +472,46 @@ class QuarterCar:
         if input == "noise":
             P, nums = _with_road(P, nums, road if road is not None else RoadModel())
         return P, nums
+
+    def element_polynomials(self, values, road=None, *, input="noise"):
+        """The strut's internal outputs: each element's velocity and force over the car's P.
+
+        The same model as :meth:`polynomials` (:func:`car_polynomials` with the shares
+        of :meth:`Network.element_polynomials`), so the loads are further outputs of it.
+
+        Parameters
+        ----------
+        values : mapping
+            Output of :meth:`resolve` (no strut element of value 0).
+        road : RoadModel, optional
+        input : {"noise", "displacement"}
+
+        Returns
+        -------
+        den : tuple
+        internal : list of (tuple, tuple)
+            Per element of ``strut.elements()``: numerators of its relative velocity
+            [m/s] and of the force through it [N].
+
+        Examples
+        --------
+        >>> import isd_control as isd
+        >>> car = isd.get_layout("series")
+        >>> den, internal = car.element_polynomials(car.resolve(scalar=True))
+        >>> len(internal)                 # k, b, c
+        3
+        """
+        if input not in ("noise", "displacement"):
+            raise ParameterError("input", input, "must be 'noise' or 'displacement'")
+        num, den, shares = self.strut.element_polynomials(values)
+        P, nums, internal = car_polynomials(num, den, values["ms"], values["mu"], values["kt"],
+                                            shares)
+        _check_representable(values, P, nums)
+        if input == "noise":
+            flat = [x for pair in internal for x in pair]
+            P, flat = _with_road(P, flat, road if road is not None else RoadModel())
+            internal = [(flat[2 * i], flat[2 * i + 1]) for i in range(len(internal))]
+        return P, internal
 
     def system(self, params=None, road=None, *, input="noise"):
         """The car as a python-control state space with three outputs.

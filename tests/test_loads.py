@@ -1,0 +1,193 @@
+"""Loads on the strut: element forces and velocities, the flywheel, by independent routes."""
+
+import math
+
+import numpy as np
+import pytest
+
+import isd_control as isd
+from isd_control import Damper, Inerter, Spring, parallel, series
+from isd_control.structures import enumerate_networks
+
+
+def _lyap_rms(A, B, C):
+    """RMS outputs of dx = A x dt + B dw (unit white noise), y = C x: Lyapunov."""
+    import scipy.linalg
+    X = scipy.linalg.solve_continuous_lyapunov(A, -B @ B.T)
+    return np.sqrt(np.diag(C @ X @ C.T))
+
+
+def _road(road):
+    return road.pole, road.noise_gain
+
+
+def test_series_layout_against_equations_of_motion():
+    # k ∥ (b — c), the node y between the inerter (on the body) and the damper (on the wheel):
+    # b (zs'' - y'') = c (y' - zu') (massless node), ms zs'' = -k (zs - zu) - c (y' - zu'),
+    # mu zu'' = k (zs - zu) + c (y' - zu') - kt (zu - zr); states zs, vs, zu, vu, w = y', zr
+    car = isd.get_layout("series")
+    v = car.resolve(scalar=True)
+    ms, mu, kt, k, b, c = (v[x] for x in ("ms", "mu", "kt", "k", "b", "c"))
+    road = isd.RoadModel()
+    a, q = _road(road)
+    A = np.zeros((6, 6))
+    A[0, 1] = 1.0
+    A[1, :] = [-k / ms, 0, k / ms, c / ms, -c / ms, 0]          # vs' = (-k(zs-zu) - c(w - vu))/ms
+    A[2, 3] = 1.0
+    A[3, :] = [k / mu, 0, -(k + kt) / mu, -c / mu, c / mu, kt / mu]
+    A[4, :] = A[1, :] + np.array([0, 0, 0, c / b, -c / b, 0])   # w' = vs' - (c/b)(w - vu)
+    A[5, 5] = -a
+    B = np.zeros((6, 1))
+    B[5, 0] = q
+    C = np.array([[0, 1, 0, -1, 0, 0], [k, 0, -k, 0, 0, 0],        # spring: velocity, force
+                  [0, 1, 0, 0, -1, 0], [0, 0, 0, -c, c, 0],        # inerter: vs - w, c(w - vu)
+                  [0, 0, 0, -1, 1, 0], [0, 0, 0, -c, c, 0]])       # damper: w - vu, c(w - vu)
+    ref = _lyap_rms(A, B, C)
+    loads = isd.strut_loads("series")
+    ours = [getattr(loads[n], q_) for n in ("k", "b", "c") for q_ in ("velocity", "force")]
+    np.testing.assert_allclose(ours, ref, rtol=1e-9)     # Lyapunov solve: ~1e-12 here
+
+
+def test_tuned_strut_against_equations_of_motion():
+    # k ∥ (b — (c ∥ k1)): node y; F = c (y' - zu') + k1 (y - zu) through b and through (c ∥ k1)
+    net = parallel(Spring("k"), series(Inerter("b"), parallel(Damper("c"), Spring("k1"))))
+    p = {"b": 300.0, "c": 1300.0, "k1": 9000.0}
+    car = isd.as_car(net)
+    v = car.resolve(p, scalar=True)
+    ms, mu, kt, k = (v[x] for x in ("ms", "mu", "kt", "k"))
+    b, c, k1 = p["b"], p["c"], p["k1"]
+    road = isd.RoadModel()
+    a, q = _road(road)
+    # states zs, vs, zu, vu, y, w = y', zr
+    F = np.array([0, 0, -k1, -c, k1, c, 0])                       # the series force
+    A = np.zeros((7, 7))
+    A[0, 1] = A[2, 3] = A[4, 5] = 1.0
+    body = np.array([-k, 0, k, 0, 0, 0, 0]) - F
+    A[1] = body / ms
+    A[3] = (np.array([k, 0, -k - kt, 0, 0, 0, kt]) + F) / mu
+    A[5] = A[1] - F / b                                           # y'' = zs'' - F / b
+    A[6, 6] = -a
+    B = np.zeros((7, 1))
+    B[6, 0] = q
+    C = np.array([[0, 1, 0, -1, 0, 0, 0], [k, 0, -k, 0, 0, 0, 0],
+                  [0, 1, 0, 0, 0, -1, 0], F,
+                  [0, 0, 0, -1, 0, 1, 0], [0, 0, 0, -c, 0, c, 0],
+                  [0, 0, 0, -1, 0, 1, 0], [0, 0, -k1, 0, k1, 0, 0]])
+    ref = _lyap_rms(A, B, C)
+    loads = isd.strut_loads(net, p)
+    ours = [getattr(loads[n], q_) for n in ("k", "b", "c", "k1") for q_ in ("velocity", "force")]
+    np.testing.assert_allclose(ours, ref, rtol=1e-9)
+
+
+def _eval(poly, s):
+    out = 0.0
+    for x in poly:
+        out = out * s + (0.0 if isinstance(x, int) and x == 0 else x)
+    return out
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_force_balance_on_the_transfer_functions(n):
+    # parallel parts' forces add up to the group's, series parts carry one force and their
+    # velocities add up; at the top the strut force is -ms times the body acceleration and
+    # its velocity s times the working space (the standard outputs of the same car)
+    for st in enumerate_networks(n):
+        if "c" not in st.kinds.values():
+            continue
+        car = st.car()
+        vals = car.resolve({p: 400.0 + 250.0 * i for i, p in enumerate(st.parameters)}
+                           | ({"k1": 3e4} if "k1" in st.parameters else {}), scalar=True)
+        den, internal = car.element_polynomials(vals, input="displacement")
+        P, nums = car.polynomials(vals, input="displacement")
+        elements = list(st.strut.elements())
+        for s in (0.7j, 6.0j, 30.0j, -0.3 + 2.0j):
+            V = {id(e): _eval(a, s) / _eval(den, s) for e, (a, f) in zip(elements, internal)}
+            Fo = {id(e): _eval(f, s) / _eval(den, s) for e, (a, f) in zip(elements, internal)}
+
+            def group(net):
+                if id(net) in V:
+                    return V[id(net)], Fo[id(net)]
+                parts = [group(p) for p in net.parts]
+                if isinstance(net, isd.Parallel):
+                    for vp, _ in parts:
+                        assert vp == pytest.approx(parts[0][0], rel=1e-9)
+                    return parts[0][0], sum(fp for _, fp in parts)
+                for _, fp in parts:
+                    assert fp == pytest.approx(parts[0][1], rel=1e-9)
+                return sum(vp for vp, _ in parts), parts[0][1]
+
+            v_strut, f_strut = group(st.strut)
+            ba = _eval(nums[0], s) / _eval(P, s)
+            sws = _eval(nums[1], s) / _eval(P, s)
+            assert f_strut == pytest.approx(-vals["ms"] * ba, rel=1e-9), st.name
+            assert v_strut == pytest.approx(s * sws, rel=1e-9), st.name
+
+
+def test_flywheel_follows_the_geometry():
+    # two geometries of one inertance: the same car and forces, the flywheel speed as 1/p
+    e1, p1 = 0.046, 0.015
+    b = float(isd.inertance(e1, p1))
+    p2 = 0.02
+    e2 = math.sqrt(b * (p2 / (2 * math.pi)) ** 2 / isd.FLYWHEEL_MASS - isd.FLYWHEEL_RADIUS ** 2 / 2)
+    l1 = isd.strut_loads("series", {"e": e1, "p": p1})["b"]
+    l2 = isd.strut_loads("series", {"e": e2, "p": p2})["b"]
+    assert l1.force == pytest.approx(l2.force, rel=1e-12)
+    assert l1.velocity == pytest.approx(l2.velocity, rel=1e-12)
+    assert l1.flywheel_speed / l2.flywheel_speed == pytest.approx(p2 / p1, rel=1e-12)
+    assert l1.flywheel_speed == pytest.approx(2 * math.pi * l1.velocity / p1, rel=1e-15)
+    # the unbalance force: E[F^2] = (m e)^2 (3 s_w^4 + s_wd^2), with s_wd from the inerter force
+    s_wd = 2 * math.pi * l1.force / (b * p1)
+    assert l1.flywheel_acceleration == pytest.approx(s_wd, rel=1e-14)
+    me = isd.FLYWHEEL_MASS * e1
+    assert l1.unbalance_force == pytest.approx(me * math.sqrt(3 * l1.flywheel_speed ** 4
+                                                              + s_wd ** 2), rel=1e-14)
+    # Rice: the rate falls as exp(-u^2 / 2 s^2) from s_wd / (pi s) at u = 0
+    assert l1.exceedance_rate(0.0) == pytest.approx(s_wd / (math.pi * l1.flywheel_speed))
+    u = 2 * l1.flywheel_speed
+    assert l1.exceedance_rate(u) / l1.exceedance_rate(0.0) == pytest.approx(math.exp(-2.0))
+    # b given directly: no geometry, the flywheel is not defined
+    direct = isd.strut_loads("series", {"b": b})["b"]
+    assert math.isnan(direct.flywheel_speed) and direct.force == pytest.approx(l1.force, rel=1e-12)
+
+
+def test_keys_by_name_or_position():
+    net = parallel(Spring("k"), series(Damper("c"), Damper("c")), Damper(500.0))
+    loads = isd.strut_loads(net, {"c": 2000.0})
+    assert list(loads) == ["k", 1, 2, 3]
+    # two equal dampers in series share the force and the velocity
+    assert loads[1].force == pytest.approx(loads[2].force, rel=1e-12)
+    assert loads[1].velocity == pytest.approx(loads[2].velocity, rel=1e-12)
+    assert loads[3].name is None and loads[3].kind == "damper"
+
+
+def test_parallel_elements_share_the_velocity_and_passive_matches_h2():
+    loads = isd.strut_loads("parallel")
+    assert loads["k"].velocity == pytest.approx(loads["c"].velocity, rel=1e-12)
+    assert loads["c"].velocity == pytest.approx(loads["b"].velocity, rel=1e-12)
+    # the passive damper force is c times the working-space velocity; the spring force is k
+    # times the working space (h2_rms of the standard outputs)
+    p = isd.strut_loads("passive")
+    r = isd.h2_rms("passive")
+    assert p["k"].force == pytest.approx(22000.0 * r.suspension_working_space, rel=1e-12)
+    assert p["c"].force == pytest.approx(1000.0 * p["c"].velocity, rel=1e-12)
+
+
+def test_loads_bad_input():
+    with pytest.raises(isd.ParameterError, match="open circuit"):
+        isd.strut_loads("series", {"c": 0.0})
+    with pytest.raises(isd.ParameterError, match="broadcast"):
+        isd.strut_loads("series", {"c": [1000.0, 2000.0], "b": [100.0, 200.0, 300.0]})
+    with pytest.raises(isd.ParameterTypeError, match="road"):
+        isd.strut_loads("series", road="C")
+
+
+def test_batch_equals_one_by_one():
+    c = np.array([600.0, 1300.0, 3000.0])
+    e = np.array([0.02, 0.046, 0.08])
+    batch = isd.strut_loads("series", {"c": c, "e": e, "p": 0.015})
+    for i in range(3):
+        one = isd.strut_loads("series", {"c": float(c[i]), "e": float(e[i]), "p": 0.015})
+        for key in ("k", "b", "c"):
+            assert batch[key].force[i] == pytest.approx(one[key].force, rel=1e-13)
+            assert batch[key].velocity[i] == pytest.approx(one[key].velocity, rel=1e-13)
+        assert batch["b"].unbalance_force[i] == pytest.approx(one["b"].unbalance_force, rel=1e-13)
