@@ -31,7 +31,8 @@ from .errors import (AccuracyWarning, ParameterError, ParameterTypeError, check_
                      check_count, check_seed)
 from .h2 import h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
-from .objective import Goal, equivalent_geometries
+from .loads import FLYWHEEL_QUANTITIES
+from .objective import Goal, UnifiedObjective, equivalent_geometries
 from .paper_data import PAPER_BOUNDS, PASSIVE_DAMPING
 from .quarter_car import OUTPUTS
 from .structures import OPEN, SHORT, Structure, compact_name, enumerate_networks, reduce_tree
@@ -241,7 +242,7 @@ def _structure_seed(seed, name):
 
 
 def optimize_structure(structure, *, objective=None, bounds=None, params=None, road=None,
-                       seed=0, pop_size=40, stall_generations=50, weighting=None):
+                       seed=0, pop_size=40, stall_generations=50, weighting=None, limits=None):
     """Optimize and certify one structure (one task of :func:`atlas`).
 
     Parameters
@@ -259,6 +260,9 @@ def optimize_structure(structure, *, objective=None, bounds=None, params=None, r
         Of the differential evolution.
     weighting : {None, "Wk", "Wd", "We"}
         ISO 2631-1 weighting of the body acceleration in the objective.
+    limits : mapping, optional
+        Load limits as constraints (:class:`isd_control.UnifiedObjective`); with a flywheel
+        limit the inerter is optimized by its geometry e, p within the bounds.
 
     Returns
     -------
@@ -277,11 +281,11 @@ def optimize_structure(structure, *, objective=None, bounds=None, params=None, r
     # products differently, and the atlas must be the same to the last bit everywhere
     with threadpool_limits(limits=1, user_api="blas"):
         return _optimize_structure(structure, objective, bounds, params, road, seed, pop_size,
-                                   stall_generations, weighting)
+                                   stall_generations, weighting, limits)
 
 
 def _optimize_structure(structure, objective, bounds, params, road, seed, pop_size,
-                        stall_generations, weighting):
+                        stall_generations, weighting, limits):
     from .ga import optimize
     t0 = time.perf_counter()
     params = dict(params or {})
@@ -289,11 +293,21 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
     car = structure.car()
     kinds = structure.kinds
     variables = {p: rng[k] for p, k in kinds.items()}
+    # the limits that apply: elements this structure has (flywheel ones need its inerter)
+    limits = {q: v for q, v in (limits or {}).items()
+              if (str(q).rpartition(".")[0] in structure.parameters + ("k",))
+              or (not str(q).rpartition(".")[0] and len(structure.inerters) == 1)}
+    if limits and any(str(q).rpartition(".")[2] in FLYWHEEL_QUANTITIES for q in limits):
+        for b in structure.inerters:              # the flywheel needs the geometry itself
+            e_key, p_key = car.geometry[b][:2]
+            del variables[b]
+            variables[e_key] = rng.get("e", DEFAULT_ATLAS_BOUNDS["e"])
+            variables[p_key] = rng.get("p", DEFAULT_ATLAS_BOUNDS["p"])
     if "c" not in kinds.values():
         return _lossless(structure, car, variables, params, road, weighting, t0)
     res = optimize(car, params=params, road=road, variables=variables, objective=objective,
                    algorithm="de", seed=_structure_seed(seed, structure.name), pop_size=pop_size,
-                   stall_generations=stall_generations, weighting=weighting)
+                   stall_generations=stall_generations, weighting=weighting, limits=limits)
     cert = res.certificate
     if cert.objective <= res.objective:
         design, J = dict(cert.params), cert.objective
@@ -301,9 +315,10 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
         design, J = dict(res.params), res.objective
     full = {**params, **design}
     rms = h2_rms(car, full, road, weighting=weighting)
-    goal = Goal.parse(objective)
     passive = _passive(params, road, weighting)
-    ratios = rms.as_array() / passive.as_array()
+    judged = UnifiedObjective(car, params, passive, road, None, variables, objective, weighting,
+                              limits).assess(params=design)
+    ratios = judged.ratios
     fast = rms.as_array()
     control_error, reference = 0.0, "control"
     if np.all(np.isfinite(fast)):
@@ -317,7 +332,7 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
             ctrl = h2_rms(car, full, road, method="exact", weighting=weighting).as_array()
         control_error = float(np.max(np.abs(ctrl - fast) / fast))
     at = []
-    for p in structure.parameters:
+    for p in variables:
         lo, hi = variables[p]
         v = design[p]
         span = (np.log(hi) - np.log(lo)) if lo > 0 and hi / lo >= 10 else hi - lo
@@ -331,12 +346,13 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
     m = params.get("m", FLYWHEEL_MASS)
     r = params.get("r", FLYWHEEL_RADIUS)
     e_rng, p_rng = rng.get("e", DEFAULT_ATLAS_BOUNDS["e"]), rng.get("p", DEFAULT_ATLAS_BOUNDS["p"])
+    resolved = car.resolve(full)
     for b in structure.inerters:
-        geometry[b] = equivalent_geometries(design[b], ((e_rng[0], 0.0, p_rng[0]),
+        geometry[b] = equivalent_geometries(resolved[b], ((e_rng[0], 0.0, p_rng[0]),
                                                         (e_rng[1], 1.0, p_rng[1])), m=m, r=r)
     return AtlasEntry(structure, structure.name, structure.n_elements, design, geometry,
                       float(J), rms.as_dict(), dict(zip(OUTPUTS, map(float, ratios))),
-                      bool(goal.feasible(ratios)), float(res.objective - cert.objective),
+                      bool(judged.feasible), float(res.objective - cert.objective),
                       int(res.n_evaluations + cert.n_evaluations), time.perf_counter() - t0,
                       control_error, reference, tuple(at))
 
@@ -433,7 +449,7 @@ def _group(entries):
 
 
 def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params=None,
-          road=None, seed=0, client=None, progress=False, weighting=None):
+          road=None, seed=0, client=None, progress=False, weighting=None, limits=None):
     """Optimize and certify every strut k ∥ X with X of 1 to `max_elements` elements.
 
     Parameters
@@ -461,6 +477,10 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
     weighting : {None, "Wk", "Wd", "We"}
         Judge the body acceleration ISO 2631-1 weighted (Wk for vertical comfort), in
         every structure and in the passive reference.
+    limits : mapping, optional
+        Load limits as constraints, for example ``{"flywheel_speed": 10.0}`` [rad/s RMS]
+        (the inerter then optimized by its geometry e, p); element limits such as
+        ``{"c.force": 800.0}`` apply where the structure has that element name.
 
     Returns
     -------
@@ -485,7 +505,7 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
     structures = [s for n in range(1, max_elements + 1)
                   for s in enumerate_networks(n, max_inerters=max_inerters)]
     kw = dict(objective=objective, bounds=bounds, params=params, road=road, seed=seed,
-              weighting=weighting)
+              weighting=weighting, limits=limits)
     bar = Progress(progress, "atlas")
     t0 = time.perf_counter()
     results = [None] * len(structures)
@@ -515,26 +535,35 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
     passive = _passive(params, road, weighting).as_dict()
     settings = {"max_elements": max_elements, "max_inerters": max_inerters,
                 "objective": Goal.parse(objective).label, "weighting": weighting,
+                "limits": dict(limits or {}),
                 "bounds": {k: list(v) for k, v in rng.items()},
                 "seed": seed, "structures": len(structures),
                 "wall_time_s": time.perf_counter() - t0,
                 "workers": 1 if client is None else len(client.scheduler_info()["workers"])}
     return Atlas(ranked, settings, passive, _paper_route(objective, bounds, rng, params, road,
-                                                         weighting))
+                                                         weighting, limits))
 
 
-def _paper_route(objective, bounds, rng, params, road, weighting=None):
+def _paper_route(objective, bounds, rng, params, road, weighting=None, limits=None):
     """The paper's two layouts through the paper-layout optimizer and its certificate."""
     from .certificate import certify
-    from .objective import UnifiedObjective
     out = {}
     for layout in ("series", "parallel"):
         if bounds is not None and "b" in bounds:
             variables = {"b": rng["b"], "c": rng["c"]}
         else:
             variables = {"e": rng["e"], "c": rng["c"], "p": rng["p"]}
+        from .layouts import get_layout
+        names = get_layout(layout).strut.symbols
+        apply = {q: v for q, v in (limits or {}).items()
+                 if str(q).rpartition(".")[0] in names + ("",)}
+        if any(str(q).rpartition(".")[2] in FLYWHEEL_QUANTITIES for q in apply) and \
+                "b" in variables:
+            del variables["b"]
+            variables.update(e=rng.get("e", DEFAULT_ATLAS_BOUNDS["e"]),
+                             p=rng.get("p", DEFAULT_ATLAS_BOUNDS["p"]))
         cert = certify(UnifiedObjective(layout, params, None, road, None, variables, objective,
-                                        weighting))
+                                        weighting, apply))
         out[layout] = {"J": cert.objective, "feasible": cert.feasible, "params": cert.params}
     return out
 

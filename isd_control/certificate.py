@@ -109,7 +109,7 @@ POLISHED = 3
 FD_STEP = 1e-6
 
 
-def _polish(obj, space, u0, f0, merit, constrained=True):
+def _polish(obj, space, u0, f0, score, constrained=True):
     """SLSQP from one end point on the smooth form of the goal (the constrained ratios as
     constraints <= 1, no punishment), with the gradients of each step from one batch of
     central differences; kept only if it improves the true J."""
@@ -127,20 +127,25 @@ def _polish(obj, space, u0, f0, merit, constrained=True):
         if key not in cache:
             steps = np.concatenate([np.zeros((1, n)), FD_STEP * np.eye(n), -FD_STEP * np.eye(n)])
             P = np.clip(u + steps, 0.0, 1.0)
-            R = obj.ratios(space.from_unit(P))
+            X = space.from_unit(P)
+            # the ratios, then the load limits (load / limit) where the goal has them
+            R = np.concatenate([obj.ratios(X), obj.limit_ratios(X)], axis=-1)
             used[0] += len(P)
             if not np.all(np.isfinite(R)):
                 raise ValueError("an unbounded design beside the path: no gradient")
             dx = np.diag(P[1:n + 1] - P[n + 1:])
             G = (R[1:n + 1] - R[n + 1:]) / np.where(dx > 0, dx, 1.0)[:, None]
             cache.clear()
-            cache[key] = (R[0], G.T)                  # ratios (3,), jacobian (3, n)
+            cache[key] = (R[0], G.T)                  # values (3 + L,), jacobian (3 + L, n)
         return cache[key]
 
+    # constraints: the goal's constrained ratios and every load limit, each <= 1
+    full = np.concatenate([mask, np.full(len(obj.limits), bool(constrained))])
+    w = np.concatenate([w, np.zeros(len(obj.limits))])
     cons = []
-    if mask.any():
-        cons = [{"type": "ineq", "fun": lambda u: 1.0 + FEASIBILITY_TOL - at(u)[0][mask],
-                 "jac": lambda u: -at(u)[1][mask]}]
+    if full.any():
+        cons = [{"type": "ineq", "fun": lambda u: 1.0 + FEASIBILITY_TOL - at(u)[0][full],
+                 "jac": lambda u: -at(u)[1][full]}]
     try:
         res = scipy.optimize.minimize(lambda u: float(w @ at(u)[0]), u0, jac=lambda u: w @ at(u)[1],
                                       method="SLSQP", bounds=[(0.0, 1.0)] * n, constraints=cons,
@@ -153,7 +158,7 @@ def _polish(obj, space, u0, f0, merit, constrained=True):
     t = 1.0 - 0.5 ** np.arange(0, 50)
     t[0] = 1.0
     P = u0 + t[:, None] * (u - u0)
-    F = merit(obj.ratios(space.from_unit(P)))
+    F = score(P)
     used[0] += len(P)
     j = int(np.argmin(F))
     return (P[j], float(F[j]), used[0]) if F[j] < f0 else (u0, f0, used[0])
@@ -228,7 +233,10 @@ def certify(objective, *, n_starts=8, n_samples=None, seed=0):
     n_starts = check_count("n_starts", n_starts, 1)
     seed = check_seed("seed", seed, generator=False)
     seed = 0 if seed is None else seed
-    space = objective.space.dynamic()
+    from .loads import FLYWHEEL_QUANTITIES
+    flywheel = any(q in FLYWHEEL_QUANTITIES for _, q in objective.limits)
+    # the same cars in fewer variables, unless a flywheel limit needs the geometry itself
+    space = objective.space if flywheel else objective.space.dynamic()
     obj = objective.with_space(space)
     n = len(space.variables)
     n_samples = check_count("n_samples", max(256, 128 * n) if n_samples is None else n_samples, 1)
@@ -240,40 +248,34 @@ def certify(objective, *, n_starts=8, n_samples=None, seed=0):
         # J, and where a constraint is broken also its violation: a search started outside
         # the feasible set is led into it (J alone is flat there, the punishment plus a sum
         # of ratios), and no infeasible point ranks above a feasible one
-        R = obj.ratios(space.from_unit(U))
-        worst_min[0] = min(worst_min[0], float(np.min(obj.goal.worst(R), initial=np.inf)))
-        return merit(R)
-
-    def merit(R):
-        v = obj.goal.violation(R)
-        return obj.value(R) + VIOLATION_WEIGHT * np.where(np.isfinite(v), v, 0.0)
+        a = obj.assess(space.from_unit(U))
+        worst_min[0] = min(worst_min[0], float(np.min(a.worst, initial=np.inf)))
+        return a.J + VIOLATION_WEIGHT * np.where(np.isfinite(a.violation), a.violation, 0.0)
 
     F = f(U)
     starts = _distinct(U, np.argsort(F, kind="stable"), n_starts)
     Uf, Ff, n_eval = pattern_search(f, U[starts], seed=seed)
     for i in np.argsort(Ff, kind="stable")[:POLISHED]:
-        u, fu, used = _polish(obj, space, Uf[i], Ff[i], merit)
+        u, fu, used = _polish(obj, space, Uf[i], Ff[i], f)
         Uf[i], Ff[i], n_eval = u, fu, n_eval + used
     k = int(np.argmin(Ff))
     X = space.from_unit(Uf[k])
-    R = obj.ratios(X)
-    feasible = bool(obj.goal.feasible(R))
+    feasible = bool(obj.assess(X).feasible)
     if not feasible:
         # nothing feasible: the certified value is then the least J itself (punished), as the
         # global search minimizes it; a second search on J from the sample's best J
         def g(U):
-            return obj.value(obj.ratios(space.from_unit(U)))
+            return obj(space.from_unit(U))
         G = g(U)
         picks = _distinct(U, np.argsort(G, kind="stable"), n_starts)
         Ug, Fg, used = pattern_search(g, U[picks], seed=seed + 1)
         n_eval += U.shape[0] + used
         for i in np.argsort(Fg, kind="stable")[:POLISHED]:   # the punishment is constant here
-            u, fu, used = _polish(obj, space, Ug[i], Fg[i], obj.value, constrained=False)
+            u, fu, used = _polish(obj, space, Ug[i], Fg[i], g, constrained=False)
             Ug[i], Fg[i], n_eval = u, fu, n_eval + used
         Uf, Ff, k = Ug, Fg, int(np.argmin(Fg))
         X = space.from_unit(Uf[k])
-        R = obj.ratios(X)
-    best = float(obj.value(R))                 # the goal's J (Ff may hold violations)
+    best = float(obj(X))                       # the goal's J (Ff may hold violations)
     agree = int(np.sum(np.abs(Ff - Ff[k]) <= 1e-9 * max(abs(Ff[k]), 1.0))) if np.isfinite(
         Ff[k]) else 0
     return Certificate(space.params(X), best, feasible, float(worst_min[0]),

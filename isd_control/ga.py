@@ -256,7 +256,7 @@ def _run_de(objective, pop_size, stall, seed, hist):
 def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULATION,
              stall_generations=GA_STALL_GENERATIONS, max_generations=5000, tol=1e-12, seed=None,
              certify_result=True, progress=False, variables=None, objective=None,
-             algorithm="ga", weighting=None):
+             algorithm="ga", weighting=None, limits=None):
     """Minimize an objective over the design variables of any layout.
 
     By default the paper's problem: eq. (11) over X = [e, c, p] with a genetic
@@ -303,6 +303,10 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
     weighting : {None, "Wk", "Wd", "We"}
         Optimize the ISO 2631-1 weighted body acceleration (against the weighted
         passive car) instead of the raw one.
+    limits : mapping, optional
+        Upper limits on loads as constraints, for example ``{"flywheel_speed": 20.0}``
+        [rad/s RMS] with the inerter's e and p as variables (see
+        :class:`isd_control.UnifiedObjective`).
 
     Returns
     -------
@@ -325,7 +329,7 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
     certify_result = _flag("certify_result", certify_result)
     algorithm = check_choice("algorithm", algorithm, ALGORITHMS)
     goal = UnifiedObjective(layout, params or {}, None, road, bounds, variables, objective,
-                            weighting)
+                            weighting, limits)
     name = goal.layout.name
     bar = Progress(progress, f"{algorithm.upper()} {name}")
     hist = BestHistory()
@@ -338,13 +342,14 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
     X = np.asarray(X, dtype=float)
     space = goal.space
     design = {k: float(v) for k, v in space.params(X).items()}
-    ratios = goal.ratios(X)
-    J = float(goal.value(ratios))
+    judged = goal.assess(X)
+    ratios = judged.ratios
+    J = float(judged.J)
     rms = h2_rms(goal.layout, {**goal.params, **design}, road, weighting=weighting)
     x = {**design, **{b: float(v) for b, v in space.inertances(X).items()}}
     cert = certify(goal, seed=0 if seed is None else seed) if certify_result else None
     return OptimizationResult(
-        layout=name, x=x, objective=J, feasible=bool(goal.goal.feasible(ratios)), rms=rms,
+        layout=name, x=x, objective=J, feasible=bool(judged.feasible), rms=rms,
         ratios=dict(zip(OUTPUTS, (float(v) for v in ratios))), history=np.array(hist.best),
         # pymoo increments n_gen once more after the last generation: count the history
         n_generations=len(hist.best), n_evaluations=n_eval,

@@ -30,7 +30,12 @@ from .layouts import as_car
 from .network import Damper, Inerter, Spring
 from .road import RoadModel
 
-__all__ = ["ElementLoad", "InerterLoad", "StrutLoads", "strut_loads", "element_variances"]
+__all__ = ["ElementLoad", "InerterLoad", "StrutLoads", "strut_loads", "element_variances",
+           "FLYWHEEL_QUANTITIES"]
+
+#: The eccentric inerter's flywheel loads (attributes of :class:`InerterLoad`).
+FLYWHEEL_QUANTITIES = ("flywheel_speed", "flywheel_speed_rpm", "flywheel_acceleration",
+                       "unbalance_force")
 
 _KINDS = {Spring: "spring", Damper: "damper", Inerter: "inerter"}
 

@@ -27,7 +27,7 @@ from .layouts import as_car
 from .paper_data import PAPER_BOUNDS, PUNISHMENT
 from .quarter_car import OUTPUTS, PASSIVE_DAMPING
 
-__all__ = ["UnifiedObjective", "Goal", "GOAL_KINDS", "FEASIBILITY_TOL", "equivalent_geometries", "check_bounds",
+__all__ = ["UnifiedObjective", "Goal", "Assessment", "GOAL_KINDS", "FEASIBILITY_TOL", "equivalent_geometries", "check_bounds",
            "pymoo_problem", "VARIABLES"]
 
 #: The design variables of the paper's layouts, in the order of X.
@@ -194,6 +194,36 @@ class Goal:
         return np.max(np.where(mask, R, -np.inf), axis=-1)
 
 
+@dataclass(frozen=True)
+class Assessment:
+    """Designs judged by an objective (:meth:`UnifiedObjective.assess`).
+
+    Attributes
+    ----------
+    ratios : ndarray
+        RMS ratios to passive, ``(..., 3)``.
+    J : ndarray
+        The objective (punished where a constraint or a load limit breaks).
+    feasible : ndarray of bool
+    violation : ndarray
+        Sum of the excesses over the constraints and limits (0 where feasible).
+    worst : ndarray
+        The largest constrained ratio (or 1 + excess of a broken limit).
+
+    Examples
+    --------
+    >>> a = UnifiedObjective("series").assess([0.046, 1317.0, 0.015])
+    >>> bool(a.feasible), round(float(a.J), 4)
+    (True, 2.8217)
+    """
+
+    ratios: np.ndarray
+    J: np.ndarray
+    feasible: np.ndarray
+    violation: np.ndarray
+    worst: np.ndarray
+
+
 @dataclass(frozen=True, eq=False)
 class UnifiedObjective:
     """The objective of an optimization, vectorized over designs (default: eq. 11).
@@ -220,6 +250,14 @@ class UnifiedObjective:
     weighting : {None, "Wk", "Wd", "We"}
         ISO 2631-1 weighting of the body acceleration, in the design's RMS values and
         in the passive reference alike (ratios of weighted to weighted).
+    limits : mapping, optional
+        Upper limits on loads (:func:`isd_control.strut_loads`), as further constraints:
+        ``"flywheel_speed"`` [rad/s RMS], ``"flywheel_speed_rpm"``,
+        ``"flywheel_acceleration"`` [rad/s²], ``"unbalance_force"`` [N] of the eccentric
+        inerter (``"b1.flywheel_speed"`` with several), and ``"<element>.force"`` [N] or
+        ``"<element>.velocity"`` [m/s] of any element (by its key in the loads). A design
+        above a limit is infeasible and punished. Flywheel limits need the inerter's
+        geometry (e, p) as variables.
 
     Attributes
     ----------
@@ -244,6 +282,7 @@ class UnifiedObjective:
     variables: object = None
     goal: object = None
     weighting: object = None
+    limits: object = None
 
     def __post_init__(self):
         car = as_car(self.layout)
@@ -284,6 +323,82 @@ class UnifiedObjective:
         if not np.all(np.isfinite(arr) & (arr > 0)):
             raise ParameterError("passive", arr, "reference RMS values must be finite and > 0")
         object.__setattr__(self, "passive", ref)
+        object.__setattr__(self, "limits", self._check_limits(self.limits))
+
+    def _check_limits(self, limits):
+        if limits is None or (hasattr(limits, "items") and not limits):
+            return {}
+        if not hasattr(limits, "items"):
+            raise ParameterTypeError("limits", limits, "must be a mapping of load -> upper limit")
+        from .loads import FLYWHEEL_QUANTITIES, strut_loads
+        lb = self.space.bounds[0]
+        probe = strut_loads(self.layout, {**self.params, **self.space.params(
+            np.where(lb > 0, lb, self.space.bounds[1]))}, self.road)
+        out = {}
+        for key, limit in limits.items():
+            if isinstance(limit, bool) or not isinstance(limit, numbers.Real) or not limit > 0:
+                raise ParameterError(f"limits[{key!r}]", limit, "a limit is a number > 0")
+            element, _, quantity = str(key).rpartition(".")
+            if not element:
+                ecc = self.layout.eccentric
+                if quantity in FLYWHEEL_QUANTITIES and len(ecc) == 1:
+                    element = ecc[0]
+                else:
+                    raise ParameterError("limits", key, "name the element as '<element>."
+                                         "<quantity>' (flywheel quantities alone need exactly "
+                                         "one eccentric inerter)")
+            el_key = int(element) if element.isdigit() else element
+            if el_key not in probe:
+                raise ParameterError("limits", key, f"no element {element!r}; the strut's: "
+                                     f"{', '.join(map(str, probe))}")
+            allowed = ("force", "velocity") + (FLYWHEEL_QUANTITIES if element in
+                                               self.layout.eccentric else ())
+            if quantity not in allowed:
+                raise ParameterError("limits", key, f"quantities of {element!r}: "
+                                     f"{', '.join(allowed)}")
+            if quantity in FLYWHEEL_QUANTITIES:
+                geo = self.layout.geometry[element][:2]
+                if element in self.space.names or not any(g in self.space.names for g in geo):
+                    raise ParameterError("limits", key, f"a flywheel limit needs the geometry "
+                                         f"of {element} ({', '.join(geo)}) as variables, not "
+                                         "its inertance")
+            out[(el_key, quantity)] = float(limit)
+        return out
+
+    def limit_ratios(self, X=None, *, params=None):
+        """Each limited load over its limit, shape ``batch + (n_limits,)`` (> 1: exceeded)."""
+        design = self.space.params(X) if X is not None else dict(params)
+        shape = np.broadcast_shapes(*(np.shape(v) for v in design.values()))
+        if not self.limits:
+            return np.zeros(shape + (0,))
+        from .loads import strut_loads
+        loads = strut_loads(self.layout, {**self.params, **design}, self.road)
+        return np.stack([np.broadcast_to(np.asarray(getattr(loads[key], q), dtype=float), shape)
+                         / limit for (key, q), limit in self.limits.items()], axis=-1)
+
+    def limit_excess(self, X=None, *, params=None):
+        """How far designs exceed the load limits: the sum of (load / limit - 1) over the
+        loads above their limits (0 within all; none without limits), shape of the batch."""
+        return np.maximum(self.limit_ratios(X, params=params) - 1.0, 0.0).sum(axis=-1)
+
+    def assess(self, X=None, *, params=None):
+        """Ratios, J, feasibility and violation of designs (goal and load limits together).
+
+        Returns
+        -------
+        Assessment
+        """
+        R = self.ratios(X, params=params)
+        J, feasible = self.goal.value(R), self.goal.feasible(R)
+        violation, worst = self.goal.violation(R), self.goal.worst(R)
+        if self.limits:
+            excess = np.nan_to_num(self.limit_excess(X, params=params), nan=np.inf)
+            over = excess > FEASIBILITY_TOL
+            J = J + PUNISHMENT * (over & feasible)          # punished once
+            feasible = feasible & ~over
+            violation = violation + excess
+            worst = np.maximum(worst, np.where(over, 1.0 + excess, -np.inf))
+        return Assessment(R, J, feasible, violation, worst)
 
     def with_space(self, space):
         """The same objective (goal, reference, road) over another space of the same car."""
@@ -322,7 +437,10 @@ class UnifiedObjective:
         return self.goal.value(ratios)
 
     def __call__(self, X=None, *, params=None):
-        """J at designs `X` (``[..., n]``) or at `params`; inf where unbounded."""
+        """J at designs `X` (``[..., n]``) or at `params`; inf where unbounded (load limits
+        included)."""
+        if self.limits:
+            return self.assess(X, params=params).J
         return self.value(self.ratios(X, params=params))
 
     @property
@@ -409,7 +527,9 @@ def pymoo_problem(objective, n_obj=1):
             super().__init__(n_var=len(lb), n_obj=n_obj, xl=lb, xu=ub)
 
         def _evaluate(self, X, out, *args, **kwargs):
-            R = objective.ratios(space.from_internal(X))
-            out["F"] = objective.value(R)[:, None] if n_obj == 1 else R
+            if n_obj == 1:
+                out["F"] = objective(space.from_internal(X))[:, None]
+            else:
+                out["F"] = objective.ratios(space.from_internal(X))
 
     return _UnifiedProblem()
