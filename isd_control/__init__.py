@@ -24,7 +24,7 @@ from .quarter_car import (CAR_KEYS, DEFAULT_VEHICLE, INERTER_KEYS, OUTPUT_UNITS,
                           PASSIVE_DAMPING, QuarterCar, car_polynomials, geometry_keys)
 from .layouts import LAYOUTS, as_car, design_list, get_layout, register_layout, unregister_layout
 from .h2 import RMSResult, h2_rms, h2_variance_polynomial, h2_variance_statespace
-from .loads import ElementLoad, InerterLoad, StrutLoads, strut_loads
+from .loads import ElementLoad, ElementSpectra, InerterLoad, StrutLoads, element_spectra, strut_loads
 from .comfort import (COMFORT_BANDS, WEIGHTINGS, RecordComfort, VibrationDose, comfort_reaction,
                       record_comfort, vibration_dose, weighting_coefficients, weighting_filter)
 from .frequency import (GAIN_UNITS, FrequencyResponse, Peak, PeakPair, frequency_peaks,
@@ -40,8 +40,8 @@ from .structures import Structure, compact_name, enumerate_networks
 from .atlas import Atlas, AtlasEntry, atlas
 from .atlas_report import atlas_report, atlas_summary, write_atlas_report
 from .schematic import network_layout, network_plot
-from .plotting import (atlas_plot, gain_plot, pareto_plot, sweep_plot, time_response_plot,
-                       weighting_plot)
+from .plotting import (atlas_plot, gain_plot, load_spectrum_plot, pareto_plot, sweep_plot,
+                       time_response_plot, weighting_plot)
 
 
 __all__ = [
@@ -55,7 +55,8 @@ __all__ = [
     "RMSResult", "h2_rms", "h2_variance_polynomial", "h2_variance_statespace",
     "WEIGHTINGS", "weighting_filter", "weighting_coefficients", "COMFORT_BANDS",
     "comfort_reaction", "VibrationDose", "vibration_dose", "RecordComfort", "record_comfort",
-    "ElementLoad", "InerterLoad", "StrutLoads", "strut_loads",
+    "ElementLoad", "InerterLoad", "StrutLoads", "strut_loads", "ElementSpectra",
+    "element_spectra", "load_spectrum_plot",
     "FrequencyResponse", "frequency_response", "Peak", "PeakPair", "frequency_peaks",
     "natural_frequencies", "GAIN_UNITS",
     "DesignSpace", "Variable", "Goal", "UnifiedObjective", "equivalent_geometries", "OptimizationResult", "Certificate",

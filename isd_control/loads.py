@@ -31,6 +31,7 @@ from .network import Damper, Inerter, Spring
 from .road import RoadModel
 
 __all__ = ["ElementLoad", "InerterLoad", "StrutLoads", "strut_loads", "element_variances",
+           "ElementSpectra", "element_spectra",
            "FLYWHEEL_QUANTITIES"]
 
 #: The eccentric inerter's flywheel loads (attributes of :class:`InerterLoad`).
@@ -283,3 +284,69 @@ def element_variances(car, values, road):
             return d, [x for pair in inner for x in pair]
         view[j] = np.array([float(v) for v in variance_exact_polynomials(build)]).reshape(n_el, 2)
     return out
+
+
+@dataclass(frozen=True)
+class ElementSpectra:
+    """One-sided power spectral densities of the strut elements' forces and velocities.
+
+    Attributes
+    ----------
+    frequency : ndarray
+        [Hz].
+    force, velocity : dict
+        Key (as in :class:`StrutLoads`) -> PSD [N²/Hz] and [(m/s)²/Hz] under the road.
+    layout : str
+
+    Examples
+    --------
+    >>> sp = element_spectra("series", frequency=[1.0, 5.0])
+    >>> sorted(sp.force), sp.force["c"].shape
+    (['b', 'c', 'k'], (2,))
+    """
+
+    frequency: np.ndarray
+    force: dict
+    velocity: dict
+    layout: str = ""
+
+
+def element_spectra(layout, params=None, road=None, *, frequency=None):
+    """Force and velocity spectra of every strut element under the random road.
+
+    The same polynomials as :func:`strut_loads` at s = j2πf; for the unit-intensity
+    white noise of the road model the one-sided PSD is 2 |G(j2πf)|², whose integral over
+    f is the variance :func:`strut_loads` gives.
+
+    Parameters
+    ----------
+    layout : str, Network or QuarterCar
+    params : mapping, optional
+        Scalar parameters.
+    road : RoadModel, optional
+    frequency : array_like, optional
+        [Hz]; default 0.1-100 Hz, 600 points log-spaced.
+
+    Returns
+    -------
+    ElementSpectra
+    """
+    car = as_car(layout)
+    road = road if road is not None else RoadModel()
+    if not isinstance(road, RoadModel):
+        raise ParameterTypeError("road", road, "must be a RoadModel")
+    f = np.geomspace(0.1, 100.0, 600) if frequency is None else np.asarray(frequency, dtype=float)
+    values = car.resolve(params, scalar=True)
+    den, internal = car.element_polynomials(values, road)
+    s = 2j * np.pi * f
+
+    def ev(poly):
+        out = np.zeros_like(s)
+        for x in poly:
+            out = out * s + (0.0 if isinstance(x, int) else float(x))
+        return out
+    d = ev(den)
+    keys = list(strut_loads(car, params, road))
+    force = {k: 2 * np.abs(ev(fn) / d) ** 2 for k, (_, fn) in zip(keys, internal)}
+    velocity = {k: 2 * np.abs(ev(a) / d) ** 2 for k, (a, _) in zip(keys, internal)}
+    return ElementSpectra(f, force, velocity, car.name)

@@ -13,7 +13,7 @@ from .layouts import design_list
 from .quarter_car import OUTPUTS
 
 __all__ = ["gain_plot", "time_response_plot", "pareto_plot", "sweep_plot", "atlas_plot",
-           "weighting_plot", "TITLES", "UNITS"]
+           "weighting_plot", "load_spectrum_plot", "TITLES", "UNITS"]
 
 #: Axis titles of the three responses.
 TITLES = {"body_acceleration": "Body acceleration", "suspension_working_space":
@@ -382,3 +382,43 @@ def weighting_plot(designs, weighting="Wk", omega=None, *, axes=None):
     axes[1].legend(fontsize=7)
     fig.tight_layout()
     return fig, axes
+
+
+def load_spectrum_plot(spectra, *, quantity="force", ax=None):
+    """The force (or velocity) spectra of the strut elements.
+
+    Parameters
+    ----------
+    spectra : ElementSpectra
+        From :func:`isd_control.element_spectra`.
+    quantity : {"force", "velocity"}
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    fig, ax
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import isd_control as isd
+    >>> fig, ax = load_spectrum_plot(isd.element_spectra("series"))
+    >>> len(ax.get_lines())
+    3
+    """
+    import matplotlib.pyplot as plt
+    if quantity not in ("force", "velocity"):
+        raise ParameterError("quantity", quantity, "must be 'force' or 'velocity'")
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7, 4))
+    else:
+        fig = ax.figure
+    unit = "N²/Hz" if quantity == "force" else "(m/s)²/Hz"
+    for key, psd in getattr(spectra, quantity).items():
+        ax.loglog(spectra.frequency, psd, label=str(key))
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel(f"{quantity} PSD [{unit}]")
+    ax.set_title(f"Strut element {quantity} spectra ({spectra.layout})", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig, ax

@@ -191,3 +191,111 @@ def test_batch_equals_one_by_one():
             assert batch[key].force[i] == pytest.approx(one[key].force, rel=1e-13)
             assert batch[key].velocity[i] == pytest.approx(one[key].velocity, rel=1e-13)
         assert batch["b"].unbalance_force[i] == pytest.approx(one["b"].unbalance_force, rel=1e-13)
+
+
+def _simulate_internal(layout, params, duration, dt, reps, seed):
+    """Exact simulation of every element's velocity and force (the same polynomials through
+    a state space and the Van Loan recursion), records of shape (2 n_el, reps, n_t)."""
+    from isd_control.quarter_car import simo_statespace
+    from isd_control.timedomain import stream_outputs
+    from isd_control import _poly
+    car = isd.as_car(layout)
+    values = car.resolve(params, scalar=True)
+    den, internal = car.element_polynomials(values, isd.RoadModel())
+    n = len(den)
+    nums = [_poly.to_array(_poly.pad_front(x, n)) for pair in internal for x in pair]
+    A, B, C, D = simo_statespace(_poly.to_array(den), nums)
+    assert np.all(D == 0)                      # strictly proper: finite variances
+    n_t = int(duration / dt) + 1
+    rec = np.empty((C.shape[0], reps, n_t))
+
+    def keep(start, y):
+        rec[:, :, start:start + y.shape[1]] = np.transpose(y, (0, 2, 1))
+    stream_outputs(A, B, C, dt, n_t, reps, seed, keep)
+    return rec
+
+
+@pytest.mark.slow
+def test_loads_monte_carlo_rice_and_unbalance():
+    params = {"e": 0.046, "p": 0.015}
+    loads = isd.strut_loads("series", params)
+    dt, T, reps = 0.001, 60.0, 12
+    rec = _simulate_internal("series", params, T, dt, reps, seed=7)
+    # RMS of every element velocity and force: z-scores over the replicates' mean squares
+    ms = np.mean(rec ** 2, axis=2)                                    # (outputs, reps)
+    est = np.sqrt(ms.mean(axis=1))
+    se = ms.std(axis=1, ddof=1) / np.sqrt(reps) / (2 * est)
+    ref = np.array([getattr(loads[k], q) for k in ("k", "b", "c") for q in ("velocity", "force")])
+    z = (est - ref) / se
+    assert np.all(np.abs(z) < 4.5), z
+    # the flywheel: omega = 2 pi v / p, its rate 2 pi F / (b p)
+    fly = loads["b"]
+    b = float(isd.inertance(0.046, 0.015))
+    w = 2 * np.pi * rec[2] / 0.015
+    wd = 2 * np.pi * rec[3] / (b * 0.015)
+    me = isd.FLYWHEEL_MASS * 0.046
+    f2 = (me ** 2 * (w ** 4 + wd ** 2)).mean(axis=1)                 # per replicate
+    assert abs(f2.mean() - fly.unbalance_force ** 2) < 4.5 * f2.std(ddof=1) / np.sqrt(reps)
+    # Rice: |omega| crossing u outward, counted in the records against the formula
+    u = fly.flywheel_speed
+    up = np.sum((w[:, :-1] < u) & (w[:, 1:] >= u)) + np.sum((w[:, :-1] > -u) & (w[:, 1:] <= -u))
+    expected = fly.exceedance_rate(u) * T * reps
+    assert abs(up - expected) < 5 * np.sqrt(expected) + 0.02 * expected   # Poisson + sampling
+
+
+def test_element_rms_against_a_frequency_integral():
+    from scipy.integrate import quad
+    car = isd.get_layout("series")
+    values = car.resolve(scalar=True)
+    den, internal = car.element_polynomials(values, isd.RoadModel())
+    loads = isd.strut_loads("series")
+
+    def ev(p, s):
+        return _eval(p, s)
+    for (a, f), key in zip(internal, ("k", "b", "c")):
+        for poly, q in ((a, "velocity"), (f, "force")):
+            g = lambda w, poly=poly: abs(ev(poly, 1j * w) / ev(den, 1j * w)) ** 2   # noqa: E731
+            edges = [0.0, 1.0, 10.0, 60.0, 300.0, 3000.0, 3e4]
+            var = sum(quad(g, lo, hi, limit=400, epsrel=1e-11)[0]
+                      for lo, hi in zip(edges, edges[1:])) / np.pi
+            assert np.sqrt(var) == pytest.approx(getattr(loads[key], q), rel=1e-6)
+
+
+def test_limits_pick_the_point_on_the_equal_b_curve():
+    V = {"e": (0.0, 0.1), "c": (0.0, 4000.0), "p": (0.005, 0.03)}
+    free = isd.optimize("series", variables=V, algorithm="de", seed=0)
+    speed = isd.strut_loads("series", free.params)["b"].flywheel_speed
+    limit = 0.8 * speed
+    res = isd.optimize("series", variables=V, algorithm="de", seed=0,
+                       limits={"flywheel_speed": limit})
+    got = isd.strut_loads("series", res.params)["b"]
+    assert res.feasible and got.flywheel_speed <= limit * (1 + 1e-9)
+    assert res.objective >= free.objective - 1e-9                       # a constraint costs
+    assert abs(res.gap) < 1e-6                                           # certified
+    # an impossible limit is infeasible and reported so
+    none = isd.optimize("series", variables=V, algorithm="de", seed=0, stall_generations=20,
+                        limits={"flywheel_speed": 1e-3}, certify_result=False)
+    assert not none.feasible and none.objective > 100
+
+
+@pytest.mark.parametrize("limits, match", [
+    ({"flywheel_speed": -1.0}, "limit"), ({"x.force": 10.0}, "no element"),
+    ({"c.flywheel_speed": 1.0}, "quantities"), ({"speed": 1.0}, "limits"),
+])
+def test_bad_limits(limits, match):
+    V = {"e": (0.0, 0.1), "c": (0.0, 4000.0), "p": (0.005, 0.03)}
+    with pytest.raises(isd.ParameterError, match=match):
+        isd.UnifiedObjective("series", variables=V, limits=limits)
+    with pytest.raises(isd.ParameterError, match="geometry"):
+        isd.UnifiedObjective("series", variables={"b": (100.0, 900.0), "c": (0.0, 4000.0)},
+                             limits={"flywheel_speed": 5.0})
+
+
+def test_spectra_integrate_to_the_variances():
+    f = np.geomspace(1e-3, 1e4, 200_001)
+    sp = isd.element_spectra("series", frequency=f)
+    loads = isd.strut_loads("series")
+    for key in ("k", "b", "c"):
+        for q in ("force", "velocity"):
+            var = np.trapezoid(getattr(sp, q)[key], f)   # fine log grid: trapezoid to ~1e-4
+            assert var == pytest.approx(getattr(loads[key], q) ** 2, rel=2e-3)
