@@ -149,6 +149,23 @@ def _cmd_rms(args):
             print(f"{k:26s} {v:.6g} {OUTPUT_UNITS[k]}")
 
 
+def _cmd_loads(args):
+    from .loads import strut_loads
+    loads = strut_loads(args.layout, _parse_set(args.set), _road(args))
+    d = {str(k): v for k, v in loads.as_dict().items()}
+    if args.json:
+        print(to_json(d))
+        return
+    for key, v in d.items():
+        line = f"{key:6s} {v['kind']:8s} force {v['force']:10.5g} N   velocity {v['velocity']:10.5g} m/s"
+        if "flywheel_speed" in v:
+            fly = v["flywheel_speed"]
+            line += ("   flywheel: not defined (b given directly)" if fly != fly else
+                     f"   flywheel {fly:.4g} rad/s ({v['flywheel_speed_rpm']:.0f} rpm), "
+                     f"unbalance {v['unbalance_force']:.4g} N")
+        print(line)
+
+
 def _cmd_peaks(args):
     from .frequency import GAIN_UNITS, frequency_peaks
     pk = frequency_peaks(args.layout, _parse_set(args.set))
@@ -330,6 +347,11 @@ def build_parser():
     s.add_argument("--weighting", choices=("Wk", "Wd", "We"), default=None,
                    help="report the body acceleration ISO 2631-1 weighted (Wk: vertical comfort)")
     _add_json(s)
+    s = sub.add_parser("loads", help="RMS force and velocity of every strut element, flywheel "
+                       "speed and unbalance force of one design")
+    _add_design(s)
+    _add_road(s)
+    _add_json(s)
     s = sub.add_parser("peaks", help="body-mode and wheel-hop peaks of the three gains per unit "
                        "road displacement (road-independent)")
     _add_design(s)
@@ -385,7 +407,8 @@ def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
     handler = {"reproduce": _cmd_reproduce, "rms": _cmd_rms, "peaks": _cmd_peaks,
-               "optimize": _cmd_optimize, "sweep": _cmd_sweep, "atlas": _cmd_atlas}[args.command]
+               "optimize": _cmd_optimize, "sweep": _cmd_sweep, "atlas": _cmd_atlas,
+               "loads": _cmd_loads}[args.command]
     try:
         handler(args)
     except (ParameterError, ParameterTypeError) as err:

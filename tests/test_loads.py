@@ -299,3 +299,16 @@ def test_spectra_integrate_to_the_variances():
         for q in ("force", "velocity"):
             var = np.trapezoid(getattr(sp, q)[key], f)   # fine log grid: trapezoid to ~1e-4
             assert var == pytest.approx(getattr(loads[key], q) ** 2, rel=2e-3)
+
+
+def test_cli_loads(capsys):
+    import json
+    from isd_control.cli import main
+    assert main(["loads", "series", "--set", "e=0.046", "p=0.015", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    ref = isd.strut_loads("series", {"e": 0.046, "p": 0.015})
+    assert d["b"]["flywheel_speed"] == pytest.approx(ref["b"].flywheel_speed, rel=1e-14)
+    assert main(["loads", "series", "--set", "b=500", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["b"]["flywheel_speed"] is None   # not defined
+    assert main(["loads", "series", "--set", "c=0"]) == 2
+    assert "open circuit" in capsys.readouterr().err

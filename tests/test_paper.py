@@ -203,7 +203,7 @@ def test_reproduce_end_to_end_quick_deterministic_and_verified(tmp_path):
     paper.reproduce(a, quick=True)
     files = sorted(os.listdir(a))
     for t in ("table4_rms", "tables2_3_optimum", "table5_peaks", "monte_carlo_check",
-              "section5_findings", "comfort_iso2631"):
+              "section5_findings", "comfort_iso2631", "device_loads"):
         assert f"{t}.csv" in files and f"{t}.json" in files
     for num in range(4, 17):
         assert any(f.startswith(f"figure_{num:02d}") and f.endswith(".png") for f in files), num
@@ -211,7 +211,8 @@ def test_reproduce_end_to_end_quick_deterministic_and_verified(tmp_path):
     report = (a / "report.md").read_text()
     for needle in ("Road gain", "Passive damping", "no feasible design", "Table 4", "Table 5",
                    "Monte Carlo", "paper", "ours", "Ride comfort by ISO 2631-1",
-                   "the series design worsens the weighted a_w"):
+                   "the series design worsens the weighted a_w",
+                   "Loads on the strut and on the device"):
         assert needle in report
     rows = json.loads((a / "table4_rms.json").read_text())
     assert all(abs(r["diff_percent"]) < 3 for r in rows)
@@ -292,3 +293,15 @@ def test_comfort_rows_by_independent_routes():
         assert row["a_w_Wk"] == pytest.approx(ref, rel=1e-9)
         assert row["vdv_1h_expected"] ** 4 == pytest.approx(3 * 3600.0 * ref ** 4, rel=1e-9)
         assert row["bands"].split(" / ") == list(isd.comfort_reaction(ref))
+
+
+def test_load_rows_by_force_balance():
+    # series: the inerter and the damper carry one force; parallel: one velocity, and the
+    # flywheel speed is 2 pi v / p at the paper's pitch
+    rows = {r["layout"]: r for r in paper.load_rows()}
+    assert rows["series"]["inerter_force"] == pytest.approx(rows["series"]["damper_force"], rel=1e-12)
+    par = rows["parallel"]
+    assert par["inerter_velocity"] == pytest.approx(par["damper_velocity"], rel=1e-12)
+    import math
+    p = paper.PAPER_DESIGNS["parallel"]["p"]
+    assert par["flywheel_speed"] == pytest.approx(2 * math.pi * par["inerter_velocity"] / p, rel=1e-14)

@@ -18,6 +18,7 @@ from .._progress import Progress
 from .._report import MANIFEST, check_report_folder, md_table, write_report_folder
 from ..ga import optimize
 from ..comfort import comfort_reaction, vibration_dose
+from ..loads import element_spectra, strut_loads
 from ..h2 import h2_rms
 from ..objective import UnifiedObjective
 from ..pareto import pareto_front
@@ -32,7 +33,7 @@ from .tables import (design_inertance, design_objective, design_vector, paper_ob
                      peak_deficits, table4_comparison, table5_comparison)
 
 __all__ = ["PaperStudy", "compute_study", "write_report", "reproduce", "check_report_folder",
-           "MANIFEST", "comfort_rows", "COMFORT_EXPOSURE"]
+           "MANIFEST", "comfort_rows", "load_rows", "COMFORT_EXPOSURE"]
 
 _LAYOUTS = ("series", "parallel")
 
@@ -68,6 +69,9 @@ class PaperStudy:
     comfort : list of dict
         Beyond the paper: per design (passive, series, parallel) the ISO 2631-1 Wk
         weighted a_w at the strut, the Annex C bands, the vibration dose over one hour.
+    loads : list of dict
+        Beyond the paper: per design the RMS forces of the strut elements, the inerter's
+        relative velocity, the flywheel speed and the unbalance force.
 
     Examples
     --------
@@ -88,6 +92,7 @@ class PaperStudy:
     time_simulation: object
     pareto: dict
     comfort: list = ()
+    loads: list = ()
 
 
 def compute_study(*, quick=False, seed=0, progress=False):
@@ -176,11 +181,43 @@ def compute_study(*, quick=False, seed=0, progress=False):
                                   "our GA optimum": np.array(list(results[layout].ratios.values()))})
     bar.log("beyond the paper: ISO 2631-1 comfort")
     return PaperStudy(settings, table4, float(eq10), results, opt_rows, table5, mc_rows, findings,
-                      sweeps, sim, fronts, comfort_rows())
+                      sweeps, sim, fronts, comfort_rows(), load_rows())
 
 
 #: Exposure of the vibration dose in the report [s].
 COMFORT_EXPOSURE = 3600.0
+
+
+def load_rows():
+    """The paper's designs' loads on the strut and on the device (:func:`strut_loads`).
+
+    Returns
+    -------
+    list of dict
+        ``layout``, RMS spring, damper and inerter forces [N], the inerter's RMS
+        relative velocity [m/s], flywheel speed [rad/s, rpm] and unbalance force [N]
+        (empty for the passive car).
+
+    Examples
+    --------
+    >>> [round(r["flywheel_speed_rpm"]) for r in load_rows()[1:]]
+    [121, 509]
+    """
+    rows = []
+    for layout in ("passive", "series", "parallel"):
+        ld = strut_loads(layout)
+        row = {"layout": layout, "spring_force": ld["k"].force, "damper_force": ld["c"].force,
+               "damper_velocity": ld["c"].velocity}
+        if "b" in ld:
+            b = ld["b"]
+            row.update(inerter_force=b.force, inerter_velocity=b.velocity,
+                       flywheel_speed=b.flywheel_speed, flywheel_speed_rpm=b.flywheel_speed_rpm,
+                       unbalance_force=b.unbalance_force)
+        else:
+            row.update(inerter_force="", inerter_velocity="", flywheel_speed="",
+                       flywheel_speed_rpm="", unbalance_force="")
+        rows.append(row)
+    return rows
 
 
 def comfort_rows():
@@ -260,6 +297,11 @@ def _render(study, F, version):
     F.table("table5_peaks", study.table5)
     F.table("monte_carlo_check", study.monte_carlo)
     F.table("section5_findings", study.findings)
+    if study.loads:
+        F.table("device_loads", list(study.loads))
+        from ..plotting import load_spectrum_plot
+        figs["loads"] = F.figure("device_force_spectra",
+                                 load_spectrum_plot(element_spectra("series"))[0])
     if study.comfort:
         F.table("comfort_iso2631", list(study.comfort))
         from ..plotting import weighting_plot
@@ -372,7 +414,29 @@ def _comfort_section(study, figs):
                      {"ba_vs_passive_percent": "+.2f", "a_w_vs_passive_percent": "+.2f",
                       "ba_rms": ".4f", "a_w_Wk": ".4f", "vdv_1h_expected": ".3f",
                       "vdv_1h_estimated": ".3f"}), "",
-            f"![Wk and the body-acceleration gains]({figs['comfort']})", ""]
+            f"![Wk and the body-acceleration gains]({figs['comfort']})", ""] + _loads_section(study, figs)
+
+
+def _loads_section(study, figs):
+    if not study.loads:
+        return []
+    rows = {r["layout"]: r for r in study.loads}
+    s = rows["series"]
+    return ["## Loads on the strut and on the device (beyond the paper)", "",
+            "RMS force through every element and the inerter's relative velocity under the "
+            "class C road at 20 m/s, exact (further outputs of the same model); the flywheel "
+            "turns at ω = 2π v/p and its eccentric mass feels m e ω² and m e dω/dt. In the "
+            f"series design the inerter and the damper carry one force ({s['inerter_force']:.0f} "
+            f"N RMS) and the flywheel turns at {s['flywheel_speed_rpm']:.0f} rpm RMS; along the "
+            "curve of equal b the dynamics stay, the flywheel speed scales as 1/p.", "",
+            md_table(list(study.loads), ["layout", "spring_force", "damper_force",
+                                         "damper_velocity", "inerter_force", "inerter_velocity",
+                                         "flywheel_speed", "flywheel_speed_rpm",
+                                         "unbalance_force"],
+                     {"spring_force": ".1f", "damper_force": ".1f", "damper_velocity": ".4f",
+                      "inerter_force": ".1f", "inerter_velocity": ".4f", "flywheel_speed": ".2f",
+                      "flywheel_speed_rpm": ".0f", "unbalance_force": ".2f"}), "",
+            f"![Force spectra of the series strut]({figs['loads']})", ""]
 
 
 def reproduce(out, *, quick=False, seed=0, progress=False):
