@@ -330,6 +330,12 @@ def element_spectra(layout, params=None, road=None, *, frequency=None):
     Returns
     -------
     ElementSpectra
+
+    Examples
+    --------
+    >>> sp = element_spectra("parallel", frequency=[2.0])
+    >>> bool(sp.velocity["k"][0] == sp.velocity["b"][0])      # parallel: one velocity
+    True
     """
     car = as_car(layout)
     road = road if road is not None else RoadModel()
