@@ -153,9 +153,11 @@ def test_vibration_dose_against_the_simulated_fourth_power():
     fourth = np.sum(a ** 4, axis=1) * dt
     expected = isd.vibration_dose(a_w, T).expected ** 4
     assert abs(fourth.mean() - expected) < 4 * fourth.std(ddof=1) / np.sqrt(len(fourth))
-    # the standard's estimate is 1.4 / 3^(1/4) = 1.064 times the exact Gaussian value
+    # the standard's estimate is 1.4 / 3^(1/4) = 1.064 times the exact Gaussian value: its
+    # fourth power (1.4^4 T a_w^4 = 3.84 T a_w^4) lies well above the simulated integral
     d = isd.vibration_dose(a_w, T)
     assert d.estimated / d.expected == pytest.approx(1.4 / 3 ** 0.25, rel=1e-14)
+    assert d.estimated ** 4 - fourth.mean() > 4 * fourth.std(ddof=1) / np.sqrt(len(fourth))
     rc = isd.record_comfort(a[0], dt)
     assert rc.rms == pytest.approx(a_w, rel=0.1) and 2.5 < rc.crest_factor < 6
     assert rc.mtvv > rc.rms
