@@ -36,7 +36,7 @@ import scipy.linalg
 from . import _poly
 from .errors import ParameterError, ParameterTypeError, check_positive
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
-from .network import Inerter, Network
+from .network import Inerter, Network, Spring
 from .paper_data import PASSIVE_DAMPING, TABLE1
 from .road import RoadModel
 
@@ -346,6 +346,10 @@ class QuarterCar:
         >>> sorted(v), round(v["b"], 1)
         (['b', 'c', 'k', 'kt', 'ms', 'mu'], 499.4)
         """
+        if params is None or type(params) is dict:
+            fast = self._resolve_floats(params or {})
+            if fast is not None:
+                return fast
         params = dict(params or {})
         allowed = self.parameter_names
         for key in params:
@@ -409,6 +413,61 @@ class QuarterCar:
                 if np.ndim(v) != 0:
                     raise ParameterTypeError(key, v, "must be a scalar here (one design; "
                                              "use h2_rms or frequency_response for batches)")
+        return values
+
+    @functools.cached_property
+    def _float_plan(self):
+        """What :meth:`resolve` needs for one design of plain floats, prepared once."""
+        positive = set()
+        for el in self.strut.elements():
+            if el.symbol is not None and isinstance(el, Spring):
+                positive.add(el.symbol)
+        symbols = tuple(s for s in self.strut.symbols if s not in CAR_KEYS)
+        return (frozenset(self.parameter_names), dict(self._base_values),
+                tuple(self.geometry.items()), symbols, frozenset(positive))
+
+    def _resolve_floats(self, params):
+        """:meth:`resolve` for plain floats that pass every check (None otherwise: the general
+        route then decides, and names any error). The same values, bit for bit."""
+        allowed, base, geometry, symbols, positive = self._float_plan
+        for key, v in params.items():
+            if type(v) is not float or key not in allowed:
+                return None
+        merged = dict(base)
+        for b, keys in geometry:
+            if b in params:
+                for key in keys:
+                    if key in params:
+                        return None
+                    merged.pop(key, None)
+        merged.update(params)
+        lo, hi = VALUE_RANGE
+        values = {}
+        for key in CAR_KEYS:
+            v = merged[key]
+            if type(v) is not float or not (lo <= v <= hi):
+                return None
+            values[key] = v
+        geo = dict(geometry)
+        for sym in symbols:
+            if sym in geo and sym not in merged:
+                e, p, m, r = geo[sym]
+                ev, pv = merged.get(e), merged.get(p)
+                mv, rv = merged.get(m, FLYWHEEL_MASS), merged.get(r, FLYWHEEL_RADIUS)
+                if not (type(ev) is float and type(pv) is float and type(mv) is float
+                        and type(rv) is float and 0.0 <= ev < math.inf and 0.0 < pv < math.inf
+                        and 0.0 < mv < math.inf and 0.0 < rv < math.inf):
+                    return None
+                v = inertance(ev, pv, mv, rv)
+            else:
+                v = merged.get(sym)
+                if type(v) is not float:
+                    return None
+            if not (0.0 < v < math.inf if sym in positive else 0.0 <= v < math.inf):
+                return None
+            if v != 0.0 and not lo <= v <= hi:
+                return None
+            values[sym] = v
         return values
 
     @functools.cached_property

@@ -208,3 +208,33 @@ def test_an_inerter_named_otherwise_and_two_eccentric_inerters():
 def test_eccentric_must_name_an_inerter(eccentric):
     with pytest.raises(isd.ParameterError, match="'eccentric'"):
         isd.QuarterCar(parallel(Spring(), Damper(), Inerter()), eccentric=eccentric)
+
+
+def test_resolve_of_plain_floats_is_the_general_route():
+    # resolve() takes a prepared route for a dict of plain floats; any other mapping takes the
+    # general one: both give the same values, bit for bit, and the same errors
+    from types import MappingProxyType
+    import isd_control as isd
+    rng = np.random.default_rng(3)
+    cases = [{}, {"c": 1200.0}, {"b": 300.0}, {"e": 0.05, "p": 0.02}, {"e": 0.0, "p": 0.01},
+             {"ms": 300.0, "k": 20000.0, "c": 0.0}, {"m": 2.0, "r": 0.05, "e": 0.03, "p": 0.02}]
+    cases += [{"c": float(c), "e": float(e), "p": float(p)}
+              for c, e, p in zip(rng.uniform(0, 4000, 20), rng.uniform(0, 0.1, 20),
+                                 rng.uniform(0.005, 0.03, 20))]
+    for layout in ("passive", "series", "parallel"):
+        car = isd.get_layout(layout)
+        for p in cases:
+            p = {k: v for k, v in p.items() if k in car.parameter_names}
+            fast, general = car.resolve(p), car.resolve(MappingProxyType(p))
+            assert fast == general and list(fast) == list(general)
+            assert all(type(v) is float for v in fast.values())
+    car = isd.get_layout("series")
+    for bad in ({"c": -1.0}, {"b": 100.0, "e": 0.01}, {"x": 1.0}, {"p": 0.0}, {"c": float("nan")},
+                {"ms": 1e200}, {"c": 1}):
+        errors = []
+        for mapping in (dict(bad), MappingProxyType(dict(bad))):
+            try:
+                errors.append(repr(car.resolve(mapping)))
+            except (isd.ParameterError, isd.ParameterTypeError) as err:
+                errors.append(f"{type(err).__name__}: {err}")
+        assert errors[0] == errors[1], bad
