@@ -1,0 +1,147 @@
+"""The half car: the decoupling invariant, the exact delayed-road H2 by three routes, Monte Carlo."""
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+import isd_control as isd
+from isd_control.halfcar import (HALF_CAR_DEFAULTS, HALF_CAR_OUTPUTS, HalfCar, half_car_h2,
+                                 half_car_polynomials)
+
+
+@pytest.mark.parametrize("front, rear", [("passive", "passive"), ("series", "series"),
+                                         ("series", "parallel"), ("parallel", "passive")])
+@pytest.mark.parametrize("v", [10.0, 20.0, 35.0])
+def test_dynamic_index_one_decouples_into_quarter_cars(front, rear, v):
+    # iy = ms lf lr: the corners are this package's quarter cars with ms lr/L and ms lf/L,
+    # whatever the delay (it changes heave and pitch only)
+    d = dict(HALF_CAR_DEFAULTS)
+    ms, lf, lr = d["ms"], d["lf"], d["lr"]
+    road = isd.RoadModel(v=v)
+    r = half_car_h2(HalfCar(front, rear), {"iy": ms * lf * lr}, road)
+    qf = isd.h2_rms(front, {"ms": ms * lr / (lf + lr), "mu": d["muf"], "kt": d["ktf"]}, road)
+    qr = isd.h2_rms(rear, {"ms": ms * lf / (lf + lr), "mu": d["mur"], "kt": d["ktr"]}, road)
+    np.testing.assert_allclose(
+        [r.front_body_acceleration, r.front_suspension_working_space, r.front_dynamic_tire_load],
+        qf.as_array(), rtol=1e-9)
+    np.testing.assert_allclose(
+        [r.rear_body_acceleration, r.rear_suspension_working_space, r.rear_dynamic_tire_load],
+        qr.as_array(), rtol=1e-9)
+
+
+def test_heave_and_pitch_depend_on_the_delay_even_when_decoupled():
+    d = dict(HALF_CAR_DEFAULTS)
+    p = {"iy": d["ms"] * d["lf"] * d["lr"]}
+    a = half_car_h2(HalfCar("passive", "passive"), p, isd.RoadModel(v=10.0))
+    b = half_car_h2(HalfCar("passive", "passive"), p, isd.RoadModel(v=30.0))
+    assert abs(a.pitch_acceleration / b.pitch_acceleration - 1) > 0.01
+
+
+def _integral(car, params, road, k):
+    """(1/π) ∫ |G_f + G_r e^{-jωτ}|² dω split as |G_f|² + |G_r|² (plain quadrature) plus
+    2 Re(G_f conj(G_r) e^{jωτ}) = 2 [Re P cos ωτ - Im P sin ωτ], by QUADPACK's Fourier
+    integrals on [0, ∞) (weights cos and sin): the delay exact, no rational approximation."""
+    body, front, rear = car.resolve(params)
+    tau = (body["lf"] + body["lr"]) / road.v
+    den, nf, nr = half_car_polynomials(car, body, front, rear, road)
+
+    def parts(w):
+        s = 1j * w
+        d = np.polyval(den, s)
+        gf, gr = np.polyval(nf[k], s) / d, np.polyval(nr[k], s) / d
+        return abs(gf) ** 2 + abs(gr) ** 2, gf * np.conj(gr)
+
+    edges = [0.0, 1.0, 5.0, 20.0, 60.0, 200.0, 2000.0, 2e4, np.inf]
+    plain = sum(quad(lambda w: parts(w)[0], a, b, limit=400, epsabs=0, epsrel=1e-12)[0]
+                for a, b in zip(edges, edges[1:]))
+    cos = quad(lambda w: parts(w)[1].real, 0, np.inf, weight="cos", wvar=tau, limlst=200)[0]
+    sin = quad(lambda w: parts(w)[1].imag, 0, np.inf, weight="sin", wvar=tau, limlst=200)[0]
+    return (plain + 2 * (cos - sin)) / np.pi
+
+
+@pytest.mark.parametrize("layouts", [("passive", "passive"), ("series", "parallel")])
+def test_exact_delay_against_the_frequency_integral(layouts):
+    car = HalfCar(*layouts)
+    road = isd.RoadModel()
+    r = half_car_h2(car, road=road).as_array()
+    for k in range(len(HALF_CAR_OUTPUTS)):
+        # quad to 1e-12 per piece; the tail beyond 2e5 rad/s is far below 1e-8 of the total
+        assert np.sqrt(_integral(car, None, road, k)) == pytest.approx(r[k], rel=1e-6), \
+            HALF_CAR_OUTPUTS[k]
+
+
+def test_pade_route_converges_to_the_exact_value():
+    import control
+    car = HalfCar("series", "series")
+    road = isd.RoadModel()
+    body, front, rear = car.resolve()
+    tau = (body["lf"] + body["lr"]) / road.v
+    den, nf, nr = half_car_polynomials(car, body, front, rear, road)
+    exact = half_car_h2(car, road=road).as_array()
+    errors = []
+    for order in (6, 8, 10, 12, 14):
+        pn, pd = control.pade(tau, order)
+        errs = []
+        for k in (0, 1, 6):                      # heave, pitch, front tire load
+            num = np.polyadd(np.polymul(nf[k], pd), np.polymul(nr[k], pn))
+            D = np.polymul(den, pd)
+            v = isd.h2_variance_polynomial(D, [num])[0]
+            errs.append(abs(np.sqrt(v) / exact[k] - 1))
+        errors.append(max(errs))
+    # measured: 3e-3, 4e-5, 2e-9, 2e-10, 2e-13 (rising order converges to the exact value; the
+    # low orders are not monotone: order 4 is worse than 2)
+    assert errors[-1] < 1e-10 and all(b < a for a, b in zip(errors, errors[1:])), errors
+
+
+def test_control_method_and_points():
+    car = HalfCar("series", "series")
+    a = half_car_h2(car, points={"front": HALF_CAR_DEFAULTS["lf"], "cg": 0.0})
+    b = half_car_h2(car, method="control")
+    np.testing.assert_allclose(a.as_array(), b.as_array(), rtol=1e-9)
+    assert a.points["front"] == pytest.approx(a.front_body_acceleration, rel=1e-12)
+    assert a.points["cg"] == pytest.approx(a.heave_acceleration, rel=1e-12)
+
+
+@pytest.mark.slow
+def test_monte_carlo_with_the_exact_delay():
+    # the rear input is the front one a wheelbase later: x_r(t) = x_f(t - τ) on the same
+    # realization, so y = C_f x(t) + C_r x(t - τ) with dt dividing τ exactly
+    from isd_control.quarter_car import simo_statespace
+    from isd_control.timedomain import stream_outputs
+    car = HalfCar("series", "passive")
+    road = isd.RoadModel()
+    body, front, rear = car.resolve()
+    tau = (body["lf"] + body["lr"]) / road.v
+    den, nf, nr = half_car_polynomials(car, body, front, rear, road)
+    n = len(den)
+    rows = [np.concatenate([np.zeros(n - len(x)), x]) for x in nf + nr]
+    A, B, C, D = simo_statespace(den, rows)
+    m = 130
+    dt = tau / m
+    T, reps = 120.0, 10
+    n_t = int(T / dt) + 1
+    rec = np.empty((C.shape[0], reps, n_t))
+
+    def keep(start, y):
+        rec[:, :, start:start + y.shape[1]] = np.transpose(y, (0, 2, 1))
+    stream_outputs(A, B, C, dt, n_t, reps, 5, keep)
+    k = len(HALF_CAR_OUTPUTS)
+    y = rec[:k, :, m:] + rec[k:, :, :-m]
+    ms = np.mean(y ** 2, axis=2)
+    est = np.sqrt(ms.mean(axis=1))
+    se = ms.std(axis=1, ddof=1) / np.sqrt(reps) / (2 * est)
+    ref = half_car_h2(car, road=road).as_array()
+    z = (est - ref) / se
+    assert np.all(np.abs(z) < 4.5), z
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: half_car_h2(HalfCar("series", "series"), road=isd.RoadModel(cutoff=0.0)), "cutoff"),
+    (lambda: half_car_h2(HalfCar("series", "series"), {"iy": -1.0}), "iy"),
+    (lambda: half_car_h2(HalfCar("series", "series"), {"front_x": 1.0}), "front_x"),
+    (lambda: half_car_h2("series"), "car"),
+    (lambda: HalfCar(3, "series"), "front"),
+])
+def test_half_car_bad_input(call, match):
+    with pytest.raises((isd.ParameterError, isd.ParameterTypeError), match=match):
+        call()
