@@ -23,6 +23,8 @@ from .road import ISO8608_CLASSES, ROAD_GAINS, RoadModel
 from .quarter_car import (CAR_KEYS, DEFAULT_VEHICLE, INERTER_KEYS, OUTPUT_UNITS, OUTPUTS,
                           PASSIVE_DAMPING, QuarterCar, car_polynomials, geometry_keys)
 from .layouts import LAYOUTS, as_car, design_list, get_layout, register_layout, unregister_layout
+from .halfcar import (HALF_CAR_DEFAULTS, HALF_CAR_OUTPUTS, HalfCar, HalfCarMonteCarlo,
+                      HalfCarRMS, half_car_frequency_response, half_car_h2, half_car_monte_carlo)
 from .h2 import RMSResult, h2_rms, h2_variance_polynomial, h2_variance_statespace
 from .loads import ElementLoad, ElementSpectra, InerterLoad, StrutLoads, element_spectra, strut_loads
 from .comfort import (COMFORT_BANDS, WEIGHTINGS, RecordComfort, VibrationDose, comfort_reaction,
@@ -53,6 +55,8 @@ __all__ = [
     "DEFAULT_VEHICLE", "PASSIVE_DAMPING", "CAR_KEYS", "INERTER_KEYS",
     "LAYOUTS", "register_layout", "unregister_layout", "get_layout", "as_car", "design_list",
     "RMSResult", "h2_rms", "h2_variance_polynomial", "h2_variance_statespace",
+    "HalfCar", "HalfCarRMS", "HALF_CAR_OUTPUTS", "HALF_CAR_DEFAULTS", "half_car_h2",
+    "half_car_frequency_response", "half_car_monte_carlo", "HalfCarMonteCarlo",
     "WEIGHTINGS", "weighting_filter", "weighting_coefficients", "COMFORT_BANDS",
     "comfort_reaction", "VibrationDose", "vibration_dose", "RecordComfort", "record_comfort",
     "ElementLoad", "InerterLoad", "StrutLoads", "strut_loads", "ElementSpectra",

@@ -24,6 +24,7 @@ import math
 import numpy as np
 
 from . import _poly
+from .halfcar import HalfCar, half_car_h2
 from .errors import ParameterError, ParameterTypeError, check_choice
 from .layouts import as_car
 from .quarter_car import OUTPUT_UNITS, OUTPUTS
@@ -753,9 +754,11 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
 
     Parameters
     ----------
-    layout : str, Network or QuarterCar
+    layout : str, Network, QuarterCar or HalfCar
         A registered layout name (``"passive"``, ``"series"``, ``"parallel"``
-        or one added by :func:`register_layout`), a strut network, or a car.
+        or one added by :func:`register_layout`), a strut network, or a car; a
+        :class:`isd_control.HalfCar` gives a :class:`isd_control.HalfCarRMS`
+        (:func:`isd_control.halfcar.half_car_h2`, the wheelbase delay exact).
     params : mapping, optional
         The paper's symbols: ``ms``, ``mu`` [kg], ``k``, ``kt`` [N/m],
         ``c`` [N s/m], and the inerter either as ``b`` [kg] or as its
@@ -796,6 +799,14 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
     >>> isd.h2_rms("passive", {"c": [500.0, 1000.0, 0.0]}).dynamic_tire_load.round(1)
     array([1220.4,  915.3,    inf])
     """
+    if isinstance(layout, HalfCar):
+        if lyap_method is not None:
+            raise ParameterError("lyap_method", lyap_method, "the half car has fast (scipy) and "
+                                 "control (control.lyap) methods only")
+        if weighting not in (None, "iso"):
+            raise ParameterError("weighting", weighting, "for the half car: None or 'iso' (Wk "
+                                 "for the vertical accelerations, We for pitch)")
+        return half_car_h2(layout, params, road, method=method, weighting=weighting)
     car = as_car(layout)
     if type(method) is not str or method not in _METHODS:
         check_choice("method", method, _METHODS)

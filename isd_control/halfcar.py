@@ -47,8 +47,9 @@ from .paper_data import TABLE1
 from .quarter_car import CAR_KEYS, simo_statespace
 from .road import RoadModel
 
-__all__ = ["HalfCar", "HalfCarRMS", "HALF_CAR_OUTPUTS", "HALF_CAR_DEFAULTS", "half_car_h2",
-           "half_car_polynomials", "half_car_frequency_response"]
+__all__ = ["ISO_WEIGHTS", "HalfCar", "HalfCarRMS", "HALF_CAR_OUTPUTS", "HALF_CAR_DEFAULTS", "half_car_h2",
+           "half_car_polynomials", "half_car_frequency_response", "half_car_monte_carlo",
+           "HalfCarMonteCarlo"]
 
 #: Illustrative default half car (not from the paper): twice the paper's quarter-car sprung
 #: mass, its unsprung mass and tire at each axle, a 2.6 m wheelbase with the centre of mass
@@ -273,6 +274,8 @@ class HalfCarRMS:
     delay : float
         The wheelbase delay τ = (lf + lr)/v [s].
     method : str
+    weighting : str or None
+        ``"iso"`` where the accelerations are ISO 2631-1 weighted (Wk vertical, We pitch).
 
     Examples
     --------
@@ -292,6 +295,7 @@ class HalfCarRMS:
     points: dict = field(default_factory=dict)
     delay: float = 0.0
     method: str = "fast"
+    weighting: object = None
 
     def as_dict(self):
         """The eight RMS values keyed by :data:`HALF_CAR_OUTPUTS`."""
@@ -336,7 +340,18 @@ def _lyap_control(A, Q):
     return control.lyap(A, Q)
 
 
-def half_car_h2(car, params=None, road=None, *, method="fast", points=None):
+def _weighted(den, nums, name):
+    from .comfort import weighting_coefficients
+    wn, wd = weighting_coefficients(name)
+    return np.polymul(den, wd), [np.polymul(n, wn) for n in nums]
+
+
+#: With ``weighting="iso"``: the ISO 2631-1 weighting of each output (None: unweighted).
+ISO_WEIGHTS = {"heave_acceleration": "Wk", "pitch_acceleration": "We",
+               "front_body_acceleration": "Wk", "rear_body_acceleration": "Wk"}
+
+
+def half_car_h2(car, params=None, road=None, *, method="fast", points=None, weighting=None):
     """RMS responses of a half car, the rear road delayed by the wheelbase, exactly.
 
     Parameters
@@ -352,6 +367,10 @@ def half_car_h2(car, params=None, road=None, *, method="fast", points=None):
     points : mapping, optional
         Label -> x [m] ahead of the centre of mass: RMS vertical acceleration of those
         body points (a seat, say) in :attr:`HalfCarRMS.points`.
+    weighting : {None, "iso"}
+        ``"iso"``: the accelerations ISO 2631-1 weighted, exactly (the filter appended):
+        Wk for the vertical ones (heave, the body above each axle, the points), We for
+        pitch (:data:`ISO_WEIGHTS`); working spaces and tire loads unchanged.
 
     Returns
     -------
@@ -377,15 +396,31 @@ def half_car_h2(car, params=None, road=None, *, method="fast", points=None):
         if isinstance(x, bool) or not np.isfinite(float(x)):
             raise ParameterError(f"points[{label!r}]", x, "is a distance in m ahead of the "
                                  "centre of mass")
+    if weighting is not None:
+        check_choice("weighting", weighting, (None, "iso"))
     body, front, rear = car.resolve(params)
     tau = (body["lf"] + body["lr"]) / road.v
     den, nf, nr = half_car_polynomials(car, body, front, rear, road, points=points)
-    var = _delayed_variances(den, nf, nr, tau, _lyap_scipy if method == "fast" else _lyap_control)
+    lyap = _lyap_scipy if method == "fast" else _lyap_control
+    names = list(HALF_CAR_OUTPUTS) + [f"point {p}" for p in points]
+    if weighting is None:
+        var = _delayed_variances(den, nf, nr, tau, lyap)
+    else:
+        # one realization per weighting: its poles join only the outputs it weighs
+        var = np.empty(len(names))
+        groups = {}
+        for i, name in enumerate(names):
+            groups.setdefault(ISO_WEIGHTS.get(name, "Wk" if name.startswith("point") else None),
+                              []).append(i)
+        for w, idx in groups.items():
+            d, a = (den, [nf[i] for i in idx]) if w is None else _weighted(den, [nf[i] for i in idx], w)
+            _, b = (den, [nr[i] for i in idx]) if w is None else _weighted(den, [nr[i] for i in idx], w)
+            var[idx] = _delayed_variances(d, a, b, tau, lyap)
     rms = np.sqrt(var)
     k = len(HALF_CAR_OUTPUTS)
     return HalfCarRMS(*[float(x) for x in rms[:k]],
                       points={lab: float(v) for lab, v in zip(points, rms[k:])},
-                      delay=float(tau), method=method)
+                      delay=float(tau), method=method, weighting=weighting)
 
 
 def half_car_frequency_response(car, params=None, omega=None, *, hz=False, v=20.0):
@@ -428,3 +463,102 @@ def half_car_frequency_response(car, params=None, omega=None, *, hz=False, v=20.
     gains = {k: np.abs((np.polyval(a, s) + np.polyval(b, s) * delay) / d)
              for k, a, b in zip(HALF_CAR_OUTPUTS, nf, nr)}
     return w, gains, tau
+
+
+@dataclass(frozen=True)
+class HalfCarMonteCarlo:
+    """Monte Carlo RMS estimates of the half car, with standard errors.
+
+    Attributes
+    ----------
+    rms : HalfCarRMS
+        The estimates.
+    standard_error : dict
+        Output -> standard error (same units), from the spread of the replicates.
+    duration, dt : float
+        [s]; dt divides the delay τ exactly.
+
+    Examples
+    --------
+    >>> mc = half_car_monte_carlo(HalfCar("passive", "passive"), duration=20.0, seed=1,
+    ...                           n_replicates=4)
+    >>> sorted(mc.standard_error)[:1]
+    ['front_body_acceleration']
+    """
+
+    rms: HalfCarRMS
+    standard_error: dict
+    duration: float
+    dt: float
+
+    def z_scores(self, reference):
+        """(estimate - reference) / standard error per output, against a :class:`HalfCarRMS`."""
+        return {k: (getattr(self.rms, k) - getattr(reference, k)) / self.standard_error[k]
+                for k in HALF_CAR_OUTPUTS}
+
+
+def half_car_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_per_delay=130,
+                         seed=None, n_replicates=20):
+    """Exact random-road simulation of the half car, the rear road the front one delayed.
+
+    The model of :func:`half_car_h2` realized once, driven by the front road's noise; the
+    rear wheel sees the same realization τ later, so every output is y(t) = C_f x(t) +
+    C_r x(t - τ), sampled at dt = τ / `steps_per_delay` (exact at the samples: the Van Loan
+    recursion of :func:`isd_control.timedomain.stream_outputs`).
+
+    Parameters
+    ----------
+    car : HalfCar
+    params : mapping, optional
+    road : RoadModel, optional
+    duration : float
+        Per replicate [s].
+    steps_per_delay : int
+        Samples per delay τ.
+    seed : int, optional
+    n_replicates : int
+
+    Returns
+    -------
+    HalfCarMonteCarlo
+    """
+    from .errors import check_count, check_seed
+    from .timedomain import stream_outputs
+    if not isinstance(car, HalfCar):
+        raise ParameterTypeError("car", car, "must be a HalfCar")
+    road = road if road is not None else RoadModel()
+    if not road.pole > 0:
+        raise ParameterError("road", road, "the half car needs a stationary road (cutoff > 0)")
+    m = check_count("steps_per_delay", steps_per_delay, 1)
+    reps = check_count("n_replicates", n_replicates, 2)
+    seed = check_seed("seed", seed)
+    body, front, rear = car.resolve(params)
+    tau = (body["lf"] + body["lr"]) / road.v
+    duration = float(check_positive("duration", duration))
+    den, nf, nr = half_car_polynomials(car, body, front, rear, road)
+    n = len(den)
+    rows = [np.concatenate([np.zeros(max(0, n - len(x))), x]) for x in nf + nr]
+    A, B, C, D = simo_statespace(den, rows)
+    dt = tau / m
+    n_t = int(duration / dt) + 1 + m
+    k = len(HALF_CAR_OUTPUTS)
+    sums = np.zeros((k, reps))
+    prev = [np.empty((k, 0, reps))]          # the last m samples of the rear rows
+
+    def accumulate(start, y):                # y: (2k, L, reps) at samples start .. start+L-1
+        yf, yr = y[:k], y[k:]
+        R = np.concatenate([prev[0], yr], axis=1)        # samples start - p .. start + L - 1
+        p, L = prev[0].shape[1], y.shape[1]
+        j0 = max(start, m)                               # a full delay behind the sample
+        if j0 < start + L:
+            lo = j0 - m - (start - p)
+            sig = yf[:, j0 - start:] + R[:, lo:lo + (start + L - j0)]
+            sums[...] += np.einsum("omr,omr->or", sig, sig)
+        prev[0] = R[:, -m:]
+
+    stream_outputs(A, B, C, dt, n_t, reps, seed, accumulate)
+    ms_rep = sums / (n_t - m)
+    est = np.sqrt(ms_rep.mean(axis=1))
+    se = ms_rep.std(axis=1, ddof=1) / np.sqrt(reps) / (2 * est)
+    rms = HalfCarRMS(*[float(x) for x in est], delay=float(tau), method="monte carlo")
+    return HalfCarMonteCarlo(rms, dict(zip(HALF_CAR_OUTPUTS, map(float, se))), duration, dt)

@@ -103,36 +103,19 @@ def test_control_method_and_points():
 
 
 @pytest.mark.slow
-def test_monte_carlo_with_the_exact_delay():
-    # the rear input is the front one a wheelbase later: x_r(t) = x_f(t - τ) on the same
-    # realization, so y = C_f x(t) + C_r x(t - τ) with dt dividing τ exactly
-    from isd_control.quarter_car import simo_statespace
-    from isd_control.timedomain import stream_outputs
+def test_monte_carlo_with_the_exact_delay(monkeypatch):
+    # the rear input is the front one a wheelbase later on the same realization: z-scores of
+    # every output against the exact H2, and the same estimate whatever the chunk size
+    from isd_control.halfcar import half_car_monte_carlo
+    import isd_control.timedomain as td
     car = HalfCar("series", "passive")
-    road = isd.RoadModel()
-    body, front, rear = car.resolve()
-    tau = (body["lf"] + body["lr"]) / road.v
-    den, nf, nr = half_car_polynomials(car, body, front, rear, road)
-    n = len(den)
-    rows = [np.concatenate([np.zeros(n - len(x)), x]) for x in nf + nr]
-    A, B, C, D = simo_statespace(den, rows)
-    m = 130
-    dt = tau / m
-    T, reps = 120.0, 10
-    n_t = int(T / dt) + 1
-    rec = np.empty((C.shape[0], reps, n_t))
-
-    def keep(start, y):
-        rec[:, :, start:start + y.shape[1]] = np.transpose(y, (0, 2, 1))
-    stream_outputs(A, B, C, dt, n_t, reps, 5, keep)
-    k = len(HALF_CAR_OUTPUTS)
-    y = rec[:k, :, m:] + rec[k:, :, :-m]
-    ms = np.mean(y ** 2, axis=2)
-    est = np.sqrt(ms.mean(axis=1))
-    se = ms.std(axis=1, ddof=1) / np.sqrt(reps) / (2 * est)
-    ref = half_car_h2(car, road=road).as_array()
-    z = (est - ref) / se
+    ref = half_car_h2(car)
+    mc = half_car_monte_carlo(car, duration=120.0, seed=5, n_replicates=10)
+    z = np.array(list(mc.z_scores(ref).values()))
     assert np.all(np.abs(z) < 4.5), z
+    monkeypatch.setattr(td, "STREAM_CHUNK", 3001)       # chunks that split the delay buffer
+    again = half_car_monte_carlo(car, duration=120.0, seed=5, n_replicates=10)
+    np.testing.assert_allclose(again.rms.as_array(), mc.rms.as_array(), rtol=1e-9)
 
 
 @pytest.mark.parametrize("call, match", [
@@ -145,3 +128,31 @@ def test_monte_carlo_with_the_exact_delay():
 def test_half_car_bad_input(call, match):
     with pytest.raises((isd.ParameterError, isd.ParameterTypeError), match=match):
         call()
+
+
+def test_iso_weighting_decoupled_corners_are_weighted_quarter_cars():
+    # Wk on the body above each axle: with dynamic index 1 it is the quarter car's weighted a_w
+    d = dict(HALF_CAR_DEFAULTS)
+    ms, lf, lr = d["ms"], d["lf"], d["lr"]
+    r = isd.h2_rms(HalfCar("series", "passive"), {"iy": ms * lf * lr}, weighting="iso")
+    assert r.weighting == "iso"
+    qf = isd.h2_rms("series", {"ms": ms * lr / (lf + lr), "mu": d["muf"], "kt": d["ktf"]},
+                    weighting="Wk")
+    qr = isd.h2_rms("passive", {"ms": ms * lf / (lf + lr), "mu": d["mur"], "kt": d["ktr"]},
+                    weighting="Wk")
+    assert r.front_body_acceleration == pytest.approx(qf.body_acceleration, rel=1e-9)
+    assert r.rear_body_acceleration == pytest.approx(qr.body_acceleration, rel=1e-9)
+    plain = isd.h2_rms(HalfCar("series", "passive"), {"iy": ms * lf * lr})
+    assert r.front_dynamic_tire_load == pytest.approx(plain.front_dynamic_tire_load, rel=1e-12)
+    with pytest.raises(isd.ParameterError, match="weighting"):
+        isd.h2_rms(HalfCar("series", "passive"), weighting="Wk")
+
+
+def test_h2_rms_accepts_the_half_car():
+    car = HalfCar("series", "series")
+    a = isd.h2_rms(car, {"front_c": 1500.0, "rear_e": 0.03})
+    b = half_car_h2(car, {"front_c": 1500.0, "rear_e": 0.03})
+    np.testing.assert_array_equal(a.as_array(), b.as_array())
+    # the strut parameters reach their strut: front_c changes the front working space most
+    c = isd.h2_rms(car, {"front_c": 3000.0})
+    assert c.front_suspension_working_space < a.front_suspension_working_space
