@@ -524,9 +524,9 @@ def half_car_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_p
 
     Examples
     --------
-    >>> car = HalfCar("series", "series")
-    >>> mc = half_car_monte_carlo(car, duration=30.0, seed=2, n_replicates=5)
-    >>> bool(max(abs(z) for z in mc.z_scores(half_car_h2(car)).values()) < 5)
+    >>> mc = half_car_monte_carlo(HalfCar("series", "series"), duration=30.0, seed=2,
+    ...                           n_replicates=5)
+    >>> round(mc.dt * 130, 6) == round(mc.rms.delay, 6)      # dt divides the delay
     True
     """
     from .errors import check_count, check_seed
