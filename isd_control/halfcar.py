@@ -36,7 +36,6 @@ whatever the delay (tests check this to 1e-9).
 
 from dataclasses import dataclass, field
 from types import MappingProxyType
-import itertools
 
 import numpy as np
 
@@ -157,22 +156,40 @@ def _p(*c):
 def _mul(*ps):
     out = np.array([1.0])
     for p in ps:
-        out = np.polymul(out, p)
+        out = np.convolve(out, p)
     return out
 
 
+def _add(p, q):
+    """Sum of two coefficient arrays (highest power first), aligned at the constant term."""
+    if len(p) < len(q):
+        p, q = q, p
+    out = p.copy()
+    out[len(p) - len(q):] += q
+    return out
+
+
+def _sub(p, q):
+    return _add(p, -q)
+
+
+def _is_zero(p):
+    return not np.any(p)
+
+
 def _det(M):
-    """Determinant of a square matrix of polynomials (Laplace over permutations)."""
+    """Determinant of a square matrix of polynomials (Laplace along the first row, zero
+    entries skipped)."""
     n = len(M)
+    if n == 1:
+        return M[0][0]
     total = np.array([0.0])
-    for perm in itertools.permutations(range(n)):
-        sign = 1.0
-        for i in range(n):
-            for j in range(i + 1, n):
-                if perm[i] > perm[j]:
-                    sign = -sign
-        term = _mul(*(M[i][perm[i]] for i in range(n)))
-        total = np.polyadd(total, sign * term)
+    for j in range(n):
+        if _is_zero(M[0][j]):
+            continue
+        minor = [[M[i][c] for c in range(n) if c != j] for i in range(1, n)]
+        term = np.convolve(M[0][j], _det(minor))
+        total = _add(total, term if j % 2 == 0 else -term)
     return total
 
 
@@ -215,17 +232,17 @@ def half_car_polynomials(car, body, front, rear, road=None, *, points=None):
     ms, iy, lf, lr = body["ms"], body["iy"], body["lf"], body["lr"]
     muf, mur, ktf, ktr = body["muf"], body["mur"], body["ktf"], body["ktr"]
     s2 = _p(1, 0, 0)
-    Sf, Sr = np.polymul(nf, _p(1, 0)), np.polymul(nr, _p(1, 0))
-    Sfd, Srd = np.polymul(Sf, dr), np.polymul(Sr, df)
-    dd = np.polymul(df, dr)
+    Sf, Sr = np.convolve(nf, _p(1, 0)), np.convolve(nr, _p(1, 0))
+    Sfd, Srd = np.convolve(Sf, dr), np.convolve(Sr, df)
+    dd = np.convolve(df, dr)
     zero = _p(0)
-    M = [[np.polyadd(np.polyadd(ms * _mul(s2, dd), Sfd), Srd), np.polysub(lf * Sfd, lr * Srd),
+    M = [[_add(_add(ms * _mul(s2, dd), Sfd), Srd), _sub(lf * Sfd, lr * Srd),
           -Sfd, -Srd],
-         [np.polysub(lf * Sfd, lr * Srd),
-          np.polyadd(np.polyadd(iy * _mul(s2, dd), lf ** 2 * Sfd), lr ** 2 * Srd), -lf * Sfd,
+         [_sub(lf * Sfd, lr * Srd),
+          _add(_add(iy * _mul(s2, dd), lf ** 2 * Sfd), lr ** 2 * Srd), -lf * Sfd,
           lr * Srd],
-         [-Sf, -lf * Sf, np.polyadd(np.polyadd(muf * np.polymul(s2, df), Sf), ktf * df), zero],
-         [-Sr, lr * Sr, zero, np.polyadd(np.polyadd(mur * np.polymul(s2, dr), Sr), ktr * dr)]]
+         [-Sf, -lf * Sf, _add(_add(muf * np.convolve(s2, df), Sf), ktf * df), zero],
+         [-Sr, lr * Sr, zero, _add(_add(mur * np.convolve(s2, dr), Sr), ktr * dr)]]
     det = _det(M)
     rhs = {"f": [zero, zero, ktf * df, zero], "r": [zero, zero, zero, ktr * dr]}
     sol = {}
@@ -236,17 +253,17 @@ def half_car_polynomials(car, body, front, rear, road=None, *, points=None):
     outs = []
     for key in ("f", "r"):
         Z, T, Zuf, Zur = (sol[key, j] for j in range(4))
-        row = [np.polymul(s2, Z), np.polymul(s2, T), np.polymul(s2, np.polyadd(Z, lf * T)),
-               np.polymul(s2, np.polysub(Z, lr * T)),
-               np.polysub(np.polyadd(Z, lf * T), Zuf), np.polysub(np.polysub(Z, lr * T), Zur),
-               ktf * (np.polysub(Zuf, det) if key == "f" else Zuf),
-               ktr * (np.polysub(Zur, det) if key == "r" else Zur)]
+        row = [np.convolve(s2, Z), np.convolve(s2, T), np.convolve(s2, _add(Z, lf * T)),
+               np.convolve(s2, _sub(Z, lr * T)),
+               _sub(_add(Z, lf * T), Zuf), _add(_add(Z, -lr * T), -Zur),
+               ktf * (_sub(Zuf, det) if key == "f" else Zuf),
+               ktr * (_sub(Zur, det) if key == "r" else Zur)]
         for x in (points or {}).values():
-            row.append(np.polymul(s2, np.polyadd(Z, float(x) * T)))
+            row.append(np.convolve(s2, _add(Z, float(x) * T)))
         outs.append(row)
     if road is not None:
         a, q = road.pole, road.noise_gain
-        det = np.polymul(det, _p(1, a))
+        det = np.convolve(det, _p(1, a))
         outs = [[q * n for n in row] for row in outs]
     den, flat = _cancel_s(det, outs[0] + outs[1])
     k = len(outs[0])
@@ -343,7 +360,7 @@ def _lyap_control(A, Q):
 def _weighted(den, nums, name):
     from .comfort import weighting_coefficients
     wn, wd = weighting_coefficients(name)
-    return np.polymul(den, wd), [np.polymul(n, wn) for n in nums]
+    return np.convolve(den, wd), [np.convolve(n, wn) for n in nums]
 
 
 #: With ``weighting="iso"``: the ISO 2631-1 weighting of each output (None: unweighted).

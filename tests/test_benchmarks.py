@@ -61,3 +61,17 @@ def test_the_old_monte_carlo_loop_estimates_the_same_rms():
     mc = isd.monte_carlo_rms("series", duration=100.0, seed=2)
     old = loop_monte_carlo("series", duration=100.0, seed=2)
     assert np.all(np.abs(old - ref) < 5 * mc.standard_error.as_array())
+
+
+@pytest.mark.slow
+def test_half_car_benchmark_runs():
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", "halfcar.py")],
+                         capture_output=True, text=True, check=True, timeout=300)
+    assert "frequency integral (baseline)" in out.stdout
+
+
+@pytest.mark.slow
+def test_atlas_benchmark_quick_mode():
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", "atlas.py"), "--quick"],
+                         capture_output=True, text=True, check=True, timeout=600)
+    assert "same result to the last bit: True" in out.stdout
