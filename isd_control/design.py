@@ -113,12 +113,12 @@ class DesignSpace:
     """
 
     def __init__(self, layout, variables, params=None):
-        car = as_car(layout)
+        car = layout if hasattr(layout, "tied_names") else as_car(layout)    # a HalfCar as is
         if not hasattr(variables, "items") or not variables:
             raise ParameterTypeError("variables", variables,
                                      "must be a non-empty mapping of parameter names to ranges")
         fixed = dict(params or {})
-        allowed = car.parameter_names
+        allowed = getattr(car, "variable_names", car.parameter_names)
         out = []
         for name, spec in variables.items():
             if name not in allowed:

@@ -22,7 +22,7 @@ from .h2 import RMSResult, h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS
 from .objective import UnifiedObjective, equivalent_geometries, pymoo_problem
 from .paper_data import GA_POPULATION, GA_STALL_GENERATIONS, PAPER_BOUNDS
-from .quarter_car import OUTPUTS
+
 
 __all__ = ["OptimizationResult", "optimize", "StallTermination", "BestHistory", "ALGORITHMS"]
 
@@ -197,7 +197,7 @@ def _flag(name, value):
 def _geometry_curve(objective, x):
     """The (e, p) curve of equal b for a layout with one eccentric inerter, else None."""
     car, space = objective.layout, objective.space
-    if len(car.eccentric) != 1:
+    if len(car.eccentric) != 1 or not hasattr(car, "strut"):      # one inerter, a quarter car
         return None
     b = car.eccentric[0]
     e, p, m, r = car.geometry[b]
@@ -350,7 +350,7 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
     cert = certify(goal, seed=0 if seed is None else seed) if certify_result else None
     return OptimizationResult(
         layout=name, x=x, objective=J, feasible=bool(judged.feasible), rms=rms,
-        ratios=dict(zip(OUTPUTS, (float(v) for v in ratios))), history=np.array(hist.best),
+        ratios=dict(zip(goal.outputs, (float(v) for v in ratios))), history=np.array(hist.best),
         # pymoo increments n_gen once more after the last generation: count the history
         n_generations=len(hist.best), n_evaluations=n_eval,
         equivalent_geometries=_geometry_curve(goal, x), certificate=cert, seed=seed,

@@ -46,7 +46,7 @@ from .paper_data import TABLE1
 from .quarter_car import CAR_KEYS, simo_statespace
 from .road import RoadModel
 
-__all__ = ["ISO_WEIGHTS", "HalfCar", "HalfCarRMS", "HALF_CAR_OUTPUTS", "HALF_CAR_DEFAULTS", "half_car_h2",
+__all__ = ["ISO_WEIGHTS", "HALF_CAR_GOAL_OUTPUTS", "HalfCar", "HalfCarRMS", "HALF_CAR_OUTPUTS", "HALF_CAR_DEFAULTS", "half_car_h2",
            "half_car_polynomials", "half_car_frequency_response", "half_car_monte_carlo",
            "HalfCarMonteCarlo"]
 
@@ -62,6 +62,11 @@ HALF_CAR_OUTPUTS = ("heave_acceleration", "pitch_acceleration", "front_body_acce
                     "rear_body_acceleration", "front_suspension_working_space",
                     "rear_suspension_working_space", "front_dynamic_tire_load",
                     "rear_dynamic_tire_load")
+#: The ratios of eq. (11)-style goals on the half car (the body above each axle is heave
+#: and pitch combined, so it is left out).
+HALF_CAR_GOAL_OUTPUTS = ("heave_acceleration", "pitch_acceleration",
+                         "front_suspension_working_space", "rear_suspension_working_space",
+                         "front_dynamic_tire_load", "rear_dynamic_tire_load")
 _UNITS = ("m/s^2", "rad/s^2", "m/s^2", "m/s^2", "m", "m", "N", "N")
 _BODY = ("ms", "iy", "lf", "lr", "muf", "mur", "ktf", "ktr")
 
@@ -113,14 +118,67 @@ class HalfCar:
             names += [f"{side}_{k}" for k in car.parameter_names if k not in CAR_KEYS]
         return tuple(names)
 
-    def resolve(self, params=None):
+    @property
+    def tied_names(self):
+        """tuple of str: strut parameters both struts have; given without prefix (``"c"``),
+        one value sets both axles (tied struts)."""
+        front = [k for k in self.front.parameter_names if k not in CAR_KEYS]
+        return tuple(k for k in front if k in self.rear.parameter_names and k not in _BODY)
+
+    @property
+    def variable_names(self):
+        """tuple of str: every name an optimization may vary (prefixed or tied)."""
+        return self.parameter_names + self.tied_names
+
+    @property
+    def geometry(self):
+        """dict: each eccentric inerter (``front_b``, ...) -> its geometry parameters."""
+        out = {}
+        for side, car in (("front", self.front), ("rear", self.rear)):
+            for b, keys in car.geometry.items():
+                out[f"{side}_{b}"] = tuple(f"{side}_{k}" for k in keys)
+        return out
+
+    @property
+    def eccentric(self):
+        """tuple of str: the eccentric inerters, prefixed."""
+        return tuple(self.geometry)
+
+    def expand(self, params):
+        """Parameters with each tied name (``"c"``) given to both struts (``front_c``,
+        ``rear_c``).
+
+        Parameters
+        ----------
+        params : mapping
+
+        Returns
+        -------
+        dict
+        """
+        out = {}
+        tied = self.tied_names
+        for key, v in dict(params or {}).items():
+            if key in tied and key not in _BODY:
+                for side in ("front", "rear"):
+                    if f"{side}_{key}" in params:
+                        raise ParameterError(key, v, f"give {key} (both axles) or "
+                                             f"{side}_{key}, not both")
+                    out[f"{side}_{key}"] = v
+            else:
+                out[key] = v
+        return out
+
+    def resolve(self, params=None, *, scalar=True):
         """Complete and check the parameters of one design.
 
         Parameters
         ----------
         params : mapping, optional
             Body parameters (``ms, iy, lf, lr, muf, mur, ktf, ktr``) and the struts'
-            (``front_<name>``, ``rear_<name>``), SI units, scalars.
+            (``front_<name>``, ``rear_<name>``, or a tied ``<name>`` for both), SI units.
+        scalar : bool
+            Require scalars (one design); False only checks a batch's values.
 
         Returns
         -------
@@ -129,7 +187,7 @@ class HalfCar:
         front, rear : dict
             Each strut's resolved values (its network's parameters).
         """
-        params = {**dict(self.defaults), **dict(params or {})}
+        params = {**dict(self.defaults), **self.expand(params)}
         allowed = set(self.parameter_names)
         for key in params:
             if key not in allowed:
@@ -139,12 +197,15 @@ class HalfCar:
         for key in _BODY:
             v = params.get(key, HALF_CAR_DEFAULTS[key])
             if np.ndim(v) != 0:
-                raise ParameterTypeError(key, v, "must be a scalar (one design)")
+                if scalar:
+                    raise ParameterTypeError(key, v, "must be a scalar (one design)")
+                body[key] = check_positive(key, v)
+                continue
             body[key] = check_positive(key, float(v) if not isinstance(v, (bool, str)) else v)
         sides = []
         for side, car in (("front", self.front), ("rear", self.rear)):
             own = {k[len(side) + 1:]: v for k, v in params.items() if k.startswith(side + "_")}
-            values = car.resolve(own, scalar=True)
+            values = car.resolve(own, scalar=scalar)
             sides.append({k: values[k] for k in car.strut.symbols if k not in CAR_KEYS})
         return body, sides[0], sides[1]
 
@@ -319,8 +380,9 @@ class HalfCarRMS:
         return {k: getattr(self, k) for k in HALF_CAR_OUTPUTS}
 
     def as_array(self):
-        """The eight RMS values as an array, in the order of :data:`HALF_CAR_OUTPUTS`."""
-        return np.array([getattr(self, k) for k in HALF_CAR_OUTPUTS])
+        """The eight RMS values stacked on a last axis, in the order of :data:`HALF_CAR_OUTPUTS`."""
+        return np.stack([np.asarray(getattr(self, k), dtype=float) for k in HALF_CAR_OUTPUTS],
+                        axis=-1)
 
     def __repr__(self):
         body = ", ".join(f"{k}={getattr(self, k):.6g} {u}" for k, u in zip(HALF_CAR_OUTPUTS, _UNITS))
@@ -415,6 +477,23 @@ def half_car_h2(car, params=None, road=None, *, method="fast", points=None, weig
                                  "centre of mass")
     if weighting is not None:
         check_choice("weighting", weighting, (None, "iso"))
+    params = dict(params or {})
+    if any(np.ndim(v) for v in params.values()):
+        # a batch: every design on the exact route, one by one
+        try:
+            shape = np.broadcast_shapes(*(np.shape(v) for v in params.values()))
+        except ValueError:
+            raise ParameterError("params", {k: np.shape(v) for k, v in params.items()},
+                                 "arrays do not broadcast together") from None
+        flat = {k: np.broadcast_to(np.asarray(v, dtype=float), shape).reshape(-1)
+                for k, v in params.items()}
+        size = int(np.prod(shape))
+        rows = [half_car_h2(car, {k: float(v[i]) for k, v in flat.items()}, road, method=method,
+                            points=points, weighting=weighting) for i in range(size)]
+        arr = np.array([r.as_array() for r in rows]).reshape(shape + (len(HALF_CAR_OUTPUTS),))
+        pts = {lab: np.array([r.points[lab] for r in rows]).reshape(shape) for lab in points or {}}
+        return HalfCarRMS(*[arr[..., i] for i in range(len(HALF_CAR_OUTPUTS))], points=pts,
+                          delay=rows[0].delay, method=method, weighting=weighting)
     body, front, rear = car.resolve(params)
     tau = (body["lf"] + body["lr"]) / road.v
     den, nf, nr = half_car_polynomials(car, body, front, rear, road, points=points)

@@ -20,6 +20,7 @@ import numbers
 import numpy as np
 
 from .design import DesignSpace
+from .halfcar import HALF_CAR_GOAL_OUTPUTS, HalfCar, HalfCarRMS
 from .errors import ParameterError, ParameterTypeError
 from .h2 import RMSResult, h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance  # noqa: F401 (doctest)
@@ -90,9 +91,13 @@ class Goal:
     ----------
     kind : {"eq11", "weighted", "constrained"}
     weights : tuple of float
-        Weights of (body acceleration, working space, tire load) for ``"weighted"``.
+        Weights of the outputs for ``"weighted"`` (the quarter car: body acceleration,
+        working space, tire load).
     index : str
-        The output minimized by ``"constrained"`` (one of :data:`OUTPUTS`).
+        The output minimized by ``"constrained"``.
+    outputs : tuple of str
+        The outputs the ratios stand for: :data:`OUTPUTS` for the quarter car,
+        :data:`isd_control.halfcar.HALF_CAR_GOAL_OUTPUTS` for the half car.
 
     Examples
     --------
@@ -105,32 +110,38 @@ class Goal:
     kind: str = "eq11"
     weights: tuple = (1.0, 1.0, 1.0)
     index: str = ""
+    outputs: tuple = OUTPUTS
 
     @classmethod
-    def parse(cls, spec):
+    def parse(cls, spec, outputs=OUTPUTS):
         """A Goal from ``"eq11"`` (or None), a mapping output -> weight, or one output name
-        (minimized subject to the other two not worse than passive)."""
+        (minimized subject to the others not worse than passive), over `outputs`."""
+        outputs = tuple(outputs)
+        ones = (1.0,) * len(outputs)
         if spec is None or (isinstance(spec, str) and spec == "eq11"):
-            return cls()
+            return cls("eq11", ones, "", outputs)
         if isinstance(spec, Goal):
+            if spec.outputs != outputs:
+                raise ParameterError("objective", spec.label, "is a goal over other outputs: "
+                                     f"{', '.join(spec.outputs)}; here {', '.join(outputs)}")
             return spec
         if isinstance(spec, str):
-            if spec not in OUTPUTS:
+            if spec not in outputs:
                 raise ParameterError("objective", spec, "must be 'eq11', one of "
-                                     f"{', '.join(OUTPUTS)} (minimized subject to the others "
+                                     f"{', '.join(outputs)} (minimized subject to the others "
                                      "not worse than passive), or a mapping output -> weight")
-            return cls("constrained", (1.0, 1.0, 1.0), spec)
+            return cls("constrained", ones, spec, outputs)
         if hasattr(spec, "items"):
             for key, w in spec.items():
-                if key not in OUTPUTS:
-                    raise ParameterError("objective", key, f"weights are keyed by {', '.join(OUTPUTS)}")
+                if key not in outputs:
+                    raise ParameterError("objective", key, f"weights are keyed by {', '.join(outputs)}")
                 if isinstance(w, bool) or not isinstance(w, numbers.Real) or not (
                         np.isfinite(w) and w >= 0):
                     raise ParameterError(f"objective[{key!r}]", w, "a weight is a finite number >= 0")
-            weights = tuple(float(spec.get(k, 0.0)) for k in OUTPUTS)
+            weights = tuple(float(spec.get(k, 0.0)) for k in outputs)
             if not any(weights):
                 raise ParameterError("objective", spec, "needs at least one weight > 0")
-            return cls("weighted", weights)
+            return cls("weighted", weights, "", outputs)
         raise ParameterTypeError("objective", spec, "must be 'eq11', an output name or a "
                                  "mapping output -> weight")
 
@@ -138,26 +149,28 @@ class Goal:
     def label(self):
         """str: a short description for reports."""
         if self.kind == "eq11":
-            return "eq. (11): sum of the three ratios to passive, punished where any > 1"
+            n = "three" if len(self.outputs) == 3 else str(len(self.outputs))
+            return f"eq. (11): sum of the {n} ratios to passive, punished where any > 1"
         if self.kind == "weighted":
-            return "weighted sum " + " + ".join(f"{w:g} {k}" for w, k in zip(self.weights, OUTPUTS) if w)
-        others = " and ".join(k for k in OUTPUTS if k != self.index)
+            return "weighted sum " + " + ".join(f"{w:g} {k}" for w, k in zip(self.weights, self.outputs) if w)
+        others = " and ".join(k for k in self.outputs if k != self.index)
         return f"minimize {self.index} subject to {others} not worse than passive"
 
     @property
     def constrained(self):
-        """ndarray of bool, shape (3,): the ratios held to <= 1 (punished above)."""
+        """ndarray of bool, one per output: the ratios held to <= 1 (punished above)."""
+        n = len(self.outputs)
         if self.kind == "eq11":
-            return np.ones(3, dtype=bool)
+            return np.ones(n, dtype=bool)
         if self.kind == "weighted":
-            return np.zeros(3, dtype=bool)
-        return np.array([k != self.index for k in OUTPUTS])
+            return np.zeros(n, dtype=bool)
+        return np.array([k != self.index for k in self.outputs])
 
     @property
     def smooth_weights(self):
-        """ndarray, shape (3,): J = smooth_weights @ ratios where no constraint is broken."""
+        """ndarray, one per output: J = smooth_weights @ ratios where no constraint is broken."""
         if self.kind == "constrained":
-            return np.array([float(k == self.index) for k in OUTPUTS])
+            return np.array([float(k == self.index) for k in self.outputs])
         return np.array(self.weights, dtype=float)
 
     def value(self, ratios):
@@ -285,9 +298,19 @@ class UnifiedObjective:
     limits: object = None
 
     def __post_init__(self):
-        car = as_car(self.layout)
+        half = isinstance(self.layout, HalfCar)
+        car = self.layout if half else as_car(self.layout)
         object.__setattr__(self, "layout", car)
         params = dict(self.params or {})
+        if half and self.weighting not in (None, "iso"):
+            raise ParameterError("weighting", self.weighting, "for the half car: None or 'iso' "
+                                 "(Wk for the vertical accelerations, We for pitch)")
+        if half and self.limits:
+            raise ParameterError("limits", self.limits, "load limits are for the quarter car's "
+                                 "strut (strut_loads); the half car has none yet")
+        if half and self.variables is None:
+            raise ParameterError("variables", None, "the half car needs variables= (for example "
+                                 "{'front_c': (0, 4000), 'rear_c': (0, 4000)}, or 'c' for both)")
         if self.variables is None:
             if "c" not in car.strut.symbols or "b" not in car.eccentric:
                 raise ParameterError("layout", car.name,
@@ -310,16 +333,23 @@ class UnifiedObjective:
         object.__setattr__(self, "space", space)
         object.__setattr__(self, "params", params)
         object.__setattr__(self, "bounds", space.bounds)
-        object.__setattr__(self, "goal", Goal.parse(self.goal))
+        object.__setattr__(self, "goal", Goal.parse(self.goal, self.outputs))
         if self.passive is None:
-            vehicle = {k: v for k, v in params.items() if k in ("ms", "mu", "k", "kt")}
-            ref = h2_rms("passive", {"c": PASSIVE_DAMPING, **vehicle}, self.road,
-                         weighting=self.weighting)
-        elif isinstance(self.passive, RMSResult):
+            if half:
+                # the passive half car: passive struts on both axles, the same body and springs
+                keep = set(HalfCar("passive", "passive").parameter_names) - {"front_c", "rear_c"}
+                vehicle = {k: v for k, v in car.expand(params).items() if k in keep}
+                ref = h2_rms(HalfCar("passive", "passive"), vehicle, self.road,
+                             weighting="iso" if self.weighting else None)
+            else:
+                vehicle = {k: v for k, v in params.items() if k in ("ms", "mu", "k", "kt")}
+                ref = h2_rms("passive", {"c": PASSIVE_DAMPING, **vehicle}, self.road,
+                             weighting=self.weighting)
+        elif isinstance(self.passive, (RMSResult, HalfCarRMS)):
             ref = self.passive
         else:
             raise ParameterTypeError("passive", self.passive, "must be an RMSResult")
-        arr = ref.as_array()
+        arr = self._select(ref)
         if not np.all(np.isfinite(arr) & (arr > 0)):
             raise ParameterError("passive", arr, "reference RMS values must be finite and > 0")
         object.__setattr__(self, "passive", ref)
@@ -423,8 +453,25 @@ class UnifiedObjective:
         else:
             raise ParameterError("X", None, "give designs X or params")
         rms = h2_rms(self.layout, {**self.params, **design}, self.road,
-                     weighting=self.weighting).as_array()
-        return rms / self.passive.as_array()
+                     weighting=self._weighting)
+        return self._select(rms) / self._select(self.passive)
+
+    @property
+    def outputs(self):
+        """tuple of str: the outputs the ratios stand for (the half car's six, or the three)."""
+        return HALF_CAR_GOAL_OUTPUTS if isinstance(self.layout, HalfCar) else OUTPUTS
+
+    @property
+    def _weighting(self):
+        if isinstance(self.layout, HalfCar):
+            return "iso" if self.weighting else None
+        return self.weighting
+
+    def _select(self, rms):
+        if isinstance(rms, HalfCarRMS):
+            return np.stack([np.asarray(getattr(rms, k), dtype=float) for k in
+                             HALF_CAR_GOAL_OUTPUTS], axis=-1)
+        return rms.as_array()
 
     @staticmethod
     def combine(ratios):

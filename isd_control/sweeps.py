@@ -26,6 +26,7 @@ from ._progress import Progress
 from .errors import ParameterError, ParameterTypeError, check_choice, check_count, check_path
 from .h2 import h2_rms
 from .layouts import as_car
+from .halfcar import HALF_CAR_OUTPUTS, HalfCar
 from .quarter_car import OUTPUTS
 from .road import ISO8608_CLASSES, RoadModel
 from .store import ChunkStore
@@ -86,10 +87,11 @@ class SweepResult:
 
 def _spec(car, base, axes, road, chunk_size):
     names = list(axes)
+    allowed = getattr(car, "variable_names", car.parameter_names)
     for name in names:
-        if name not in car.parameter_names and name not in ROAD_AXES:
+        if name not in allowed and name not in ROAD_AXES:
             raise ParameterError(name, axes[name], f"unknown sweep axis for layout {car.name!r}; "
-                                 f"allowed: {', '.join(car.parameter_names + ROAD_AXES)}")
+                                 f"allowed: {', '.join(allowed + ROAD_AXES)}")
     coords = {}
     for name, values in axes.items():
         if name == "road_class":
@@ -109,10 +111,11 @@ def _spec(car, base, axes, road, chunk_size):
         raise ParameterError("gq", axes["gq"], "give gq or road_class as an axis, not both")
     chunk_size = check_count("chunk_size", chunk_size, 1)
     # validate the base parameters and every axis value (each axis on its own)
-    car.resolve(base)
+    check = {"scalar": False} if isinstance(car, HalfCar) else {}
+    car.resolve(base, **check)
     for k, v in coords.items():
         if k not in ROAD_AXES:
-            car.resolve({**base, k: v})
+            car.resolve({**base, k: v}, **check)
         elif k != "road_class":
             RoadModel(**{"gq" if k == "gq" else "v": float(np.min(v))})
     return {"names": names, "coords": coords, "base": dict(base), "road": road,
@@ -128,7 +131,8 @@ def _evaluate_chunk(spec, start, stop):
     road_keys = [n for n in names if n in ROAD_AXES]
     params = {**spec["base"], **{n: point[n] for n in names if n not in ROAD_AXES}}
     extra = _reported_inertances(car, spec["base"], names)
-    out = np.empty((stop - start, len(OUTPUTS) + len(extra)))
+    outputs = _outputs(car)
+    out = np.empty((stop - start, len(outputs) + len(extra)))
     base_road = spec["road"]
     if road_keys:
         combos = np.stack([point[n] for n in road_keys], axis=1)
@@ -148,17 +152,24 @@ def _evaluate_chunk(spec, start, stop):
             road = RoadModel(gq=fields["gq"], v=fields["v"], n0=base_road.n0,
                              cutoff=base_road.cutoff, gain=base_road.gain)
         sub = {k: (v[rows] if np.ndim(v) else v) for k, v in params.items()}
-        out[rows, :len(OUTPUTS)] = h2_rms(car, sub, road, weighting=spec.get("weighting")
+        out[rows, :len(outputs)] = h2_rms(car, sub, road, weighting=spec.get("weighting")
                                           ).as_array().reshape(len(rows), -1)
     if extra:
         full = car.resolve(params)
         for j, b in enumerate(extra):
-            out[:, len(OUTPUTS) + j] = np.broadcast_to(full[b], (stop - start,))
+            out[:, len(outputs) + j] = np.broadcast_to(full[b], (stop - start,))
     return out
+
+
+def _outputs(car):
+    """The quantities h2_rms gives for this car (the half car's eight, or the three)."""
+    return HALF_CAR_OUTPUTS if isinstance(car, HalfCar) else OUTPUTS
 
 
 def _reported_inertances(car, base, names):
     """Eccentric inertances computed from swept or fixed geometry (not given directly)."""
+    if isinstance(car, HalfCar):
+        return []                 # the half car's inertances stay with its struts' parameters
     return [b for b in car.eccentric if b not in base and b not in names]
 
 
@@ -198,13 +209,14 @@ def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=Non
     >>> res.dims, res.shape, sorted(res.data)
     (('e', 'p'), (5, 3), ['b', 'body_acceleration', 'dynamic_tire_load', 'suspension_working_space'])
     """
-    car = as_car(layout)
+    car = layout if isinstance(layout, HalfCar) else as_car(layout)
     if not axes:
         raise ParameterError("axes", None, "give at least one axis, e.g. e=np.linspace(0, 0.1, 11)")
     road = road if road is not None else RoadModel()
     if weighting is not None:
         from .comfort import WEIGHTINGS
-        check_choice("weighting", weighting, tuple(WEIGHTINGS))
+        check_choice("weighting", weighting, ("iso",) if isinstance(car, HalfCar)
+                     else tuple(WEIGHTINGS))
     spec = _spec(car, dict(base_params or {}), axes, road, chunk_size)
     spec["weighting"] = weighting
     shape = tuple(len(spec["coords"][n]) for n in spec["names"])
@@ -322,13 +334,15 @@ def _assemble(spec, shape, bounds, results, st):
 
 
 def _quantities(spec):
-    return list(OUTPUTS) + _reported_inertances(spec["car"], spec["base"], spec["names"])
+    return list(_outputs(spec["car"])) + _reported_inertances(spec["car"], spec["base"],
+                                                               spec["names"])
 
 
 def _description(spec, names):
     """Everything that changes a sweep's values (keep complete as options are added)."""
     car, road = spec["car"], spec["road"]
-    return {"strut": repr(car.strut), "defaults": [list(d) for d in car.defaults],
+    strut = repr(car) if isinstance(car, HalfCar) else repr(car.strut)
+    return {"strut": strut, "defaults": [list(d) for d in car.defaults],
             "eccentric": list(car.eccentric), "axes": spec["names"],
             "coords": {k: v.tolist() for k, v in spec["coords"].items()},
             "base": {k: np.asarray(v).tolist() for k, v in spec["base"].items()},

@@ -156,3 +156,51 @@ def test_h2_rms_accepts_the_half_car():
     # the strut parameters reach their strut: front_c changes the front working space most
     c = isd.h2_rms(car, {"front_c": 3000.0})
     assert c.front_suspension_working_space < a.front_suspension_working_space
+
+
+def test_sweep_over_the_half_car_is_h2_at_every_point():
+    car = HalfCar("series", "series")
+    c = np.array([600.0, 2500.0])
+    s = isd.sweep(car, {"rear_e": 0.03}, front_c=c, v=[12.0, 25.0])
+    assert s.shape == (2, 2) and sorted(s.data) == sorted(HALF_CAR_OUTPUTS)
+    for i, ci in enumerate(c):
+        for j, v in enumerate((12.0, 25.0)):
+            ref = isd.h2_rms(car, {"rear_e": 0.03, "front_c": float(ci)}, isd.RoadModel(v=v))
+            for k in HALF_CAR_OUTPUTS:
+                assert s[k][i, j] == pytest.approx(getattr(ref, k), rel=1e-13)
+
+
+def test_tied_parameters_set_both_axles():
+    car = HalfCar("series", "series")
+    a = isd.h2_rms(car, {"c": 1500.0, "e": 0.03})
+    b = isd.h2_rms(car, {"front_c": 1500.0, "rear_c": 1500.0, "front_e": 0.03, "rear_e": 0.03})
+    np.testing.assert_array_equal(a.as_array(), b.as_array())
+    with pytest.raises(isd.ParameterError, match="not both"):
+        isd.h2_rms(car, {"c": 1500.0, "front_c": 1000.0})
+
+
+@pytest.mark.slow
+def test_optimize_the_half_car_tied_and_together():
+    # eq. (11)-style over the half car's six ratios against the passive half car: the passive
+    # struts on both axles score exactly 6; tied series struts do better
+    car = HalfCar("series", "series")
+    lo, hi = isd.UnifiedObjective("series").b_range
+    res = isd.optimize(car, variables={"c": (0.0, 4000.0), "b": (lo, hi)}, algorithm="de",
+                       seed=0, pop_size=12, stall_generations=8)
+    from isd_control.halfcar import HALF_CAR_GOAL_OUTPUTS
+    assert sorted(res.params) == ["b", "c"] and list(res.ratios) == list(HALF_CAR_GOAL_OUTPUTS)
+    tied = res.certificate                   # the short DE is a smoke run; the certificate counts
+    assert tied.feasible and tied.objective < 6.0 and res.objective >= tied.objective - 1e-9
+    # independent: J recomputed from h2_rms of both cars at the optimum
+    r = isd.h2_rms(car, tied.params)
+    p = isd.h2_rms(HalfCar("passive", "passive"))
+    ratios = np.array([getattr(r, k) / getattr(p, k) for k in HALF_CAR_GOAL_OUTPUTS])
+    assert tied.objective == pytest.approx(float(isd.Goal.parse(
+        None, HALF_CAR_GOAL_OUTPUTS).value(ratios)), rel=1e-12)
+    passive = isd.UnifiedObjective(HalfCar("passive", "passive"), variables={"c": (900.0, 1100.0)})
+    assert float(passive(params={"c": 1000.0})) == pytest.approx(6.0, rel=1e-12)
+    # front and rear apart can only do as well or better than tied (a larger space)
+    apart = isd.certify(isd.UnifiedObjective(car, variables={
+        "front_c": (0.0, 4000.0), "rear_c": (0.0, 4000.0), "front_b": (lo, hi), "rear_b": (lo, hi)}),
+        n_starts=4, n_samples=256)
+    assert apart.objective <= tied.objective + 1e-6
