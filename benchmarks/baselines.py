@@ -5,7 +5,9 @@ alone: transfer-function algebra for the series layout, ``minreal`` and one
 ``control.norm`` call per output. It is the named baseline of the benchmarks.
 ``lyapunov_rms`` is this package's state space with ``control.lyap`` and nothing else;
 ``loop_monte_carlo`` is the Monte Carlo of version 0.1.0 (a Python loop keeping every
-state), the baseline of the streaming simulation.
+state), the baseline of the streaming simulation. ``half_car_integral_rms`` is the half
+car's frequency-integral route (the delay by QUADPACK's Fourier integrals), the baseline
+of the exact delayed-road H2 (and its independent check in tests/test_halfcar.py).
 """
 
 import warnings
@@ -73,3 +75,33 @@ def loop_monte_carlo(layout, params=None, road=None, duration=200.0, dt=0.01, *,
         x[k] = x[k - 1] @ PhiT + noise[k - 1]
     y = x @ C.T
     return np.sqrt(np.mean(y ** 2, axis=(0, 1)))
+
+
+def half_car_integral_rms(car, params=None, road=None):
+    """The half car's eight RMS values by (1/π) ∫ |G_f + G_r e^{-jωτ}|² dω.
+
+    Split as |G_f|² + |G_r|² (plain adaptive quadrature) plus 2 Re(G_f conj(G_r) e^{jωτ})
+    = 2 [Re P cos ωτ - Im P sin ωτ], by QUADPACK's Fourier integrals on [0, ∞): the delay
+    exact, no rational approximation.
+    """
+    import numpy as np
+    from scipy.integrate import quad
+    from isd_control.halfcar import HALF_CAR_OUTPUTS, half_car_polynomials
+    road = road if road is not None else isd.RoadModel()
+    body, front, rear = car.resolve(params)
+    tau = (body["lf"] + body["lr"]) / road.v
+    den, nf, nr = half_car_polynomials(car, body, front, rear, road)
+    out = []
+    for k in range(len(HALF_CAR_OUTPUTS)):
+        def parts(w, k=k):
+            s = 1j * w
+            d = np.polyval(den, s)
+            gf, gr = np.polyval(nf[k], s) / d, np.polyval(nr[k], s) / d
+            return abs(gf) ** 2 + abs(gr) ** 2, gf * np.conj(gr)
+        edges = [0.0, 1.0, 5.0, 20.0, 60.0, 200.0, 2000.0, 2e4, np.inf]
+        plain = sum(quad(lambda w: parts(w)[0], a, b, limit=400, epsabs=0, epsrel=1e-12)[0]
+                    for a, b in zip(edges, edges[1:]))
+        cos = quad(lambda w: parts(w)[1].real, 0, np.inf, weight="cos", wvar=tau, limlst=200)[0]
+        sin = quad(lambda w: parts(w)[1].imag, 0, np.inf, weight="sin", wvar=tau, limlst=200)[0]
+        out.append(np.sqrt((plain + 2 * (cos - sin)) / np.pi))
+    return np.array(out)

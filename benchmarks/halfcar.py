@@ -16,33 +16,14 @@ import os
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
+import sys
 import time
 
 import numpy as np
-from scipy.integrate import quad
 
-import isd_control as isd
-from isd_control.halfcar import HALF_CAR_OUTPUTS, half_car_polynomials
-
-
-def integral_rms(car, params, road):
-    body, front, rear = car.resolve(params)
-    tau = (body["lf"] + body["lr"]) / road.v
-    den, nf, nr = half_car_polynomials(car, body, front, rear, road)
-    out = []
-    for k in range(len(HALF_CAR_OUTPUTS)):
-        def parts(w, k=k):
-            s = 1j * w
-            d = np.polyval(den, s)
-            gf, gr = np.polyval(nf[k], s) / d, np.polyval(nr[k], s) / d
-            return abs(gf) ** 2 + abs(gr) ** 2, gf * np.conj(gr)
-        edges = [0.0, 1.0, 5.0, 20.0, 60.0, 200.0, 2000.0, 2e4, np.inf]
-        plain = sum(quad(lambda w: parts(w)[0], a, b, limit=400, epsabs=0, epsrel=1e-12)[0]
-                    for a, b in zip(edges, edges[1:]))
-        cos = quad(lambda w: parts(w)[1].real, 0, np.inf, weight="cos", wvar=tau, limlst=200)[0]
-        sin = quad(lambda w: parts(w)[1].imag, 0, np.inf, weight="sin", wvar=tau, limlst=200)[0]
-        out.append(np.sqrt((plain + 2 * (cos - sin)) / np.pi))
-    return np.array(out)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import isd_control as isd  # noqa: E402
+from baselines import half_car_integral_rms  # noqa: E402
 
 
 def main():
@@ -61,7 +42,7 @@ def main():
         isd.h2_rms(car, p)
     t_batch = (time.perf_counter() - t0) / len(designs)
     t0 = time.perf_counter()
-    ref = integral_rms(car, None, road)
+    ref = half_car_integral_rms(car, None, road)
     t_int = time.perf_counter() - t0
     print("| route | per design | speed-up vs integral | max rel. diff to integral |")
     print("|---|---:|---:|---:|")

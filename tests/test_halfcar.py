@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-from scipy.integrate import quad
 
 import isd_control as isd
 from isd_control.halfcar import (HALF_CAR_DEFAULTS, HALF_CAR_OUTPUTS, HalfCar, half_car_h2,
@@ -37,26 +36,17 @@ def test_heave_and_pitch_depend_on_the_delay_even_when_decoupled():
     assert abs(a.pitch_acceleration / b.pitch_acceleration - 1) > 0.01
 
 
-def _integral(car, params, road, k):
-    """(1/π) ∫ |G_f + G_r e^{-jωτ}|² dω split as |G_f|² + |G_r|² (plain quadrature) plus
-    2 Re(G_f conj(G_r) e^{jωτ}) = 2 [Re P cos ωτ - Im P sin ωτ], by QUADPACK's Fourier
-    integrals on [0, ∞) (weights cos and sin): the delay exact, no rational approximation."""
-    body, front, rear = car.resolve(params)
-    tau = (body["lf"] + body["lr"]) / road.v
-    den, nf, nr = half_car_polynomials(car, body, front, rear, road)
-
-    def parts(w):
-        s = 1j * w
-        d = np.polyval(den, s)
-        gf, gr = np.polyval(nf[k], s) / d, np.polyval(nr[k], s) / d
-        return abs(gf) ** 2 + abs(gr) ** 2, gf * np.conj(gr)
-
-    edges = [0.0, 1.0, 5.0, 20.0, 60.0, 200.0, 2000.0, 2e4, np.inf]
-    plain = sum(quad(lambda w: parts(w)[0], a, b, limit=400, epsabs=0, epsrel=1e-12)[0]
-                for a, b in zip(edges, edges[1:]))
-    cos = quad(lambda w: parts(w)[1].real, 0, np.inf, weight="cos", wvar=tau, limlst=200)[0]
-    sin = quad(lambda w: parts(w)[1].imag, 0, np.inf, weight="sin", wvar=tau, limlst=200)[0]
-    return (plain + 2 * (cos - sin)) / np.pi
+def _integral_rms(car, params, road):
+    """The frequency-integral route (benchmarks/baselines.py, also the benchmark's baseline)."""
+    import os
+    import sys
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                    "benchmarks"))
+    try:
+        from baselines import half_car_integral_rms
+    finally:
+        sys.path.pop(0)
+    return half_car_integral_rms(car, params, road)
 
 
 @pytest.mark.parametrize("layouts", [("passive", "passive"), ("series", "parallel")])
@@ -64,10 +54,11 @@ def test_exact_delay_against_the_frequency_integral(layouts):
     car = HalfCar(*layouts)
     road = isd.RoadModel()
     r = half_car_h2(car, road=road).as_array()
+    ref = _integral_rms(car, None, road)
     for k in range(len(HALF_CAR_OUTPUTS)):
-        # quad to 1e-12 per piece; the tail beyond 2e5 rad/s is far below 1e-8 of the total
-        assert np.sqrt(_integral(car, None, road, k)) == pytest.approx(r[k], rel=1e-6), \
-            HALF_CAR_OUTPUTS[k]
+        # quad to 1e-12 per piece, the Fourier parts by QUADPACK's QAWF: 1e-6 is the route's
+        # own accuracy (measured agreement 2e-7)
+        assert ref[k] == pytest.approx(r[k], rel=1e-6), HALF_CAR_OUTPUTS[k]
 
 
 def test_pade_route_converges_to_the_exact_value():
