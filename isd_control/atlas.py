@@ -27,8 +27,8 @@ import zlib
 import numpy as np
 
 from ._progress import Progress
-from .errors import (AccuracyWarning, ParameterError, ParameterTypeError, check_choice,
-                     check_count, check_seed)
+from .comfort import check_weighting
+from .errors import AccuracyWarning, ParameterError, ParameterTypeError, check_count, check_seed
 from .h2 import h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .loads import FLYWHEEL_QUANTITIES
@@ -497,9 +497,7 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
     seed = check_seed("seed", seed, generator=False)
     seed = 0 if seed is None else seed
     Goal.parse(objective)                              # errors before any work
-    if weighting is not None:
-        from .comfort import WEIGHTINGS
-        check_choice("weighting", weighting, tuple(WEIGHTINGS))
+    check_weighting(weighting)
     params = dict(params or {})
     rng = _bounds(bounds, params)
     structures = [s for n in range(1, max_elements + 1)

@@ -21,7 +21,7 @@ import numpy as np
 
 from .errors import ParameterError, check_choice
 
-__all__ = ["WEIGHTINGS", "weighting_filter", "weighting_coefficients", "COMFORT_BANDS",
+__all__ = ["WEIGHTINGS", "check_weighting", "weighting_filter", "weighting_coefficients", "COMFORT_BANDS",
            "comfort_reaction", "VibrationDose", "vibration_dose", "RecordComfort",
            "record_comfort"]
 
@@ -42,6 +42,19 @@ COMFORT_BANDS = (("not uncomfortable", 0.0, 0.315),
                  ("uncomfortable", 0.8, 1.6),
                  ("very uncomfortable", 1.25, 2.5),
                  ("extremely uncomfortable", 2.0, np.inf))
+
+
+def check_weighting(weighting):
+    """`weighting` if it is None or one of :data:`WEIGHTINGS`, else a named error.
+
+    Examples
+    --------
+    >>> check_weighting("Wk"), check_weighting(None)
+    ('Wk', None)
+    """
+    if weighting is not None:
+        check_choice("weighting", weighting, tuple(WEIGHTINGS))
+    return weighting
 
 
 def weighting_coefficients(name):

@@ -14,7 +14,8 @@ import numpy as np
 import scipy.optimize
 
 from . import _poly
-from .errors import ParameterError, check_choice, check_count, check_positive
+from .comfort import check_weighting
+from .errors import ParameterError, check_count, check_positive
 from .layouts import as_car
 from .network import Damper, Parallel, Series
 from .quarter_car import OUTPUTS, QuarterCar
@@ -117,17 +118,10 @@ def frequency_response(layout, params=None, omega=None, *, hz=False, weighting=N
     car = as_car(layout)
     values = car.resolve(params)
     w = _omega_grid(omega, hz)
-    den, nums = car.polynomials(values, input="displacement", weighting=_weighting(weighting))
+    den, nums = car.polynomials(values, input="displacement", weighting=check_weighting(weighting))
     s = 1j * w
     d = _polyval(den, s)
     return FrequencyResponse(w, {k: _polyval(n, s) / d for k, n in zip(OUTPUTS, nums)}, car.name)
-
-
-def _weighting(weighting):
-    if weighting is not None:
-        from .comfort import WEIGHTINGS
-        check_choice("weighting", weighting, tuple(WEIGHTINGS))
-    return weighting
 
 
 def _polyval(p, s):
@@ -296,7 +290,7 @@ def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000
     if np.ndim(f_min) or np.ndim(f_max) or f_max <= f_min:
         raise ParameterError("f_max", f_max, f"must be a number above f_min = {f_min} Hz")
     n_grid = check_count("n_grid", n_grid, 16)
-    den, nums = car.polynomials(values, input="displacement", weighting=_weighting(weighting))
+    den, nums = car.polynomials(values, input="displacement", weighting=check_weighting(weighting))
     fn = natural_frequencies(car, params)
     split = np.sqrt(fn[0] * fn[-1]) if fn.size >= 2 else np.sqrt(f_min * f_max)
     if not f_min < split < f_max:

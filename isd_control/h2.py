@@ -25,6 +25,7 @@ import numpy as np
 
 from . import _poly
 from .halfcar import HalfCar, half_car_h2
+from .comfort import check_weighting
 from .errors import ParameterError, ParameterTypeError, check_choice
 from .layouts import as_car
 from .quarter_car import OUTPUT_UNITS, OUTPUTS
@@ -816,10 +817,7 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
         road = _DEFAULT_ROAD
     elif not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
-    if weighting is not None:
-        from .comfort import WEIGHTINGS
-        check_choice("weighting", weighting, (None,) + tuple(WEIGHTINGS))
-    w = weighting
+    w = check_weighting(weighting)
     values = car.resolve(params)
     if method == "fast" and all(type(v) is float for v in values.values()):
         lean = _lean_scalar(car, values, road) if w is None else None

@@ -23,6 +23,7 @@ import numpy as np
 
 from ._io import nearest_existing
 from ._progress import Progress
+from .comfort import check_weighting
 from .errors import ParameterError, ParameterTypeError, check_choice, check_count, check_path
 from .h2 import h2_rms
 from .layouts import as_car
@@ -213,10 +214,10 @@ def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=Non
     if not axes:
         raise ParameterError("axes", None, "give at least one axis, e.g. e=np.linspace(0, 0.1, 11)")
     road = road if road is not None else RoadModel()
-    if weighting is not None:
-        from .comfort import WEIGHTINGS
-        check_choice("weighting", weighting, ("iso",) if isinstance(car, HalfCar)
-                     else tuple(WEIGHTINGS))
+    if isinstance(car, HalfCar):
+        check_choice("weighting", weighting, (None, "iso"))
+    else:
+        check_weighting(weighting)
     spec = _spec(car, dict(base_params or {}), axes, road, chunk_size)
     spec["weighting"] = weighting
     shape = tuple(len(spec["coords"][n]) for n in spec["names"])

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from .comfort import check_weighting
 from .errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_finite,
                      check_positive, check_seed)
 from .h2 import RMSResult
@@ -30,13 +31,6 @@ __all__ = ["Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteC
            "stream_outputs", "STREAM_CHUNK"]
 
 _DEFAULT_ROAD = RoadModel()
-
-
-def _weighting(weighting):
-    if weighting is not None:
-        from .comfort import WEIGHTINGS
-        check_choice("weighting", weighting, tuple(WEIGHTINGS))
-    return weighting
 
 
 def _joint_system(designs, road, weighting=None):
@@ -181,7 +175,7 @@ def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replic
     for name in keep:
         check_choice("outputs", name, OUTPUTS)
     decimate = check_count("decimate", decimate, 1)
-    A, B, C = _joint_system(designs, road, _weighting(weighting))
+    A, B, C = _joint_system(designs, road, check_weighting(weighting))
     duration, dt = _check_timing(duration, dt, A, designs)
     seed = check_seed("seed", seed)
     if n_replicates is not None:
@@ -493,7 +487,7 @@ def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, 
     if not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
     designs = [(car.name, car, params)]
-    A, B, C = _joint_system(designs, road, _weighting(weighting))
+    A, B, C = _joint_system(designs, road, check_weighting(weighting))
     duration, dt = _check_timing(duration, dt, A, designs)
     seed = check_seed("seed", seed)
     n_t = int(np.floor(duration / dt + 1e-9)) + 1
