@@ -19,7 +19,7 @@ Structures are independent: they run in this process or on a Dask cluster
 from the atlas seed and its name).
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 import time
 import warnings
 import zlib
@@ -32,8 +32,8 @@ from .errors import AccuracyWarning, ParameterError, ParameterTypeError, check_c
 from .h2 import h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .loads import FLYWHEEL_QUANTITIES
-from .objective import Goal, UnifiedObjective, equivalent_geometries
-from .paper_data import PAPER_BOUNDS, PASSIVE_DAMPING
+from .objective import Goal, UnifiedObjective, equivalent_geometries, passive_reference
+from .paper_data import PAPER_BOUNDS
 from .quarter_car import OUTPUTS
 from .structures import OPEN, SHORT, Structure, compact_name, enumerate_networks, reduce_tree
 
@@ -315,9 +315,8 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
         design, J = dict(res.params), res.objective
     full = {**params, **design}
     rms = h2_rms(car, full, road, weighting=weighting)
-    passive = _passive(params, road, weighting)
-    judged = UnifiedObjective(car, params, passive, road, None, variables, objective, weighting,
-                              limits).assess(params=design)
+    goal = UnifiedObjective(car, params, None, road, None, variables, objective, weighting, limits)
+    judged = goal.assess(params=design)
     ratios = judged.ratios
     fast = rms.as_array()
     control_error, reference = 0.0, "control"
@@ -332,16 +331,14 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
             ctrl = h2_rms(car, full, road, method="exact", weighting=weighting).as_array()
         control_error = float(np.max(np.abs(ctrl - fast) / fast))
     at = []
-    for p in variables:
-        lo, hi = variables[p]
-        v = design[p]
-        span = (np.log(hi) - np.log(lo)) if lo > 0 and hi / lo >= 10 else hi - lo
-        dist_lo = (np.log(v) - np.log(lo)) if lo > 0 and hi / lo >= 10 else v - lo
-        dist_hi = (np.log(hi) - np.log(v)) if lo > 0 and hi / lo >= 10 else hi - v
-        if span > 0 and dist_lo <= AT_BOUND * span:
-            at.append(f"{p} = {'0' if lo == 0 else 'lower'}")
-        elif span > 0 and dist_hi <= AT_BOUND * span:
-            at.append(f"{p} = upper")
+    space = goal.space                           # the optimizer's scales (log where they span)
+    Z = space.to_internal([design[v.name] for v in space.variables])
+    for v, z, zlo, zhi in zip(space.variables, Z, *space.internal_bounds):
+        span = zhi - zlo
+        if span > 0 and z - zlo <= AT_BOUND * span:
+            at.append(f"{v.name} = {'0' if v.lower == 0 else 'lower'}")
+        elif span > 0 and zhi - z <= AT_BOUND * span:
+            at.append(f"{v.name} = upper")
     geometry = {}
     m = params.get("m", FLYWHEEL_MASS)
     r = params.get("r", FLYWHEEL_RADIUS)
@@ -355,12 +352,6 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
                       bool(judged.feasible), float(res.objective - cert.objective),
                       int(res.n_evaluations + cert.n_evaluations), time.perf_counter() - t0,
                       control_error, reference, tuple(at))
-
-
-def _passive(params, road, weighting):
-    """The reference of every ratio: the passive car (c = 1000 N s/m) on the same vehicle."""
-    vehicle = {k: v for k, v in params.items() if k in ("ms", "mu", "k", "kt")}
-    return h2_rms("passive", {"c": PASSIVE_DAMPING, **vehicle}, road, weighting=weighting)
 
 
 def _lossless(structure, car, variables, params, road, weighting, t0):
@@ -521,16 +512,19 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
             bar.update(f"{done}/{len(structures)} structures on the cluster, "
                        f"{bar.elapsed:.1f} s", final=done == len(structures))
     J_of = {e.name: e.objective for e in results}
-    results = [e if e.reduction else _with(e, *_reduction(e, J_of)) for e in results]
+    for i, e in enumerate(results):
+        if not e.reduction:                  # a lossless structure already says why
+            to, why = _reduction(e, J_of)
+            results[i] = replace(e, reduces_to=to, reduction=why)
     groups = _group(results)
     for g_id, members in enumerate(sorted(groups, key=lambda g: min(results[i].objective
                                                                    for i in g))):
         leader = min(members, key=lambda i: (results[i].n_elements, results[i].objective))
         for i in members:
             lead = results[leader].name if len(members) > 1 else ""
-            results[i] = _with_group(results[i], g_id, lead)
+            results[i] = replace(results[i], group=g_id, group_leader=lead)
     ranked = tuple(sorted(results, key=lambda e: (e.objective, e.n_elements, e.name)))
-    passive = _passive(params, road, weighting).as_dict()
+    passive = passive_reference(params, road, weighting).as_dict()
     settings = {"max_elements": max_elements, "max_inerters": max_inerters,
                 "objective": Goal.parse(objective).label, "weighting": weighting,
                 "limits": dict(limits or {}),
@@ -564,13 +558,3 @@ def _paper_route(objective, bounds, rng, params, road, weighting=None, limits=No
                                         weighting, apply))
         out[layout] = {"J": cert.objective, "feasible": cert.feasible, "params": cert.params}
     return out
-
-
-def _with(entry, reduces_to, reduction):
-    from dataclasses import replace
-    return replace(entry, reduces_to=reduces_to, reduction=reduction)
-
-
-def _with_group(entry, group, leader):
-    from dataclasses import replace
-    return replace(entry, group=group, group_leader=leader)

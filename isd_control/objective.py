@@ -28,7 +28,7 @@ from .layouts import as_car
 from .paper_data import PAPER_BOUNDS, PUNISHMENT
 from .quarter_car import OUTPUTS, PASSIVE_DAMPING
 
-__all__ = ["UnifiedObjective", "Goal", "Assessment", "GOAL_KINDS", "FEASIBILITY_TOL", "equivalent_geometries", "check_bounds",
+__all__ = ["UnifiedObjective", "Goal", "Assessment", "passive_reference", "GOAL_KINDS", "FEASIBILITY_TOL", "equivalent_geometries", "check_bounds",
            "pymoo_problem", "VARIABLES"]
 
 #: The design variables of the paper's layouts, in the order of X.
@@ -207,6 +207,29 @@ class Goal:
         return np.max(np.where(mask, R, -np.inf), axis=-1)
 
 
+def passive_reference(params=None, road=None, weighting=None):
+    """The reference of every ratio: the passive car (c = 1000 N s/m, inferred) on the same
+    vehicle (``ms, mu, k, kt`` taken from `params`, the rest ignored).
+
+    Parameters
+    ----------
+    params : mapping, optional
+    road : RoadModel, optional
+    weighting : {None, "Wk", "Wd", "We"}
+
+    Returns
+    -------
+    RMSResult
+
+    Examples
+    --------
+    >>> round(passive_reference({"c": 5000.0, "b": 300.0}).body_acceleration, 4)
+    1.3217
+    """
+    vehicle = {k: v for k, v in dict(params or {}).items() if k in ("ms", "mu", "k", "kt")}
+    return h2_rms("passive", {"c": PASSIVE_DAMPING, **vehicle}, road, weighting=weighting)
+
+
 @dataclass(frozen=True)
 class Assessment:
     """Designs judged by an objective (:meth:`UnifiedObjective.assess`).
@@ -342,9 +365,7 @@ class UnifiedObjective:
                 ref = h2_rms(HalfCar("passive", "passive"), vehicle, self.road,
                              weighting="iso" if self.weighting else None)
             else:
-                vehicle = {k: v for k, v in params.items() if k in ("ms", "mu", "k", "kt")}
-                ref = h2_rms("passive", {"c": PASSIVE_DAMPING, **vehicle}, self.road,
-                             weighting=self.weighting)
+                ref = passive_reference(params, self.road, self.weighting)
         elif isinstance(self.passive, (RMSResult, HalfCarRMS)):
             ref = self.passive
         else:
