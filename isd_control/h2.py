@@ -30,6 +30,7 @@ from .errors import ParameterError, ParameterTypeError, check_choice
 from .layouts import as_car
 from .quarter_car import OUTPUT_UNITS, OUTPUTS
 from .road import RoadModel
+from ._compiled import workspace
 
 __all__ = ["RMSResult", "h2_rms", "h2_variance_statespace", "h2_variance_polynomial",
            "variance_from_polynomials", "variances_checked", "variance_exact",
@@ -76,6 +77,16 @@ class RMSResult:
     layout: str = ""
     method: str = ""
     weighting: object = None
+
+    @classmethod
+    def _of_floats(cls, ba, sws, dtl, layout, weighting):
+        """The fast method's result of one design, without the dataclass' per-field setattr
+        (the lean route's constructor: the same object, a third of the cost)."""
+        r = object.__new__(cls)
+        r.__dict__.update(body_acceleration=ba, suspension_working_space=sws,
+                          dynamic_tire_load=dtl, layout=layout, method="fast",
+                          weighting=weighting)
+        return r
 
     def as_dict(self):
         """The three RMS values keyed by :data:`isd_control.OUTPUTS`."""
@@ -269,9 +280,7 @@ def variances_checked(den, nums, *, defer=False):
         if margin >= MARGIN_TOL and not margin < 1.0 / COND_SAFE:
             return out, False
         return out, bool(not margin >= MARGIN_TOL or _moved(den, nums, out))
-    with np.errstate(invalid="ignore"):
-        near = ~(np.abs(margin) >= MARGIN_TOL)         # undecided sign (NaN counts as near)
-        check = stable & ~near & (margin < 1.0 / COND_SAFE)
+    near, check = _triage(stable, margin)
     if defer:
         return out, near, check
     if not np.any(check):
@@ -280,6 +289,15 @@ def variances_checked(den, nums, *, defer=False):
     at = np.nonzero(check)                     # rerun only the entries to check
     suspect[at] = _recheck(den, nums, out, at, np.shape(stable))
     return out, suspect
+
+
+def _triage(stable, margin):
+    """Per entry of a batch: the sign of a pivot undecided (near), or pivots cancelling
+    enough for the rounding check (check)."""
+    with np.errstate(invalid="ignore"):
+        near = ~(np.abs(margin) >= MARGIN_TOL)         # undecided sign (NaN counts as near)
+        check = stable & ~near & (margin < 1.0 / COND_SAFE)
+    return near, check
 
 
 #: Sign patterns of the rounding-level perturbations (fixed, so results are reproducible):
@@ -715,12 +733,12 @@ def _exact_fallback(car, values, road, weighting=None):
     return v
 
 
-def _lean_scalar(car, values, road):
+def _lean_scalar(car, values, road, weighting=None):
     """One design on the car's compiled evaluator, where it applies and float64 vouches for
     the result (else None: the general route decides)."""
     if not road.pole > 0.0:
         return None
-    names, f = car.scalar_evaluator
+    names, f = car.scalar_evaluator if weighting is None else car.compiled(weighting=weighting)
     args = [values[k] for k in names]
     if 0.0 in args:                       # a zero element changes the structure
         return None
@@ -740,7 +758,50 @@ def _lean_scalar(car, values, road):
                         return None
     elif not margin <= -MARGIN_TOL:        # sign of a failing pivot not decided
         return None
-    return RMSResult(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]), car.name, "fast")
+    return RMSResult._of_floats(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]),
+                                car.name, weighting)
+
+
+def _compiled_chunk(car, fixed, varying, road, weighting):
+    """A chunk of designs on the car's compiled batch evaluator.
+
+    `fixed`: the values common to the chunk (floats); `varying`: the others (arrays of
+    the chunk's length). Returns the variances (3, n), whether an entry's pivots are
+    undecided and whether it needs the rounding check; None where the evaluator does not
+    apply (a zero value, no low-cut road pole, an entry outside the common case).
+    """
+    if not varying or not road.pole > 0.0 or 0.0 in fixed.values():
+        return None
+    for v in varying.values():
+        if not v.all():                        # a zero element changes the structure
+            return None
+    names, f = car.compiled(varying, weighting=weighting)
+    n = len(next(iter(varying.values())))
+    out, margin = np.empty((len(OUTPUTS), n)), np.empty(n)
+    args = [varying[k] if k in varying else fixed[k] for k in names]
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+        if f(*args, road.pole, road.noise_gain, out, margin, workspace(f.n_rows, n)) is None:
+            return None
+    near, check = _triage(True, margin)
+    return out, near, check
+
+
+def _recheck_compiled(car, fixed, varying, idx, out, road, weighting):
+    """The rounding check of the entries `idx` on the compiled evaluator with perturbed
+    coefficients (the same reruns as _moved, stacked); None where it does not apply."""
+    names, f = car.compiled(varying, weighting=weighting, bumped=True)
+    m, n_pat = idx.size, _SIGNS.shape[0]
+    args = [np.tile(varying[k][idx], n_pat) if k in varying else fixed[k] for k in names]
+    fb = np.repeat(np.array(_bump_factors(f.n_coefficients)).T, m, axis=1)   # (coeffs, n_pat m)
+    alt, margin = np.empty((len(OUTPUTS), n_pat * m)), np.empty(n_pat * m)
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+        if f(*args, road.pole, road.noise_gain, alt, margin, workspace(f.n_rows, n_pat * m),
+             fb) is None:
+            return None
+        ref = out[:, idx][:, None, :]
+        got = alt.reshape(len(OUTPUTS), n_pat, m)
+        rel = np.where(np.isinf(ref) & np.isinf(got), 0.0, np.abs(got / ref - 1.0))
+    return np.any(~(rel <= ERROR_TOL), axis=(0, 1))
 
 
 @functools.lru_cache(maxsize=64)
@@ -818,11 +879,14 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
     elif not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
     w = check_weighting(weighting)
-    values = car.resolve(params)
-    if method == "fast" and all(type(v) is float for v in values.values()):
-        lean = _lean_scalar(car, values, road) if w is None else None
+    values = car.resolve_floats(params) if params is None or type(params) is dict else None
+    if values is None:
+        values = car.resolve(params)
+    elif method == "fast":                     # one design of plain floats: the lean route
+        lean = _lean_scalar(car, values, road, w)
         if lean is not None:
             return lean
+    if method == "fast" and all(type(v) is float for v in values.values()):
         den, nums = car.polynomials(values, road, weighting=w)
         var, suspect = variances_checked(den, nums)
         if suspect:
@@ -835,40 +899,55 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
         shape = np.broadcast_shapes(*(np.shape(v) for v in values.values()))
         size = int(np.prod(shape))
         flat = {k: np.broadcast_to(v, shape).reshape(-1) for k, v in values.items()}
-    var = np.empty((size, len(OUTPUTS)))
+    var = np.empty((len(OUTPUTS), size))
     if method == "exact":
         for i in range(size):
             v = variance_exact(car, {k: float(x[i]) for k, x in flat.items()}, road, weighting=w)
-            var[i] = [float(x) for x in v]
+            var[:, i] = [float(x) for x in v]
     elif method == "control":
         for i in range(size):
-            var[i] = _control_checked(car, {k: float(v[i]) for k, v in flat.items()}, road,
-                                      lyap_method, w)
+            var[:, i] = _control_checked(car, {k: float(v[i]) for k, v in flat.items()}, road,
+                                         lyap_method, w)
     else:
+        # values common to the batch stay floats on the compiled route
+        fixed = {k: float(v) for k, v in values.items() if np.ndim(v) == 0}
         for start in range(0, size, _CHUNK):
             stop = min(start + _CHUNK, size)
             chunk = {k: v[start:stop] for k, v in flat.items()}
-            den, nums = car.polynomials(chunk, road, weighting=w)
-            out, suspect, check = variances_checked(den, nums, defer=True)
+            varying = {k: v for k, v in chunk.items() if k not in fixed}
+            done = _compiled_chunk(car, fixed, varying, road, w)
+            if done is None:
+                den, nums = car.polynomials(chunk, road, weighting=w)
+                out, suspect, check = variances_checked(den, nums, defer=True)
+            else:
+                out, suspect, check = done
             for i, v in enumerate(out):
-                var[start:stop, i] = v
+                var[i, start:stop] = v
             suspect = np.array(np.broadcast_to(suspect, (stop - start,)))
             check = np.broadcast_to(check, (stop - start,))
             idx = np.flatnonzero(check)
-            if 0 < idx.size <= _FEW and road.pole > 0.0 and w is None:
+            if 0 < idx.size <= _FEW and road.pole > 0.0:
                 # a few cancelling designs: the compiled one-design check, each
                 for j in idx:
-                    lean = _lean_scalar(car, {k: float(v[j]) for k, v in chunk.items()}, road)
+                    lean = _lean_scalar(car, {k: float(v[j]) for k, v in chunk.items()}, road, w)
                     if lean is None:
                         suspect[j] = True
                     else:
-                        var[start + j] = lean.as_array() ** 2
+                        var[:, start + j] = lean.as_array() ** 2
             elif idx.size:
-                suspect[idx] = _recheck(den, nums, out, (idx,), (stop - start,))
+                moved = None
+                if done is not None:
+                    moved = _recheck_compiled(car, fixed, varying, idx, var[:, start:stop],
+                                              road, w)
+                if moved is None:
+                    sub = {k: v[idx] for k, v in chunk.items()}
+                    den, nums = car.polynomials(sub, road, weighting=w)
+                    moved = _moved(den, nums, [v[idx] for v in var[:, start:stop]])
+                suspect[idx] = moved
             # where float64 cannot vouch for a value, the exact route gives it
-            for j in np.flatnonzero(np.broadcast_to(suspect, (stop - start,))):
-                var[start + j] = _exact_fallback(car, {k: float(v[j]) for k, v in chunk.items()},
-                                                 road, w)
-    rms = np.sqrt(var).reshape(shape + (len(OUTPUTS),))
-    cols = [rms[..., i] if shape else float(rms[i]) for i in range(len(OUTPUTS))]
+            for j in np.flatnonzero(suspect):
+                var[:, start + j] = _exact_fallback(car, {k: float(v[j]) for k, v in chunk.items()},
+                                                    road, w)
+    rms = np.sqrt(var)
+    cols = [rms[i].reshape(shape) if shape else float(rms[i, 0]) for i in range(len(OUTPUTS))]
     return RMSResult(*cols, layout=car.name, method=method, weighting=w)

@@ -347,7 +347,7 @@ class QuarterCar:
         (['b', 'c', 'k', 'kt', 'ms', 'mu'], 499.4)
         """
         if params is None or type(params) is dict:
-            fast = self._resolve_floats(params or {})
+            fast = self.resolve_floats(params)
             if fast is not None:
                 return fast
         params = dict(params or {})
@@ -416,58 +416,120 @@ class QuarterCar:
         return values
 
     @functools.cached_property
-    def _float_plan(self):
-        """What :meth:`resolve` needs for one design of plain floats, prepared once."""
-        positive = set()
-        for el in self.strut.elements():
-            if el.symbol is not None and isinstance(el, Spring):
-                positive.add(el.symbol)
-        symbols = tuple(s for s in self.strut.symbols if s not in CAR_KEYS)
-        return (frozenset(self.parameter_names), dict(self._base_values),
-                tuple(self.geometry.items()), symbols, frozenset(positive))
+    def _float_plans(self):
+        return {}
 
-    def _resolve_floats(self, params):
-        """:meth:`resolve` for plain floats that pass every check (None otherwise: the general
-        route then decides, and names any error). The same values, bit for bit."""
-        allowed, base, geometry, symbols, positive = self._float_plan
-        for key, v in params.items():
-            if type(v) is not float or key not in allowed:
+    def _plan_floats(self, keys):
+        """How :meth:`resolve_floats` completes a mapping with these keys: per resolved value,
+        a default checked once (0), a given value to check (1: car or spring, range; 2: other
+        strut value, >= 0 and range if nonzero) or an eccentric inertance (3, from the
+        geometry's sources). False where the general route must decide."""
+        allowed = set(self.parameter_names)
+        if any(k not in allowed for k in keys):
+            return False
+        given = set(keys)
+        merged = dict(self._base_values)
+        for b, geo in self.geometry.items():
+            if b in given:
+                if any(k in given for k in geo):
+                    return False
+                for k in geo:
+                    merged.pop(k, None)
+        lo, hi = VALUE_RANGE
+        springs = {el.symbol for el in self.strut.elements()
+                   if el.symbol is not None and isinstance(el, Spring)}
+
+        def ok(v, strict):
+            if type(v) is not float:
+                return False
+            if strict:
+                return lo <= v <= hi
+            return 0.0 <= v < math.inf and (v == 0.0 or lo <= v <= hi)
+
+        plan = []
+        for key in CAR_KEYS + tuple(s for s in self.strut.symbols if s not in CAR_KEYS):
+            strict = key in CAR_KEYS or key in springs
+            if key in given:
+                plan.append((key, 1 if strict else 2, None))
+            elif key in self.geometry and key not in merged:
+                sources = []
+                for k, default in zip(self.geometry[key], (None, None, FLYWHEEL_MASS,
+                                                           FLYWHEEL_RADIUS)):
+                    if k in given:
+                        sources.append((True, k))
+                    elif k in merged or default is not None:
+                        sources.append((False, merged.get(k, default)))
+                    else:
+                        return False               # e or p missing: the general route names it
+                if any(not g and type(v) is not float for g, v in sources):
+                    return False
+                plan.append((key, 3, tuple(sources)))
+            elif key in merged and ok(merged[key], strict):
+                plan.append((key, 0, merged[key]))
+            else:
+                return False
+        return tuple(plan)
+
+    def resolve_floats(self, params=None):
+        """:meth:`resolve` for one design of plain floats, prepared once (the lean route).
+
+        Parameters
+        ----------
+        params : dict, optional
+            As for :meth:`resolve`, every value a Python float.
+
+        Returns
+        -------
+        dict or None
+            The values of :meth:`resolve`, bit for bit, where every value is a float and
+            passes every check; None otherwise (:meth:`resolve` then decides, and names
+            any error).
+
+        Examples
+        --------
+        >>> import isd_control as isd
+        >>> car = isd.get_layout("series")
+        >>> car.resolve_floats({"c": 1200.0}) == car.resolve({"c": 1200.0})
+        True
+        >>> car.resolve_floats({"c": 1200}) is None      # an int: the general route
+        True
+        """
+        if not params:
+            params = {}
+        for v in params.values():
+            if type(v) is not float:
                 return None
-        merged = dict(base)
-        for b, keys in geometry:
-            if b in params:
-                for key in keys:
-                    if key in params:
-                        return None
-                    merged.pop(key, None)
-        merged.update(params)
+        keys = tuple(params)
+        plans = self._float_plans
+        plan = plans.get(keys)
+        if plan is None:
+            plan = self._plan_floats(keys)
+            if len(plans) < 256:
+                plans[keys] = plan
+        if plan is False:
+            return None
         lo, hi = VALUE_RANGE
         values = {}
-        for key in CAR_KEYS:
-            v = merged[key]
-            if type(v) is not float or not (lo <= v <= hi):
-                return None
-            values[key] = v
-        geo = dict(geometry)
-        for sym in symbols:
-            if sym in geo and sym not in merged:
-                e, p, m, r = geo[sym]
-                ev, pv = merged.get(e), merged.get(p)
-                mv, rv = merged.get(m, FLYWHEEL_MASS), merged.get(r, FLYWHEEL_RADIUS)
-                if not (type(ev) is float and type(pv) is float and type(mv) is float
-                        and type(rv) is float and 0.0 <= ev < math.inf and 0.0 < pv < math.inf
-                        and 0.0 < mv < math.inf and 0.0 < rv < math.inf):
+        for key, how, arg in plan:
+            if how == 0:
+                values[key] = arg
+                continue
+            if how == 3:
+                ev, pv, mv, rv = [params[x] if g else x for g, x in arg]
+                if not (0.0 <= ev < math.inf and 0.0 < pv < math.inf and 0.0 < mv < math.inf
+                        and 0.0 < rv < math.inf):
                     return None
                 v = inertance(ev, pv, mv, rv)
-            else:
-                v = merged.get(sym)
-                if type(v) is not float:
+                if not (0.0 <= v < math.inf and (v == 0.0 or lo <= v <= hi)):
                     return None
-            if not (0.0 < v < math.inf if sym in positive else 0.0 <= v < math.inf):
-                return None
-            if v != 0.0 and not lo <= v <= hi:
-                return None
-            values[sym] = v
+            else:
+                v = params[key]
+                if how == 1:
+                    if not lo <= v <= hi:
+                        return None
+                elif not (0.0 <= v < math.inf and (v == 0.0 or lo <= v <= hi)):
+                    return None
+            values[key] = v
         return values
 
     @functools.cached_property
@@ -477,7 +539,8 @@ class QuarterCar:
         Traced once from :meth:`polynomials` and cached on the car; ``f(*[values[k] for
         k in names], road.pole, road.noise_gain)`` returns (variances, stable, margin)
         bit for bit as the general route. Valid only where no strut value is zero and the
-        road has a low-cut pole (see :mod:`isd_control._scalar`).
+        road has a low-cut pole (see :mod:`isd_control._compiled`). The same as
+        ``compiled()``.
 
         Examples
         --------
@@ -486,8 +549,42 @@ class QuarterCar:
         >>> names
         ('ms', 'mu', 'kt', 'k', 'b', 'c')
         """
-        from ._scalar import compile_car
-        return compile_car(self)
+        return self.compiled()
+
+    @functools.cached_property
+    def _compiled_cache(self):
+        return {}
+
+    def compiled(self, arrays=None, *, weighting=None, bumped=False):
+        """The model compiled to straight-line code, traced once per form and cached.
+
+        Parameters
+        ----------
+        arrays : iterable of str, optional
+            None: the evaluator of one design in plain floats
+            (:func:`isd_control._compiled.compile_car`). Else the names of the values that
+            vary over a batch: the batch evaluator
+            (:func:`isd_control._compiled.compile_batch`) for that pattern.
+        weighting : {None, "Wk", "Wd", "We"}
+            As in :meth:`polynomials`.
+        bumped : bool
+            Batch evaluator with one factor per live coefficient (the rounding check).
+
+        Returns
+        -------
+        (names, f)
+            Value names in argument order, and the evaluator.
+        """
+        key = (None if arrays is None else frozenset(arrays), weighting, bool(bumped))
+        hit = self._compiled_cache.get(key)
+        if hit is None:
+            from ._compiled import compile_batch, compile_car
+            if arrays is None:
+                hit = compile_car(self, weighting)
+            else:
+                hit = compile_batch(self, key[0], weighting, bumped)
+            self._compiled_cache[key] = hit
+        return hit
 
     # -- model --------------------------------------------------------------
     def polynomials(self, values, road=None, *, input="noise", exact=False, weighting=None):

@@ -137,3 +137,103 @@ def test_the_lean_route_hands_over_where_it_does_not_apply(case):
         p = {"ms": 0.3912, "mu": 17890.0, "kt": 621.9, "k": 2582000.0, "b": 80.49, "c": 669500.0}
         got, ref = isd.h2_rms("series", p), isd.h2_rms("series", p, method="exact")
     np.testing.assert_allclose(got.as_array(), ref.as_array(), rtol=1e-9)
+
+
+# --- the compiled batch evaluator ----------------------------------------------------------
+
+def _general(car, params, road=None, weighting=None):
+    """Variances on the general array route (polynomials + recursion), every value an array."""
+    from isd_control.h2 import variances_checked
+    v = car.resolve(params)
+    n = max(np.size(x) for x in v.values())
+    flat = {k: np.broadcast_to(x, (n,)) for k, x in v.items()}
+    den, nums = car.polynomials(flat, road or isd.RoadModel(), weighting=weighting)
+    return variances_checked(den, nums, defer=True)
+
+
+@pytest.mark.parametrize("weighting", [None, "Wk"])
+@pytest.mark.parametrize("name", ["passive", "series", "parallel", "user"])
+def test_the_compiled_batch_equals_the_general_route_bit_for_bit(name, weighting):
+    # the same operations in the same order, written into reused rows: equal, not close
+    from isd_control.h2 import _compiled_chunk
+    car = USER if name == "user" else isd.get_layout(name)
+    rng = np.random.default_rng(31)
+    v0 = car.resolve()
+    n = 2000
+    params = {k: v0[k] * 10.0 ** rng.uniform(-1, 1, n) for k in ("ms", "kt")}
+    params["c"] = v0["c"] * 10.0 ** rng.uniform(-3, 1, n)     # down to nearly undamped
+    road = isd.RoadModel(v=15.0)
+    v = car.resolve(params)
+    fixed = {k: x for k, x in v.items() if np.ndim(x) == 0}
+    varying = {k: x for k, x in v.items() if np.ndim(x)}
+    out, near, check = _compiled_chunk(car, fixed, varying, road, weighting)
+    ref, ref_near, ref_check = _general(car, params, road, weighting)
+    for a, b in zip(out, ref):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(near, np.broadcast_to(ref_near, (n,)))
+    np.testing.assert_array_equal(check, ref_check)
+    assert check.sum() > 0                           # the rounding check is exercised
+
+
+def test_the_compiled_rounding_check_decides_as_the_general_one():
+    from isd_control.h2 import _compiled_chunk, _moved, _recheck_compiled
+    car = isd.get_layout("series")
+    rng = np.random.default_rng(4)
+    n = 4000
+    # nearly undamped designs (c of a few N s/m) cancel Routh pivots: the check's cases
+    params = {"c": 10.0 ** rng.uniform(-1, 1.5, n), "e": rng.uniform(0, 0.1, n),
+              "p": rng.uniform(0.005, 0.03, n)}
+    v = car.resolve(params)
+    road = isd.RoadModel()
+    fixed = {k: x for k, x in v.items() if np.ndim(x) == 0}
+    varying = {k: x for k, x in v.items() if np.ndim(x)}
+    out, near, check = _compiled_chunk(car, fixed, varying, road, None)
+    idx = np.flatnonzero(check)
+    assert idx.size > 100
+    got = _recheck_compiled(car, fixed, varying, idx, out, road, None)
+    flat = {k: np.broadcast_to(x, (n,))[idx] for k, x in v.items()}
+    den, nums = car.polynomials(flat, road)
+    ref = _moved(den, nums, [o[idx] for o in out])
+    np.testing.assert_array_equal(got, ref)
+    assert 0 < got.sum() < idx.size                  # both outcomes occur
+
+
+@pytest.mark.parametrize("case", ["zero entry", "marginal entry", "undamped structure",
+                                  "white velocity road", "numpy scalars"])
+def test_the_compiled_batch_hands_over_where_it_does_not_apply(case):
+    car, road = isd.get_layout("series"), isd.RoadModel()
+    c = np.array([800.0, 1200.0, 1600.0])
+    if case == "zero entry":
+        params = {"c": np.array([800.0, 0.0, 1600.0])}
+    elif case == "marginal entry":           # a pivot of 1e-16 of its scale (test_accuracy)
+        p = {"ms": 0.3912, "mu": 17890.0, "kt": 621.9, "k": 2582000.0, "b": 80.49, "c": 669500.0}
+        params = {k: np.array([x, x]) for k, x in p.items()}
+        params["c"] = np.array([669500.0, 1000.0])
+    elif case == "undamped structure":
+        car = isd.QuarterCar(parallel(Spring(), Inerter()), {"b": 100.0}, name="k||b")
+        params = {"b": np.array([50.0, 100.0])}
+    elif case == "white velocity road":
+        road, params = isd.RoadModel(cutoff=0.0), {"c": c}
+    else:
+        params = {"c": c, "k": np.float64(22000.0)}
+    got = isd.h2_rms(car, params, road=road).as_array()
+    n = len(next(iter(params.values())))
+    ref = np.array([isd.h2_rms(car, {k: float(np.broadcast_to(x, (n,))[i])
+                                     for k, x in params.items()}, road=road,
+                               method="exact").as_array() for i in range(n)])
+    assert np.array_equal(np.isinf(got), np.isinf(ref))
+    fin = np.isfinite(ref)
+    np.testing.assert_allclose(got[fin], ref[fin], rtol=1e-9)
+
+
+def test_threads_never_share_the_workspace():
+    # each thread has its own rows: concurrent batches give what they give alone
+    from concurrent.futures import ThreadPoolExecutor
+    rng = np.random.default_rng(12)
+    batches = [_random_params("series", 3000 + 500 * i, rng) for i in range(6)]
+    alone = [isd.h2_rms("series", p).as_array() for p in batches]
+    with ThreadPoolExecutor(max_workers=3) as pool:
+        for _ in range(3):
+            together = list(pool.map(lambda p: isd.h2_rms("series", p).as_array(), batches))
+            for a, b in zip(together, alone):
+                np.testing.assert_array_equal(a, b)
