@@ -26,7 +26,7 @@ import numpy as np
 
 from . import _poly
 
-__all__ = ["Sym", "compile_car", "compile_batch", "workspace"]
+__all__ = ["Sym", "compile_car", "compile_lean", "compile_batch", "workspace"]
 
 #: Routh pivots below this fraction of their scale count as zero (as in h2).
 _PIVOT_RTOL = 1e-13
@@ -113,7 +113,7 @@ class _Road:
         self.pole, self.noise_gain = Sym(tape, "a_"), Sym(tape, "q_")
 
 
-def compile_car(car, weighting=None):
+def compile_car(car, weighting=None, bumped=False):
     """The straight-line evaluator of a car: ``f(*values, pole, gain) -> (vars, ok)``.
 
     Parameters
@@ -121,6 +121,10 @@ def compile_car(car, weighting=None):
     car : QuarterCar
     weighting : {None, "Wk", "Wd", "We"}
         ISO 2631-1 weighting of the body acceleration, as in :meth:`QuarterCar.polynomials`.
+    bumped : bool
+        The evaluator takes a last argument ``fb``: one factor per live coefficient (the
+        denominator's, then the numerators', in order) multiplying it, for the rounding
+        check of :func:`isd_control.h2.variances_checked`.
 
     Returns
     -------
@@ -131,10 +135,8 @@ def compile_car(car, weighting=None):
         variances, whether every Routh pivot passed, and ``margin``: the smallest pivot
         over its scale, or the failing one (as :func:`isd_control.h2.variances_checked`
         uses it). The variances are None where a leading coefficient vanishes or a
-        coefficient is not finite (the general route handles those). An optional last
-        argument ``fb`` multiplies each live coefficient (``f.n_coefficients`` of them,
-        the denominator's then the numerators', in order) by a factor, for the rounding
-        check of :func:`isd_control.h2.variances_checked`.
+        coefficient is not finite (the general route handles those). ``f.n_coefficients``
+        counts the live coefficients.
 
     Examples
     --------
@@ -161,7 +163,7 @@ def compile_car(car, weighting=None):
             if _poly.is_zero(x):
                 out.append(x)
             else:
-                out.append(tape.emit(f"{_ref(x)} * fb[{count[0]}]"))
+                out.append(tape.emit(f"{_ref(x)} * fb[{count[0]}]") if bumped else x)
                 count[0] += 1
         return tuple(out)
 
@@ -172,14 +174,75 @@ def compile_car(car, weighting=None):
     nums = [list(_poly.pad_front(b, n1)) for b in nums]
     body = list(tape.lines)
     body += _recursion(den, nums)
-    src = (f"def _evaluate({', '.join('v_' + k for k in names)}, a_, q_, fb=_ONES):\n"
-           + "\n".join(body) + "\n")
-    scope = {"math": math, "inf": math.inf, "_PIVOT_RTOL": _PIVOT_RTOL,
-             "_ONES": (1.0,) * count[0]}
+    src = (f"def _evaluate({', '.join('v_' + k for k in names)}, a_, q_"
+           + (", fb" if bumped else "") + "):\n" + "\n".join(body) + "\n")
+    scope = {"math": math, "inf": math.inf, "_PIVOT_RTOL": _PIVOT_RTOL}
     exec(compile(src, f"<isd_control scalar evaluator of {car.name}>", "exec"), scope)
     f = scope["_evaluate"]
     f.n_coefficients = count[0]
     return names, f
+
+
+def compile_lean(plan, names, f, inertance, value_range):
+    """One design from a parameter dict with given keys: the checks of
+    :meth:`QuarterCar.resolve_floats` and the evaluator `f`, in one prepared function.
+
+    Parameters
+    ----------
+    plan : tuple
+        The plan of :meth:`QuarterCar.resolve_floats` for these keys: per resolved value
+        (key, how, arg), how = 0 a checked default, 1 a given value in `value_range`,
+        2 a given strut value, 3 an eccentric inertance from its geometry's sources.
+    names, f
+        The evaluator of :func:`compile_car`.
+    inertance : callable
+        Eq. (2), :func:`isd_control.inerter.inertance`.
+    value_range : (float, float)
+        The range of nonzero values [SI units].
+
+    Returns
+    -------
+    callable
+        ``g(params, pole, gain)``: the evaluator's (variances, stable, margin), or None where
+        a value is not a float, fails a check or is zero (the general route then decides,
+        and names any error).
+    """
+    lo, hi = value_range
+    keys, lines = [], []
+    for key, how, arg in plan:
+        if how == 0:
+            if arg == 0.0:                     # a zero default: never the lean route
+                lines.append("    return None")
+            lines.append(f"    v_{key} = {arg!r}")
+            continue
+        if how == 3:
+            refs = []
+            for given, x in arg:
+                if given:
+                    keys.append(x)
+                    refs.append(f"g_{x}")
+                else:
+                    refs.append(repr(x))
+            e, p, m, r = refs
+            lines += [f"    if not (0.0 <= {e} < inf and 0.0 < {p} < inf and 0.0 < {m} < inf "
+                      f"and 0.0 < {r} < inf):",
+                      "        return None",
+                      f"    v_{key} = _inertance({e}, {p}, {m}, {r})"]
+        else:
+            keys.append(key)
+            lines.append(f"    v_{key} = g_{key}")
+        # a zero strut value changes the structure: the general route (as for resolve)
+        lines += [f"    if not {lo!r} <= v_{key} <= {hi!r}:", "        return None"]
+    head = [f"    g_{k} = params[{k!r}]" for k in keys]
+    if keys:
+        head += ["    if not (" + " and ".join(f"type(g_{k}) is float" for k in keys) + "):",
+                 "        return None"]
+    call = ", ".join(f"v_{k}" for k in names)
+    src = ("def _lean(params, a_, q_):\n" + "\n".join(head + lines)
+           + f"\n    return _f({call}, a_, q_)\n")
+    scope = {"inf": math.inf, "_inertance": inertance, "_f": f}
+    exec(compile(src, "<isd_control lean evaluator>", "exec"), scope)
+    return scope["_lean"]
 
 
 def _recursion(den, nums):

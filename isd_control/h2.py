@@ -733,6 +733,10 @@ def _exact_fallback(car, values, road, weighting=None):
     return v
 
 
+#: A stable design whose smallest pivot over its scale is at least this needs no check.
+_LEAN_SAFE = max(MARGIN_TOL, 1.0 / COND_SAFE)
+
+
 def _lean_scalar(car, values, road, weighting=None):
     """One design on the car's compiled evaluator, where it applies and float64 vouches for
     the result (else None: the general route decides)."""
@@ -749,8 +753,9 @@ def _lean_scalar(car, values, road, weighting=None):
         if not margin >= MARGIN_TOL:        # sign of a pivot not decided in float64
             return None
         if margin < 1.0 / COND_SAFE:        # cancelling pivots: the rounding check, compiled
+            bumped = car.compiled(weighting=weighting, bumped=True)[1]
             for fb in _bump_factors(f.n_coefficients):
-                alt = f(*args, road.pole, road.noise_gain, fb)[0]
+                alt = bumped(*args, road.pole, road.noise_gain, fb)[0]
                 if alt is None:
                     return None
                 for v, w in zip(var, alt):
@@ -879,6 +884,14 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
     elif not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
     w = check_weighting(weighting)
+    if method == "fast" and road.pole > 0.0 and (params is None or type(params) is dict):
+        # one design of plain floats, the common case: checks and model in one prepared call
+        lean = car.lean_evaluator(tuple(params) if params else (), w)
+        got = lean(params, road.pole, road.noise_gain) if lean is not None else None
+        if got is not None and got[0] is not None and got[1] and got[2] >= _LEAN_SAFE:
+            var = got[0]
+            return RMSResult._of_floats(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]),
+                                        car.name, w)
     values = car.resolve_floats(params) if params is None or type(params) is dict else None
     if values is None:
         values = car.resolve(params)

@@ -555,6 +555,49 @@ class QuarterCar:
     def _compiled_cache(self):
         return {}
 
+    def lean_evaluator(self, keys=(), weighting=None):
+        """One design from a dict of plain floats with these keys, prepared once and cached.
+
+        Parameters
+        ----------
+        keys : tuple of str
+            The keys of the parameter dict, in its order.
+        weighting : {None, "Wk", "Wd", "We"}
+            As in :meth:`polynomials`.
+
+        Returns
+        -------
+        callable or None
+            ``g(params, road.pole, road.noise_gain)`` -> the evaluator's (variances, stable,
+            margin) for values :meth:`resolve_floats` accepts and no strut value zero, else
+            None (:func:`isd_control._compiled.compile_lean`); None where these keys need the
+            general route (an unknown key, an inertance and its geometry).
+
+        Examples
+        --------
+        >>> import isd_control as isd
+        >>> g = isd.get_layout("series").lean_evaluator(("c",))
+        >>> var, stable, margin = g({"c": 1317.0}, 0.111 * 20, 1.0)
+        >>> stable, g({"c": 1317}, 0.111 * 20, 1.0)          # an int: the general route
+        (True, None)
+        """
+        key = ("lean", keys, weighting)
+        cache = self._compiled_cache
+        hit = cache.get(key, False)
+        if hit is False:
+            plan = self._float_plans.get(keys)
+            if plan is None:
+                plan = self._plan_floats(keys)
+            if plan is False:
+                hit = None
+            else:
+                from ._compiled import compile_lean
+                names, f = self.compiled(weighting=weighting)
+                hit = compile_lean(plan, names, f, inertance, VALUE_RANGE)
+            if len(cache) < 256:
+                cache[key] = hit
+        return hit
+
     def compiled(self, arrays=None, *, weighting=None, bumped=False):
         """The model compiled to straight-line code, traced once per form and cached.
 
@@ -568,7 +611,7 @@ class QuarterCar:
         weighting : {None, "Wk", "Wd", "We"}
             As in :meth:`polynomials`.
         bumped : bool
-            Batch evaluator with one factor per live coefficient (the rounding check).
+            Take one factor per live coefficient as a last argument (the rounding check).
 
         Returns
         -------
@@ -580,7 +623,7 @@ class QuarterCar:
         if hit is None:
             from ._compiled import compile_batch, compile_car
             if arrays is None:
-                hit = compile_car(self, weighting)
+                hit = compile_car(self, weighting, bumped)
             else:
                 hit = compile_batch(self, key[0], weighting, bumped)
             self._compiled_cache[key] = hit

@@ -237,3 +237,34 @@ def test_threads_never_share_the_workspace():
             together = list(pool.map(lambda p: isd.h2_rms("series", p).as_array(), batches))
             for a, b in zip(together, alone):
                 np.testing.assert_array_equal(a, b)
+
+
+def test_the_prepared_one_design_route_gives_what_the_general_route_gives():
+    # a dict of plain floats takes the prepared route (checks and model in one compiled call);
+    # a read-only mapping of the same values takes the general one: equal values, equal errors
+    from types import MappingProxyType
+    rng = np.random.default_rng(21)
+    nan = float("nan")
+    cases = [None, {}, {"c": 0.0}, {"b": 0.0}, {"e": 0.0, "p": 0.01}, {"c": 1e-120},
+             {"c": -5.0}, {"c": nan}, {"c": 1200}, {"p": 0.0}, {"e": 0.05, "b": 300.0},
+             {"m": 2.0, "r": 0.05}, {"x": 1.0}, {"ms": 1e200}, {"kt": float("inf")},
+             {"p": 0.02, "c": 900.0, "e": 0.03}, {"e": 0.03, "c": 900.0, "p": 0.02}]
+    cases += [{"c": float(c), "e": float(e), "p": float(p), "k": float(k)}
+              for c, e, p, k in zip(10 ** rng.uniform(0, 4, 30), rng.uniform(0, 0.1, 30),
+                                    rng.uniform(0.005, 0.03, 30), 10 ** rng.uniform(3, 6, 30))]
+    for layout in ("passive", "series", "parallel", USER):
+        car = isd.as_car(layout)
+        for weighting in (None, "Wk"):
+            for p in cases:
+                if p is not None:
+                    p = {k: v for k, v in p.items() if k in car.parameter_names or k == "x"}
+                got = []
+                for mapping in (p, None if p is None else MappingProxyType(dict(p))):
+                    try:
+                        got.append(isd.h2_rms(car, mapping, weighting=weighting).as_array())
+                    except (isd.ParameterError, isd.ParameterTypeError) as err:
+                        got.append(f"{type(err).__name__}: {err}")
+                if isinstance(got[0], str):
+                    assert got[0] == got[1], (layout, p)
+                else:
+                    np.testing.assert_array_equal(got[0], got[1])
