@@ -503,7 +503,7 @@ def compile_batch(car, arrays, weighting=None, bumped=False):
     argnames.update({x.id: f"fb{i}" for i, x in enumerate(fb)})
     src, n_rows = _emit(tape, argnames, results)
     header = ", ".join(["v_" + k for k in names] + ["a_", "q_", "out_", "margin_", "work_"]
-                       + ([f"fb_"] if bumped else []))
+                       + (["fb_"] if bumped else []))
     unpack = [f"    {', '.join(f'fb{i}' for i in range(len(fb)))}, = fb_"] if fb else []
     rows = [f"    {', '.join(f'w{i}' for i in range(n_rows))}, = work_"] if n_rows else []
     src = f"def _evaluate({header}):\n" + "\n".join(unpack + rows + src) + "\n"
