@@ -611,7 +611,6 @@ def _bref(x, names):
 def _emit(tape, argnames, results):
     """Lines of the batch evaluator: dead operations dropped, array results in reused rows."""
     variances, margin = results
-    finals = {id(v): k for k, v in enumerate(variances) if isinstance(v, _Value)}
     # liveness: an operation is needed if a guard, a result or a needed operation reads it
     needed = {v.id for v in list(variances) + [margin] if isinstance(v, _Value)}
     for out, _, args in reversed(tape.ops):
@@ -661,7 +660,6 @@ def _emit(tape, argnames, results):
         lines.append(f"    out_[{k}] = {_bref(v, names)}")
     lines.append(f"    margin_[...] = {_bref(margin, names)}")
     lines.append("    return True")
-    del finals
     return lines, n_rows
 
 

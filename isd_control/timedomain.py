@@ -207,7 +207,7 @@ def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replic
 STREAM_CHUNK = 1 << 19
 
 
-def stream_outputs(A, B, C, dt, n_t, reps, seed, consume, *, chunk=None):
+def stream_outputs(A, B, C, dt, n_t, reps, seed, consume, *, chunk=None, overlap=True):
     """Sample y = C x of dx = A x dt + B dW exactly at n_t steps of dt, chunk by chunk.
 
     The exact discretization x[k+1] = Φ x[k] + L ε[k] (Van Loan; L Lᵀ = Q_d), started from
@@ -236,6 +236,10 @@ def stream_outputs(A, B, C, dt, n_t, reps, seed, consume, *, chunk=None):
         ``consume(start, y)`` with y of shape (n_outputs, m, reps): samples start..start+m-1.
     chunk : int, optional
         Deviates per chunk (default :data:`STREAM_CHUNK`).
+    overlap : bool
+        Draw the next chunk's deviates on the calling thread while a second thread filters
+        the current one (the same numbers in the same order, so the same results; `consume`
+        is always called on the calling thread, in order). False: one thread.
 
     Examples
     --------
@@ -290,10 +294,10 @@ def stream_outputs(A, B, C, dt, n_t, reps, seed, consume, *, chunk=None):
     state = [z0[:, i] if pair[i] else z0[:, i].real.copy() for i in range(k)]
     poles = [lam_s[i] if pair[i] else lam_s[i].real for i in range(k)]
     GrT = np.ascontiguousarray(Gr.T)
-    start = 1
-    while start < n_t:
-        m = min(per_step, n_t - start)
-        eps = rng.standard_normal((m, reps, n)).reshape(m * reps, n)
+
+    def filtered(eps):
+        """The outputs of one chunk of deviates (m*reps, n); carries the modal state on."""
+        m = eps.shape[0] // reps
         uT = Wr @ eps.T                          # (n, m*reps): one contiguous row per column
         zT = np.empty_like(uT)
         for i in range(k):
@@ -312,8 +316,30 @@ def stream_outputs(A, B, C, dt, n_t, reps, seed, consume, *, chunk=None):
                 zT[c[1]].reshape(m, reps)[...] = zi.imag
             else:
                 zT[c[0]].reshape(m, reps)[...] = zi
-        consume(start, (GrT @ zT).reshape(-1, m, reps))
-        start += m
+        return (GrT @ zT).reshape(-1, m, reps)
+
+    starts = list(range(1, n_t, per_step))
+
+    def draw(start):
+        m = min(per_step, n_t - start)
+        return rng.standard_normal((m, reps, n)).reshape(m * reps, n)
+
+    if not overlap or len(starts) < 3:
+        for start in starts:
+            consume(start, filtered(draw(start)))
+        return
+    # Two stages on two threads (numpy's generator and lfilter release the GIL): the
+    # deviates of chunk j+1 are drawn while chunk j is filtered. One worker takes the chunks
+    # in order and the deviates come from the one generator in order: the same numbers.
+    from concurrent.futures import ThreadPoolExecutor
+    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="isd-stream") as worker:
+        pending = worker.submit(filtered, draw(starts[0]))
+        for j in range(1, len(starts) + 1):
+            eps = draw(starts[j]) if j < len(starts) else None
+            y = pending.result()
+            if eps is not None:
+                pending = worker.submit(filtered, eps)
+            consume(starts[j - 1], y)
 
 
 def _stream_direct(Phi, L, C, x0, n_t, reps, n, rng, per_step, consume):

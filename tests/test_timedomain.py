@@ -185,3 +185,37 @@ def test_simulate_keeps_only_what_is_asked():
         isd.simulate(["series"], duration=10.0, outputs=["speed"])
     with pytest.raises(isd.ParameterError, match="'decimate'"):
         isd.simulate(["series"], duration=10.0, decimate=0)
+
+
+def test_the_two_thread_stream_gives_the_one_thread_numbers_in_order():
+    # drawing on the calling thread while a worker filters: the same deviates in the same order
+    from isd_control.timedomain import stream_outputs
+    car = isd.get_layout("series")
+    A, B, C, _ = car.statespace_matrices(car.resolve(scalar=True))
+    runs = {}
+    for overlap in (True, False):
+        seen = []
+        stream_outputs(A, B, C, 0.001, 5000, 4, 11, lambda s, y: seen.append((s, y.copy())),
+                       chunk=600, overlap=overlap)
+        runs[overlap] = seen
+    assert len(runs[True]) > 3                               # the threaded path ran
+    assert [s for s, _ in runs[True]] == [s for s, _ in runs[False]]
+    starts = [s for s, _ in runs[True]]
+    assert starts == sorted(starts) and starts[0] == 0
+    for (_, a), (_, b) in zip(runs[True], runs[False]):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_an_error_in_the_consumer_stops_the_threaded_stream():
+    from isd_control.timedomain import stream_outputs
+    car = isd.get_layout("passive")
+    A, B, C, _ = car.statespace_matrices(car.resolve(scalar=True))
+    calls = []
+
+    def consume(start, y):
+        calls.append(start)
+        if len(calls) == 3:
+            raise KeyError("stop")
+    with pytest.raises(KeyError, match="stop"):
+        stream_outputs(A, B, C, 0.01, 5000, 2, 0, consume, chunk=200)
+    assert len(calls) == 3
