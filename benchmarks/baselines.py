@@ -8,6 +8,10 @@ alone: transfer-function algebra for the series layout, ``minreal`` and one
 state), the baseline of the streaming simulation. ``half_car_integral_rms`` is the half
 car's frequency-integral route (the delay by QUADPACK's Fourier integrals), the baseline
 of the exact delayed-road H2 (and its independent check in tests/test_halfcar.py).
+``general_route_rms`` is the batched fast path as it was before the compiled evaluator
+(version 0.2.0 of this package): every value broadcast to an array, the model polynomials
+formed and Åström's recursion run by the general tuple code, each value vouched for by
+``variances_checked`` (exact route where it cannot), the baseline of the batch rows.
 """
 
 import warnings
@@ -16,7 +20,7 @@ import control
 
 import isd_control as isd
 
-__all__ = ["tf_algebra_rms", "lyapunov_rms", "loop_monte_carlo"]
+__all__ = ["tf_algebra_rms", "lyapunov_rms", "loop_monte_carlo", "general_route_rms"]
 
 
 def tf_algebra_rms(c, b, ms=320.0, mu=45.0, k=22000.0, kt=190000.0, road=None):
@@ -41,6 +45,23 @@ def lyapunov_rms(layout, params=None, road=None):
     car = isd.as_car(layout)
     A, B, C, D = car.statespace_matrices(car.resolve(params, scalar=True), road)
     return isd.h2_variance_statespace(A, B, C, D) ** 0.5
+
+
+def general_route_rms(layout, params, road=None):
+    """RMS values (n, 3) of a batch on the general array route, without the compiled evaluator."""
+    import numpy as np
+    car = isd.as_car(layout)
+    road = road or isd.RoadModel()
+    values = car.resolve(params)
+    n = max(int(np.size(v)) for v in values.values())
+    flat = {k: np.broadcast_to(v, (n,)) for k, v in values.items()}
+    den, nums = car.polynomials(flat, road)
+    var, suspect = isd.h2.variances_checked(den, nums)
+    var = np.stack([np.broadcast_to(v, (n,)) for v in var], axis=-1).copy()
+    for j in np.flatnonzero(np.broadcast_to(suspect, (n,))):
+        one = {k: float(v[j]) for k, v in flat.items()}
+        var[j] = isd.h2_rms(car, one, road, method="exact").as_array() ** 2
+    return np.sqrt(var)
 
 
 def loop_monte_carlo(layout, params=None, road=None, duration=200.0, dt=0.01, *, seed=None,

@@ -12,7 +12,9 @@ best of several repetitions. Baselines, measured in the same run:
   three ``control.norm`` calls (benchmarks/baselines.py), the way one would do
   it with python-control alone;
 * ``control path``: ``h2_rms(..., method="control")``, this package's
-  python-control state space and ``control.lyap`` (slycot).
+  python-control state space and ``control.lyap`` (slycot);
+* ``general route``: the batched fast path without the compiled evaluator (the array
+  route of version 0.2.0, ``baselines.general_route_rms``), for the batch rows.
 """
 
 import os
@@ -31,7 +33,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import isd_control as isd  # noqa: E402
-from baselines import tf_algebra_rms  # noqa: E402
+from baselines import general_route_rms, tf_algebra_rms  # noqa: E402
 
 
 def _params(n, seed=0):
@@ -80,9 +82,16 @@ def run(sizes, n_baseline):
         t = _best_time(lambda: isd.h2_rms("series", p), min_total=0.5 if n < 10**6 else 0.0,
                        min_reps=3 if n < 10**6 else 2) / n
         peak = _peak_memory(lambda: isd.h2_rms("series", p)) if n >= 10**4 else None
-        rows.append({"batch": n, "fast_us": t * 1e6, "vs_tf_algebra": t_tf / t,
-                     "vs_control_path": t_ctrl / t,
-                     "peak_MiB": None if peak is None else peak / 2**20})
+        row = {"batch": n, "fast_us": t * 1e6, "vs_tf_algebra": t_tf / t,
+               "vs_control_path": t_ctrl / t, "general_us": None, "vs_general": None,
+               "peak_MiB": None if peak is None else peak / 2**20}
+        if n > 1:
+            t_gen = _best_time(lambda: general_route_rms("series", p),
+                               min_total=0.5 if n < 10**6 else 0.0,
+                               min_reps=3 if n < 10**6 else 2) / n
+            same = np.array_equal(general_route_rms("series", p), isd.h2_rms("series", p).as_array())
+            row.update(general_us=t_gen * 1e6, vs_general=t_gen / t, general_identical=same)
+        rows.append(row)
     return {"machine": f"{platform.machine()}, {os.cpu_count()} cores, "
                        f"Python {platform.python_version()}, numpy {np.__version__}",
             "tf_algebra_us": t_tf * 1e6, "control_path_us": t_ctrl * 1e6,
@@ -100,12 +109,15 @@ def format_table(res):
              f"{res['control_path_max_rel_diff']:.1e})",
              "",
              "| batch | fast path [us/set] | speed-up vs tf-algebra | speed-up vs control path "
-             "| peak memory [MiB] |",
-             "|---:|---:|---:|---:|---:|"]
+             "| general route [us/set] | speed-up vs general route | peak memory [MiB] |",
+             "|---:|---:|---:|---:|---:|---:|---:|"]
     for r in res["rows"]:
         peak = "" if r["peak_MiB"] is None else f"{r['peak_MiB']:.0f}"
+        gen = ("", "") if r["general_us"] is None else (
+            f"{r['general_us']:.3f}",
+            f"{r['vs_general']:.2f}x" + ("" if r["general_identical"] else " (values differ!)"))
         lines.append(f"| {r['batch']:,} | {r['fast_us']:.3f} | {r['vs_tf_algebra']:,.0f}x "
-                     f"| {r['vs_control_path']:,.0f}x | {peak} |")
+                     f"| {r['vs_control_path']:,.0f}x | {gen[0]} | {gen[1]} | {peak} |")
     return "\n".join(lines)
 
 

@@ -11,9 +11,10 @@ Usage (from the repository root, after ``pip install .``)::
   batch of 10^4 designs and a scalar call, against the python-control route (this package's
   state space and ``control.lyap``, ``baselines.lyapunov_rms``) and ``method="control"``.
 * Monte Carlo: ``monte_carlo_rms`` (series layout, dt = 1 ms) for durations and replicate
-  counts; its floor, drawing the deviates alone (one per state, step and replicate, in
-  chunks); the loop of version 0.1.0 (``baselines.loop_monte_carlo``); peak resident memory
-  of each, in a fresh process.
+  counts, as it runs (drawing on one thread while a second filters, ``STREAM_OVERLAP``) and
+  on one thread; its floor, drawing the deviates alone on one thread (one per state, step
+  and replicate, in chunks); the loop of version 0.1.0 (``baselines.loop_monte_carlo``);
+  peak resident memory of each, in a fresh process.
 """
 
 import os
@@ -90,7 +91,8 @@ from baselines import loop_monte_carlo
 kind, steps, reps = sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
 dt = 0.001
 t0 = time.perf_counter()
-if kind == "stream":
+if kind in ("stream", "stream1"):
+    isd.timedomain.STREAM_OVERLAP = kind == "stream"        # stream1: one thread
     isd.monte_carlo_rms("series", duration=(steps - 1) * dt, dt=dt, seed=0, n_replicates=reps)
 elif kind == "loop":
     loop_monte_carlo("series", duration=(steps - 1) * dt, dt=dt, seed=0, n_replicates=reps)
@@ -118,10 +120,13 @@ def mc_table(cases, loop_cases):
     rows = []
     for steps, reps in cases:
         s = mc_run("stream", steps, reps)
+        s1 = mc_run("stream1", steps, reps)
         f = mc_run("floor", steps, reps)
         row = {"steps": steps, "replicates": reps, "stream_s": s["wall_s"],
                "stream_rss_MiB": s["max_rss_MiB"], "floor_s": f["wall_s"],
-               "ratio_to_floor": s["wall_s"] / f["wall_s"], "loop_s": None, "loop_rss_MiB": None}
+               "ratio_to_floor": s["wall_s"] / f["wall_s"], "one_thread_s": s1["wall_s"],
+               "one_thread_ratio": s1["wall_s"] / f["wall_s"], "loop_s": None,
+               "loop_rss_MiB": None}
         if (steps, reps) in loop_cases:
             lp = mc_run("loop", steps, reps)
             row["loop_s"], row["loop_rss_MiB"] = lp["wall_s"], lp["max_rss_MiB"]
@@ -183,14 +188,15 @@ def main(argv=None):
               f"{r['lyapunov_us'] / r['scalar_us']:.0f}x / {r['control_us'] / r['scalar_us']:.0f}x | "
               f"{r['rel_err_vs_exact']:.1e} |")
     print("\n| steps x replicates | streaming MC [s] | floor (deviates) [s] | ratio to floor "
-          "| peak RSS [MiB] | 0.1.0 loop [s] | loop ratio | loop RSS [MiB] |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|")
+          "| one thread [s] | one-thread ratio | peak RSS [MiB] | 0.1.0 loop [s] | loop ratio "
+          "| loop RSS [MiB] |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for r in mc:
         loop = ("", "", "") if r["loop_s"] is None else (
             f"{r['loop_s']:.2f}", f"{r['loop_ratio_to_floor']:.1f}x", f"{r['loop_rss_MiB']:.0f}")
         print(f"| {r['steps']:,} x {r['replicates']} | {r['stream_s']:.2f} | {r['floor_s']:.2f} | "
-              f"{r['ratio_to_floor']:.2f}x | {r['stream_rss_MiB']:.0f} | {loop[0]} | {loop[1]} | "
-              f"{loop[2]} |")
+              f"{r['ratio_to_floor']:.2f}x | {r['one_thread_s']:.2f} | {r['one_thread_ratio']:.2f}x | "
+              f"{r['stream_rss_MiB']:.0f} | {loop[0]} | {loop[1]} | {loop[2]} |")
 
 
 if __name__ == "__main__":

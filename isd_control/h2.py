@@ -37,7 +37,10 @@ __all__ = ["RMSResult", "h2_rms", "h2_variance_statespace", "h2_variance_polynom
            "variance_exact_polynomials", "EXACT_DIGITS",
            "COND_SAFE", "ERROR_TOL", "MARGIN_TOL"]
 
-_CHUNK = 1 << 16
+#: Designs per chunk of a batch: the compiled evaluator's workspace rows (~30 of them for the
+#: paper's layouts) then hold about 7 MB per thread; measured as fast as larger chunks at 10^4
+#: and 10^5 designs and faster at 10^6 (benchmarks/run.py).
+_CHUNK = 1 << 15
 _DEFAULT_ROAD = RoadModel()
 _METHODS = ("fast", "control", "exact")
 #: Working precision of ``method="exact"`` [decimal digits].

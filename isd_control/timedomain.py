@@ -28,7 +28,7 @@ from .quarter_car import OUTPUTS
 from .road import RoadModel
 
 __all__ = ["Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS",
-           "stream_outputs", "STREAM_CHUNK"]
+           "stream_outputs", "STREAM_CHUNK", "STREAM_OVERLAP"]
 
 _DEFAULT_ROAD = RoadModel()
 
@@ -205,9 +205,12 @@ def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replic
 
 #: Samples drawn per chunk of the streaming simulation (states x replicates x steps).
 STREAM_CHUNK = 1 << 19
+#: Whether the streaming simulation filters on a second thread while it draws (the same
+#: results either way; see :func:`stream_outputs`).
+STREAM_OVERLAP = True
 
 
-def stream_outputs(A, B, C, dt, n_t, reps, seed, consume, *, chunk=None, overlap=True):
+def stream_outputs(A, B, C, dt, n_t, reps, seed, consume, *, chunk=None, overlap=None):
     """Sample y = C x of dx = A x dt + B dW exactly at n_t steps of dt, chunk by chunk.
 
     The exact discretization x[k+1] = Φ x[k] + L ε[k] (Van Loan; L Lᵀ = Q_d), started from
@@ -236,10 +239,11 @@ def stream_outputs(A, B, C, dt, n_t, reps, seed, consume, *, chunk=None, overlap
         ``consume(start, y)`` with y of shape (n_outputs, m, reps): samples start..start+m-1.
     chunk : int, optional
         Deviates per chunk (default :data:`STREAM_CHUNK`).
-    overlap : bool
+    overlap : bool, optional
         Draw the next chunk's deviates on the calling thread while a second thread filters
         the current one (the same numbers in the same order, so the same results; `consume`
-        is always called on the calling thread, in order). False: one thread.
+        is always called on the calling thread, in order). False: one thread. Default
+        :data:`STREAM_OVERLAP`.
 
     Examples
     --------
@@ -324,7 +328,7 @@ def stream_outputs(A, B, C, dt, n_t, reps, seed, consume, *, chunk=None, overlap
         m = min(per_step, n_t - start)
         return rng.standard_normal((m, reps, n)).reshape(m * reps, n)
 
-    if not overlap or len(starts) < 3:
+    if not (STREAM_OVERLAP if overlap is None else overlap) or len(starts) < 3:
         for start in starts:
             consume(start, filtered(draw(start)))
         return
