@@ -797,8 +797,14 @@ def _compiled_chunk(car, fixed, varying, road, weighting):
 def _recheck_compiled(car, fixed, varying, idx, out, road, weighting):
     """The rounding check of the entries `idx` on the compiled evaluator with perturbed
     coefficients (the same reruns as _moved, stacked); None where it does not apply."""
+    n_pat = _SIGNS.shape[0]
+    block = max(1, _CHUNK // n_pat)              # stacked reruns no longer than a chunk
+    if idx.size > block:
+        parts = [_recheck_compiled(car, fixed, varying, idx[i:i + block], out, road, weighting)
+                 for i in range(0, idx.size, block)]
+        return None if any(p is None for p in parts) else np.concatenate(parts)
     names, f = car.compiled(varying, weighting=weighting, bumped=True)
-    m, n_pat = idx.size, _SIGNS.shape[0]
+    m = idx.size
     args = [np.tile(varying[k][idx], n_pat) if k in varying else fixed[k] for k in names]
     fb = np.repeat(np.array(_bump_factors(f.n_coefficients)).T, m, axis=1)   # (coeffs, n_pat m)
     alt, margin = np.empty((len(OUTPUTS), n_pat * m)), np.empty(n_pat * m)

@@ -268,3 +268,12 @@ def test_the_prepared_one_design_route_gives_what_the_general_route_gives():
                     assert got[0] == got[1], (layout, p)
                 else:
                     np.testing.assert_array_equal(got[0], got[1])
+
+
+def test_the_stacked_rounding_check_in_blocks_decides_as_in_one(monkeypatch):
+    # reruns longer than a chunk go in blocks (bounded workspace): the same decisions
+    from isd_control import h2
+    params = {"c": 10.0 ** np.random.default_rng(6).uniform(-1, 1.5, 3000)}
+    whole = isd.h2_rms("series", params).as_array()
+    monkeypatch.setattr(h2, "_CHUNK", 256)             # blocks of 64 designs
+    np.testing.assert_array_equal(isd.h2_rms("series", params).as_array(), whole)
