@@ -749,23 +749,21 @@ def _lean_scalar(car, values, road, weighting=None):
     args = [values[k] for k in names]
     if 0.0 in args:                       # a zero element changes the structure
         return None
-    var, stable, margin = f(*args, road.pole, road.noise_gain)
-    if var is None:
+    got = f(*args, road.pole, road.noise_gain)
+    if got is None:                        # outside the common case (an unstable design, ...)
         return None
-    if stable:
-        if not margin >= MARGIN_TOL:        # sign of a pivot not decided in float64
-            return None
-        if margin < 1.0 / COND_SAFE:        # cancelling pivots: the rounding check, compiled
-            bumped = car.compiled(weighting=weighting, bumped=True)[1]
-            for fb in _bump_factors(f.n_coefficients):
-                alt = bumped(*args, road.pole, road.noise_gain, fb)[0]
-                if alt is None:
+    var, margin = got
+    if not margin >= MARGIN_TOL:           # sign of a pivot not decided in float64
+        return None
+    if margin < 1.0 / COND_SAFE:           # cancelling pivots: the rounding check, compiled
+        bumped = car.compiled(weighting=weighting, bumped=True)[1]
+        for fb in _bump_factors(f.n_coefficients):
+            alt = bumped(*args, road.pole, road.noise_gain, fb)
+            if alt is None:
+                return None
+            for v, w in zip(var, alt[0]):
+                if not (w == v or (v != 0.0 and abs(w / v - 1.0) <= ERROR_TOL)):
                     return None
-                for v, w in zip(var, alt):
-                    if not ((v == math.inf and w == math.inf) or abs(w / v - 1.0) <= ERROR_TOL):
-                        return None
-    elif not margin <= -MARGIN_TOL:        # sign of a failing pivot not decided
-        return None
     return RMSResult._of_floats(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]),
                                 car.name, weighting)
 
@@ -897,7 +895,7 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
         # one design of plain floats, the common case: checks and model in one prepared call
         lean = car.lean_evaluator(tuple(params) if params else (), w)
         got = lean(params, road.pole, road.noise_gain) if lean is not None else None
-        if got is not None and got[0] is not None and got[1] and got[2] >= _LEAN_SAFE:
+        if got is not None and got[1] >= _LEAN_SAFE:
             var = got[0]
             return RMSResult._of_floats(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]),
                                         car.name, w)

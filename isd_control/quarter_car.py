@@ -537,10 +537,10 @@ class QuarterCar:
         """(names, f): the model of one design compiled to straight-line float code.
 
         Traced once from :meth:`polynomials` and cached on the car; ``f(*[values[k] for
-        k in names], road.pole, road.noise_gain)`` returns (variances, stable, margin)
-        bit for bit as the general route. Valid only where no strut value is zero and the
-        road has a low-cut pole (see :mod:`isd_control._compiled`). The same as
-        ``compiled()``.
+        k in names], road.pole, road.noise_gain)`` returns (variances, margin) bit for bit
+        as the general route, or None outside the common case. Valid only where no strut
+        value is zero and the road has a low-cut pole (see :mod:`isd_control._compiled`).
+        The same as ``compiled()``.
 
         Examples
         --------
@@ -568,8 +568,8 @@ class QuarterCar:
         Returns
         -------
         callable or None
-            ``g(params, road.pole, road.noise_gain)`` -> the evaluator's (variances, stable,
-            margin) for values :meth:`resolve_floats` accepts and no strut value zero, else
+            ``g(params, road.pole, road.noise_gain)`` -> the evaluator's (variances, margin)
+            for values :meth:`resolve_floats` accepts and no strut value zero, else
             None (:func:`isd_control._compiled.compile_lean`); None where these keys need the
             general route (an unknown key, an inertance and its geometry).
 
@@ -577,8 +577,8 @@ class QuarterCar:
         --------
         >>> import isd_control as isd
         >>> g = isd.get_layout("series").lean_evaluator(("c",))
-        >>> var, stable, margin = g({"c": 1317.0}, 0.111 * 20, 1.0)
-        >>> stable, g({"c": 1317}, 0.111 * 20, 1.0)          # an int: the general route
+        >>> var, margin = g({"c": 1317.0}, 0.111 * 20, 1.0)
+        >>> margin > 0.01, g({"c": 1317}, 0.111 * 20, 1.0)    # an int: the general route
         (True, None)
         """
         key = ("lean", keys, weighting)
