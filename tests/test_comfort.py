@@ -8,7 +8,10 @@ import isd_control as isd
 from isd_control.cli import main
 
 #: ISO 2631-1:1997, Table 3, weighting factors x 1000 of Wk at the nominal one-third-octave
-#: band centres [Hz], 0.1-160 Hz (entered by hand; see the closing note of issue 14).
+#: band centres [Hz], 0.1-160 Hz (entered by hand; see the closing note of issue 14). The
+#: filter's parameters and two of its values are checked against published copies below
+#: (ISO8041_PARAMETERS, the reference-frequency values); these table values still await a
+#: check against the document itself.
 WK_TABLE = [(0.1, 31.2), (0.125, 48.6), (0.16, 79.0), (0.2, 121), (0.25, 182), (0.315, 263),
             (0.4, 352), (0.5, 418), (0.63, 459), (0.8, 477), (1.0, 482), (1.25, 484),
             (1.6, 494), (2.0, 531), (2.5, 631), (3.15, 804), (4.0, 967), (5.0, 1039),
@@ -50,6 +53,35 @@ def test_wk_against_the_standards_table(f, table):
 def test_wd_we_against_the_standards_table(name, f, table):
     ours = 1000 * abs(isd.weighting_filter(name)(2j * np.pi * f))
     assert abs(ours - table) <= _unit(table), f"{name} {f} Hz: ISO {table}, ours {ours:.4g}"
+
+
+#: ISO 8041 Annex A parameters as reproduced in the Larson Davis HVM200 Reference Manual,
+#: Table 3.1 ("source: ISO 8041"), and in the Wk program of GOST R 59701.1-2022, Fig. C.1
+#: (found through the search tool; f in Hz): an independent reading of the parameters.
+ISO8041_PARAMETERS = {
+    "Wk": {"f1": 0.4, "f2": 100.0, "f3": 12.5, "f4": 12.5, "Q4": 0.63, "f5": 2.37, "Q5": 0.91,
+           "f6": 3.35, "Q6": 0.91},
+    "Wd": {"f1": 0.4, "f2": 100.0, "f3": 2.0, "f4": 2.0, "Q4": 0.63},
+    "We": {"f1": 0.4, "f2": 100.0, "f3": 1.0, "f4": 1.0, "Q4": 0.63},
+}
+
+
+@pytest.mark.parametrize("name", ["Wk", "Wd", "We"])
+def test_weighting_parameters_as_iso_8041_prints_them(name):
+    ours = isd.WEIGHTINGS[name]
+    for key, value in ISO8041_PARAMETERS[name].items():
+        assert ours[key] == pytest.approx(value, rel=1e-12), (name, key, ours[key], value)
+    # the sections the table leaves out (f5, f6 = infinity) are absent: no upward step
+    assert ("f5" in ours) == (name == "Wk")
+
+
+@pytest.mark.parametrize("name, value", [("Wd", 0.1261), ("We", 0.06287)])
+def test_weighting_at_the_reference_frequency_as_a_vendor_tabulates_it(name, value):
+    # ZETLAB's table of frequency weighting functions ("in compliance with ISO 2631-1"):
+    # the value of the weighting at its reference frequency 100 rad/s (15.915 Hz), printed to
+    # four significant digits; ours side by side, equal to that rounding
+    ours = abs(isd.weighting_filter(name)(100j))
+    assert abs(ours - value) <= 0.5 * 10.0 ** (np.floor(np.log10(value)) - 3), (name, value, ours)
 
 
 def test_the_keyword_everywhere_body_acceleration_appears():
