@@ -35,7 +35,7 @@ from ._compiled import workspace
 __all__ = ["RMSResult", "h2_rms", "h2_variance_statespace", "h2_variance_polynomial",
            "variance_from_polynomials", "variances_checked", "variance_exact",
            "variance_exact_polynomials", "EXACT_DIGITS",
-           "COND_SAFE", "ERROR_TOL", "MARGIN_TOL"]
+           "COND_SAFE", "ERROR_TOL", "MARGIN_TOL", "WIDE_FLOAT"]
 
 #: Designs per chunk of a batch: the compiled evaluator's workspace rows (~30 of them for the
 #: paper's layouts) then hold about 7 MB per thread; measured as fast as larger chunks at 10^4
@@ -294,6 +294,42 @@ def variances_checked(den, nums, *, defer=False):
     return out, suspect
 
 
+#: A float wider than float64 where numpy has one (x86's 80-bit long double: 64-bit
+#: significand), else None: designs float64 cannot vouch for are first rerun in it.
+WIDE_FLOAT = np.longdouble if np.finfo(np.longdouble).eps < 1e-18 else None
+
+
+def _wide_recheck(car, values, road, weighting):
+    """Designs float64 cannot vouch for, rerun in :data:`WIDE_FLOAT` with the same checks.
+
+    `values`: a batch (float64 arrays, one entry per design). The model and the recursion
+    are those of the general route in the wider float; a value is accepted where its
+    pivots are decided at that precision (:data:`MARGIN_TOL` scaled by the ratio of the
+    two epsilons), it is finite, and the rounding check at that precision (8 of its ulp)
+    moves it by no more than :data:`ERROR_TOL`. Returns the variances (3, m) as float64
+    and which of them are accepted; the others take the exact route.
+    """
+    m = len(next(iter(values.values())))
+    wide = {k: np.asarray(v, dtype=WIDE_FLOAT) for k, v in values.items()}
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+        den, nums = car.polynomials(wide, road, weighting=weighting)
+        out, stable, margin = _core(den, nums)
+        out = [np.broadcast_to(o, (m,)) for o in out]
+        var = np.stack(out).astype(float)
+        tol = MARGIN_TOL * (float(np.finfo(WIDE_FLOAT).eps) / float(np.finfo(float).eps))
+        ok = (np.broadcast_to(stable, (m,)) & (np.broadcast_to(margin, (m,)) >= tol)
+              & np.all(np.isfinite(var), axis=0))
+        if ok.any():
+            at = np.flatnonzero(ok)
+
+            def sub(p):
+                return tuple(x if _poly.is_zero(x) or np.ndim(x) == 0
+                             else np.broadcast_to(x, (m,))[at] for x in p)
+            ok[at] = ~_moved(sub(den), [sub(n) for n in nums], [o[at] for o in out],
+                             dtype=WIDE_FLOAT)
+    return var, ok
+
+
 def _triage(stable, margin):
     """Per entry of a batch: the sign of a pivot undecided (near), or pivots cancelling
     enough for the rounding check (check)."""
@@ -314,6 +350,9 @@ _ULP8 = 8 * 2.220446049250313e-16
 #: Up to this many cancelling designs in a chunk are re-checked one by one (compiled);
 #: more are re-checked together in one stacked pass.
 _FEW = 16
+#: Batches up to this size are evaluated design by design (compiled float code): below it,
+#: numpy's fixed cost per operation outweighs the work (benchmarks/run.py, batch of 100).
+_SMALL = 32
 
 
 def _recheck(den, nums, out, at, shape):
@@ -324,12 +363,12 @@ def _recheck(den, nums, out, at, shape):
     return _moved(sub(den), [sub(n) for n in nums], [np.broadcast_to(v, shape)[at] for v in out])
 
 
-def _moved(den, nums, out):
+def _moved(den, nums, out, dtype=None):
     """Whether reruns on coefficients perturbed by 8 ulp move a variance beyond ERROR_TOL.
 
     Four fixed pseudo-random sign patterns over all coefficients. One design (plain floats)
     reruns the scalar recursion per pattern; a batch stacks the four perturbed copies along
-    its axis and reruns once.
+    its axis and reruns once. `dtype`: a batch in a wider float (its own 8 ulp).
     """
     polys = [tuple(den)] + [tuple(n) for n in nums]
     n_pat = _SIGNS.shape[0]
@@ -347,7 +386,11 @@ def _moved(den, nums, out):
     size = int(np.size(out[0]))
     live = [(i, j) for i, p in enumerate(polys) for j, x in enumerate(p) if not _poly.is_zero(x)]
     flat = np.stack([np.broadcast_to(polys[i][j], (size,)) for i, j in live])   # (coeffs, size)
-    factors = np.array(_bump_factors(len(live)))                                 # (patterns, coeffs)
+    if dtype is None:
+        factors = np.array(_bump_factors(len(live)))                             # (patterns, coeffs)
+    else:
+        signs = np.asarray(_SIGNS[:, np.arange(len(live)) % _SIGNS.shape[1]], dtype=dtype)
+        factors = 1 + signs * (8 * np.finfo(dtype).eps)
     bumped = (factors[:, :, None] * flat[None]).transpose(1, 0, 2).reshape(len(live), -1)
     rows = iter(bumped)
     alt_polys = [tuple(x if _poly.is_zero(x) else next(rows) for x in p) for p in polys]
@@ -741,8 +784,8 @@ _LEAN_SAFE = max(MARGIN_TOL, 1.0 / COND_SAFE)
 
 
 def _lean_scalar(car, values, road, weighting=None):
-    """One design on the car's compiled evaluator, where it applies and float64 vouches for
-    the result (else None: the general route decides)."""
+    """The variances of one design on the car's compiled evaluator, where it applies and
+    float64 vouches for them (else None: the general route decides)."""
     if not road.pole > 0.0:
         return None
     names, f = car.scalar_evaluator if weighting is None else car.compiled(weighting=weighting)
@@ -764,8 +807,40 @@ def _lean_scalar(car, values, road, weighting=None):
             for v, w in zip(var, alt[0]):
                 if not (w == v or (v != 0.0 and abs(w / v - 1.0) <= ERROR_TOL)):
                     return None
-    return RMSResult._of_floats(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]),
-                                car.name, weighting)
+    return var
+
+
+def _vouched(car, fixed, varying, road, weighting):
+    """Variances (3, m) of designs float64 cannot vouch for: the wider float where it can
+    (:func:`_wide_recheck`), else the exact route, design by design."""
+    m = len(next(iter(varying.values()))) if varying else 1
+    if m == 0:
+        return np.empty((len(OUTPUTS), 0))
+    var = np.empty((len(OUTPUTS), m))
+    todo = np.arange(m)
+    if WIDE_FLOAT is not None:
+        batch = {k: np.broadcast_to(x, (m,)) for k, x in fixed.items()}
+        batch.update(varying)
+        var, ok = _wide_recheck(car, batch, road, weighting)
+        todo = todo[~ok]
+    for j in todo:
+        one = dict(fixed)
+        one.update({k: float(v[j]) for k, v in varying.items()})
+        var[:, j] = _exact_fallback(car, one, road, weighting)
+    return var
+
+
+def _one_design(car, values, road, weighting):
+    """The fast method's variances of one design (floats): compiled where it applies, else
+    the general route, each value vouched for (the wider float, then the exact route)."""
+    var = _lean_scalar(car, values, road, weighting)
+    if var is not None:
+        return var
+    den, nums = car.polynomials(values, road, weighting=weighting)
+    var, suspect = variances_checked(den, nums)
+    if suspect:
+        var = [float(x) for x in _vouched(car, values, {}, road, weighting)[:, 0]]
+    return var
 
 
 def _compiled_chunk(car, fixed, varying, road, weighting):
@@ -843,9 +918,10 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
     road : RoadModel, optional
         Road model; default ISO 8608 class C at 20 m/s with the ISO gain.
     method : {"fast", "control", "exact"}
-        ``"fast"``: batched numpy evaluation (Åström's recursion); a design for
-        which float64 cannot vouch (:func:`variances_checked`) is recomputed on
-        the exact route. ``"control"``: python-control state space and Lyapunov
+        ``"fast"``: batched numpy evaluation (Åström's recursion, the model compiled
+        to straight-line code); a design for which float64 cannot vouch
+        (:func:`variances_checked`) is recomputed in a wider float with the same
+        checks (:data:`WIDE_FLOAT`, where numpy has one) or else on the exact route. ``"control"``: python-control state space and Lyapunov
         Gramian, one parameter set at a time, cross-checked (an ill-conditioned
         design gives the exact value and an ``AccuracyWarning``). ``"exact"``:
         the same polynomials in 60-digit arithmetic (:func:`variance_exact`),
@@ -902,72 +978,71 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
     values = car.resolve_floats(params) if params is None or type(params) is dict else None
     if values is None:
         values = car.resolve(params)
-    elif method == "fast":                     # one design of plain floats: the lean route
-        lean = _lean_scalar(car, values, road, w)
-        if lean is not None:
-            return lean
     if method == "fast" and all(type(v) is float for v in values.values()):
-        den, nums = car.polynomials(values, road, weighting=w)
-        var, suspect = variances_checked(den, nums)
-        if suspect:
-            var = [float(x) for x in _exact_fallback(car, values, road, w)]
-        return RMSResult(*[math.sqrt(v) for v in var], layout=car.name, method=method,
-                         weighting=w)
-    if all(type(v) is float for v in values.values()):
-        shape, size, flat = (), 1, {k: [v] for k, v in values.items()}
-    else:
-        shape = np.broadcast_shapes(*(np.shape(v) for v in values.values()))
-        size = int(np.prod(shape))
-        flat = {k: np.broadcast_to(v, shape).reshape(-1) for k, v in values.items()}
+        var = _one_design(car, values, road, w)
+        return RMSResult._of_floats(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]),
+                                    car.name, w)
+    shape = np.broadcast_shapes(*(np.shape(v) for v in values.values()))
+    size = int(np.prod(shape))
+    # values common to the batch stay floats (on the compiled route, in one-design dicts)
+    fixed = {k: float(v) for k, v in values.items() if np.ndim(v) == 0}
+    varying = {k: np.broadcast_to(v, shape).reshape(-1) for k, v in values.items()
+               if k not in fixed}
+
+    def design(i):
+        one = dict(fixed)
+        one.update({k: float(v[i]) for k, v in varying.items()})
+        return one
+
     var = np.empty((len(OUTPUTS), size))
     if method == "exact":
         for i in range(size):
-            v = variance_exact(car, {k: float(x[i]) for k, x in flat.items()}, road, weighting=w)
-            var[:, i] = [float(x) for x in v]
+            var[:, i] = [float(x) for x in variance_exact(car, design(i), road, weighting=w)]
     elif method == "control":
         for i in range(size):
-            var[:, i] = _control_checked(car, {k: float(v[i]) for k, v in flat.items()}, road,
-                                         lyap_method, w)
+            var[:, i] = _control_checked(car, design(i), road, lyap_method, w)
+    elif size <= _SMALL:
+        # a few designs: one by one (numpy's cost per operation would outweigh the work)
+        for i in range(size):
+            var[:, i] = _one_design(car, design(i), road, w)
     else:
-        # values common to the batch stay floats on the compiled route
-        fixed = {k: float(v) for k, v in values.items() if np.ndim(v) == 0}
         for start in range(0, size, _CHUNK):
             stop = min(start + _CHUNK, size)
-            chunk = {k: v[start:stop] for k, v in flat.items()}
-            varying = {k: v for k, v in chunk.items() if k not in fixed}
-            done = _compiled_chunk(car, fixed, varying, road, w)
+            n = stop - start
+            chunk = {k: v[start:stop] for k, v in varying.items()}
+            done = _compiled_chunk(car, fixed, chunk, road, w)
             if done is None:
-                den, nums = car.polynomials(chunk, road, weighting=w)
+                full = {k: np.broadcast_to(x, (n,)) for k, x in fixed.items()}
+                full.update(chunk)
+                den, nums = car.polynomials(full, road, weighting=w)
                 out, suspect, check = variances_checked(den, nums, defer=True)
             else:
                 out, suspect, check = done
             for i, v in enumerate(out):
                 var[i, start:stop] = v
-            suspect = np.array(np.broadcast_to(suspect, (stop - start,)))
-            check = np.broadcast_to(check, (stop - start,))
-            idx = np.flatnonzero(check)
+            suspect = np.array(np.broadcast_to(suspect, (n,)))
+            idx = np.flatnonzero(np.broadcast_to(check, (n,)))
             if 0 < idx.size <= _FEW and road.pole > 0.0:
                 # a few cancelling designs: the compiled one-design check, each
                 for j in idx:
-                    lean = _lean_scalar(car, {k: float(v[j]) for k, v in chunk.items()}, road, w)
+                    lean = _lean_scalar(car, design(start + j), road, w)
                     if lean is None:
                         suspect[j] = True
                     else:
-                        var[:, start + j] = lean.as_array() ** 2
+                        var[:, start + j] = lean
             elif idx.size:
                 moved = None
                 if done is not None:
-                    moved = _recheck_compiled(car, fixed, varying, idx, var[:, start:stop],
-                                              road, w)
+                    moved = _recheck_compiled(car, fixed, chunk, idx, var[:, start:stop], road, w)
                 if moved is None:
-                    sub = {k: v[idx] for k, v in chunk.items()}
+                    sub = {k: np.broadcast_to(x, (idx.size,)) for k, x in fixed.items()}
+                    sub.update({k: v[idx] for k, v in chunk.items()})
                     den, nums = car.polynomials(sub, road, weighting=w)
                     moved = _moved(den, nums, [v[idx] for v in var[:, start:stop]])
                 suspect[idx] = moved
-            # where float64 cannot vouch for a value, the exact route gives it
-            for j in np.flatnonzero(suspect):
-                var[:, start + j] = _exact_fallback(car, {k: float(v[j]) for k, v in chunk.items()},
-                                                    road, w)
+            bad = np.flatnonzero(suspect)
+            var[:, start + bad] = _vouched(car, fixed, {k: v[bad] for k, v in chunk.items()},
+                                           road, w)
     rms = np.sqrt(var)
     cols = [rms[i].reshape(shape) if shape else float(rms[i, 0]) for i in range(len(OUTPUTS))]
     return RMSResult(*cols, layout=car.name, method=method, weighting=w)

@@ -194,3 +194,33 @@ def test_different_branches_sharing_a_resonance_are_finite():
     for eps in (1e-4, 1e-5):
         det = isd.h2_rms(car, {"k2": 100000.0 * (1 + eps)}).as_array()
         np.testing.assert_allclose(det, fast, rtol=50 * eps)
+
+
+# a stiff spring in series with a small inerter network: the atlas's slow structures
+STIFF = isd.QuarterCar(parallel(Spring(), series(Spring("k1"), parallel(Inerter(),
+                                                                         series(Damper(), Spring("k2"))))),
+                       {"k1": 1e7, "k2": 3e4, "b": 50.0}, name="stiff")
+
+
+@pytest.mark.skipif(isd.h2.WIDE_FLOAT is None, reason="numpy has no float wider than float64 here")
+@pytest.mark.parametrize("name", ["series", "user", "stiff"])
+def test_designs_float64_cannot_vouch_for_are_vouched_in_the_wider_float_or_exactly(name):
+    # far from the defaults (10^+-3 per parameter) many designs are suspect in float64; the
+    # wider float vouches for part of them with the same checks at its precision, the exact
+    # route takes the rest: every value agrees with the 60-digit reference
+    from isd_control.h2 import ERROR_TOL, _wide_recheck, variances_checked
+    car = STIFF if name == "stiff" else CARS[name]
+    P = designs(car, 3, 300, seed=5)
+    v = car.resolve(P)
+    den, nums = car.polynomials(v, isd.RoadModel())
+    _, suspect = variances_checked(den, nums)
+    bad = np.flatnonzero(suspect)
+    assert bad.size > 30                                  # the case is exercised
+    sub = {k: np.broadcast_to(x, (300,))[bad] for k, x in v.items()}
+    wide, ok = _wide_recheck(car, sub, isd.RoadModel(), None)
+    ref = exact(car, {k: x[bad] for k, x in P.items()})
+    # measured: 35-65 % of the suspects vouched, within 1.5e-12 of the reference
+    assert ok.mean() > 0.25
+    assert rel_err(np.sqrt(wide[:, ok].T), ref[ok]) < ERROR_TOL
+    got = isd.h2_rms(car, P).as_array()[bad]
+    assert rel_err(got, ref) < ERROR_TOL

@@ -216,14 +216,18 @@ def test_the_compiled_batch_hands_over_where_it_does_not_apply(case):
         road, params = isd.RoadModel(cutoff=0.0), {"c": c}
     else:
         params = {"c": c, "k": np.float64(22000.0)}
-    got = isd.h2_rms(car, params, road=road).as_array()
     n = len(next(iter(params.values())))
     ref = np.array([isd.h2_rms(car, {k: float(np.broadcast_to(x, (n,))[i])
                                      for k, x in params.items()}, road=road,
                                method="exact").as_array() for i in range(n)])
-    assert np.array_equal(np.isinf(got), np.isinf(ref))
-    fin = np.isfinite(ref)
-    np.testing.assert_allclose(got[fin], ref[fin], rtol=1e-9)
+    # a few designs go one by one; repeated past h2._SMALL they go as one chunk
+    for reps in (1, 20):
+        tiled = {k: np.tile(x, reps) if np.ndim(x) else x for k, x in params.items()}
+        got = isd.h2_rms(car, tiled, road=road).as_array()
+        want = np.tile(ref, (reps, 1))
+        assert np.array_equal(np.isinf(got), np.isinf(want))
+        fin = np.isfinite(want)
+        np.testing.assert_allclose(got[fin], want[fin], rtol=1e-9)
 
 
 def test_threads_never_share_the_workspace():
