@@ -320,13 +320,8 @@ def _wide_recheck(car, values, road, weighting):
         ok = (np.broadcast_to(stable, (m,)) & (np.broadcast_to(margin, (m,)) >= tol)
               & np.all(np.isfinite(var), axis=0))
         if ok.any():
-            at = np.flatnonzero(ok)
-
-            def sub(p):
-                return tuple(x if _poly.is_zero(x) or np.ndim(x) == 0
-                             else np.broadcast_to(x, (m,))[at] for x in p)
-            ok[at] = ~_moved(sub(den), [sub(n) for n in nums], [o[at] for o in out],
-                             dtype=WIDE_FLOAT)
+            at = (np.flatnonzero(ok),)
+            ok[at] = ~_recheck(den, nums, out, at, (m,), dtype=WIDE_FLOAT)
     return var, ok
 
 
@@ -355,12 +350,13 @@ _FEW = 16
 _SMALL = 32
 
 
-def _recheck(den, nums, out, at, shape):
+def _recheck(den, nums, out, at, shape, dtype=None):
     """The rounding check for the entries `at` (an index tuple) of a batch of `shape`."""
     def sub(p):
         return tuple(x if _poly.is_zero(x) or np.ndim(x) == 0 else np.broadcast_to(x, shape)[at]
                      for x in p)
-    return _moved(sub(den), [sub(n) for n in nums], [np.broadcast_to(v, shape)[at] for v in out])
+    return _moved(sub(den), [sub(n) for n in nums], [np.broadcast_to(v, shape)[at] for v in out],
+                  dtype)
 
 
 def _moved(den, nums, out, dtype=None):
@@ -387,7 +383,7 @@ def _moved(den, nums, out, dtype=None):
     live = [(i, j) for i, p in enumerate(polys) for j, x in enumerate(p) if not _poly.is_zero(x)]
     flat = np.stack([np.broadcast_to(polys[i][j], (size,)) for i, j in live])   # (coeffs, size)
     if dtype is None:
-        factors = np.array(_bump_factors(len(live)))                             # (patterns, coeffs)
+        factors = np.array(_bump_factors(len(live)))           # (patterns, coeffs)
     else:
         signs = np.asarray(_SIGNS[:, np.arange(len(live)) % _SIGNS.shape[1]], dtype=dtype)
         factors = 1 + signs * (8 * np.finfo(dtype).eps)
@@ -921,9 +917,10 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
         ``"fast"``: batched numpy evaluation (Åström's recursion, the model compiled
         to straight-line code); a design for which float64 cannot vouch
         (:func:`variances_checked`) is recomputed in a wider float with the same
-        checks (:data:`WIDE_FLOAT`, where numpy has one) or else on the exact route. ``"control"``: python-control state space and Lyapunov
-        Gramian, one parameter set at a time, cross-checked (an ill-conditioned
-        design gives the exact value and an ``AccuracyWarning``). ``"exact"``:
+        checks (:data:`WIDE_FLOAT`, where numpy has one) or else on the exact route.
+        ``"control"``: python-control state space and Lyapunov Gramian, one parameter
+        set at a time, cross-checked (an ill-conditioned design gives the exact value
+        and an ``AccuracyWarning``). ``"exact"``:
         the same polynomials in 60-digit arithmetic (:func:`variance_exact`),
         one design at a time, slow.
     lyap_method : {None, "slycot", "scipy"}
@@ -1031,10 +1028,11 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
                     else:
                         var[:, start + j] = lean
             elif idx.size:
-                moved = None
-                if done is not None:
+                if done is None:                   # the chunk's polynomials are at hand
+                    moved = _recheck(den, nums, out, (idx,), (n,))
+                else:
                     moved = _recheck_compiled(car, fixed, chunk, idx, var[:, start:stop], road, w)
-                if moved is None:
+                if moved is None:                  # the compiled reruns left the common case
                     sub = {k: np.broadcast_to(x, (idx.size,)) for k, x in fixed.items()}
                     sub.update({k: v[idx] for k, v in chunk.items()})
                     den, nums = car.polynomials(sub, road, weighting=w)

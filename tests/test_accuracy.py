@@ -197,9 +197,9 @@ def test_different_branches_sharing_a_resonance_are_finite():
 
 
 # a stiff spring in series with a small inerter network: the atlas's slow structures
-STIFF = isd.QuarterCar(parallel(Spring(), series(Spring("k1"), parallel(Inerter(),
-                                                                         series(Damper(), Spring("k2"))))),
-                       {"k1": 1e7, "k2": 3e4, "b": 50.0}, name="stiff")
+STIFF = isd.QuarterCar(
+    parallel(Spring(), series(Spring("k1"), parallel(Inerter(), series(Damper(), Spring("k2"))))),
+    {"k1": 1e7, "k2": 3e4, "b": 50.0}, name="stiff")
 
 
 @pytest.mark.skipif(isd.h2.WIDE_FLOAT is None, reason="numpy has no float wider than float64 here")
