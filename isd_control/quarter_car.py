@@ -25,6 +25,7 @@ cancelled, and the single-input realization over the common denominator is
 then minimal.
 """
 
+import dataclasses
 from dataclasses import dataclass
 import functools
 import math
@@ -287,6 +288,12 @@ class QuarterCar:
         if len(set(ecc)) != len(ecc):
             raise ParameterError("eccentric", ecc, "names an inerter twice")
         object.__setattr__(self, "eccentric", ecc)
+
+    def __getstate__(self):
+        """The fields only: the caches (compiled evaluators, prepared plans, read-only views)
+        derive from them and are rebuilt on use, so a car that has been used pickles too
+        (multiprocessing, Dask)."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
 
     # -- parameters ---------------------------------------------------------
     @property

@@ -238,3 +238,23 @@ def test_resolve_of_plain_floats_is_the_general_route():
             except (isd.ParameterError, isd.ParameterTypeError) as err:
                 errors.append(f"{type(err).__name__}: {err}")
         assert errors[0] == errors[1], bad
+
+
+def test_a_used_car_pickles_without_its_caches():
+    # compiled evaluators, prepared plans and read-only views are caches on the car, rebuilt
+    # on use: a car pickles (multiprocessing, Dask) after any use, with the same results
+    import pickle
+    from isd_control import Damper, Inerter, Spring, parallel, series
+    car = isd.QuarterCar(parallel(Spring(), series(Inerter(), Damper())), {"b": 300.0},
+                         name="used", eccentric="b")
+    p = {"e": 0.05, "p": 0.02, "c": 900.0}
+    batch = {"c": np.linspace(500.0, 2000.0, 100), "e": 0.05, "p": 0.02}
+    before = [isd.h2_rms(car, p).as_array(), isd.h2_rms(car, batch).as_array(),
+              isd.h2_rms(car, p, weighting="Wk").as_array()]
+    isd.frequency_response(car, p)
+    copy = pickle.loads(pickle.dumps(car))
+    assert copy == car and copy.geometry == car.geometry
+    after = [isd.h2_rms(copy, p).as_array(), isd.h2_rms(copy, batch).as_array(),
+             isd.h2_rms(copy, p, weighting="Wk").as_array()]
+    for a, b in zip(before, after):
+        np.testing.assert_array_equal(a, b)
