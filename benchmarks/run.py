@@ -14,7 +14,9 @@ best of several repetitions. Baselines, measured in the same run:
 * ``control path``: ``h2_rms(..., method="control")``, this package's
   python-control state space and ``control.lyap`` (slycot);
 * ``general route``: the batched fast path without the compiled evaluator (the array
-  route of version 0.2.0, ``baselines.general_route_rms``), for the batch rows.
+  route of version 0.2.0, ``baselines.general_route_rms``), for the batch rows; the
+  designs whose values differ (those float64 cannot vouch for: the general route takes them
+  to the exact route, the fast path first to the wider float) are counted.
 """
 
 import os
@@ -89,8 +91,12 @@ def run(sizes, n_baseline):
             t_gen = _best_time(lambda: general_route_rms("series", p),
                                min_total=0.5 if n < 10**6 else 0.0,
                                min_reps=3 if n < 10**6 else 2) / n
-            same = np.array_equal(general_route_rms("series", p), isd.h2_rms("series", p).as_array())
-            row.update(general_us=t_gen * 1e6, vs_general=t_gen / t, general_identical=same)
+            gen, fast = general_route_rms("series", p), isd.h2_rms("series", p).as_array()
+            # equal bit for bit, except designs float64 cannot vouch for: the general route
+            # takes them to the exact route, the fast path first to the wider float
+            differ = int(np.sum(np.any(gen != fast, axis=-1)))
+            row.update(general_us=t_gen * 1e6, vs_general=t_gen / t, general_differ=differ,
+                       general_max_rel_diff=float(np.max(np.abs(fast / gen - 1))))
         rows.append(row)
     return {"machine": f"{platform.machine()}, {os.cpu_count()} cores, "
                        f"Python {platform.python_version()}, numpy {np.__version__}",
@@ -115,7 +121,9 @@ def format_table(res):
         peak = "" if r["peak_MiB"] is None else f"{r['peak_MiB']:.0f}"
         gen = ("", "") if r["general_us"] is None else (
             f"{r['general_us']:.3f}",
-            f"{r['vs_general']:.2f}x" + ("" if r["general_identical"] else " (values differ!)"))
+            f"{r['vs_general']:.2f}x" + ("" if not r["general_differ"] else
+                                          f" ({r['general_differ']} designs differ, by at most "
+                                          f"{r['general_max_rel_diff']:.0e})"))
         lines.append(f"| {r['batch']:,} | {r['fast_us']:.3f} | {r['vs_tf_algebra']:,.0f}x "
                      f"| {r['vs_control_path']:,.0f}x | {gen[0]} | {gen[1]} | {peak} |")
     return "\n".join(lines)
