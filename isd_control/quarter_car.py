@@ -155,6 +155,15 @@ def car_polynomials(num, den, ms, mu, kt, shares=None):
     return P, out[:3], [(out[3 + 2 * i], out[4 + 2 * i]) for i in range(len(shares))]
 
 
+def _float_in_range(v, strict):
+    """The range rule of :meth:`QuarterCar.resolve` for one float: `strict` (the car, a spring)
+    within VALUE_RANGE; otherwise (a damper, an inerter) 0 or within VALUE_RANGE."""
+    lo, hi = VALUE_RANGE
+    if strict:
+        return lo <= v <= hi
+    return v == 0.0 or lo <= v <= hi
+
+
 def _check_representable(values, P, nums):
     """Refuse values whose model coefficients overflow float64 (they would give inf/NaN)."""
     lead = values["ms"]
@@ -426,6 +435,16 @@ class QuarterCar:
     def _float_plans(self):
         return {}
 
+    def _float_plan(self, keys):
+        """The plan of :meth:`_plan_floats` for these keys, made once (a bounded cache)."""
+        plans = self._float_plans
+        plan = plans.get(keys)
+        if plan is None:
+            plan = self._plan_floats(keys)
+            if len(plans) < 256:
+                plans[keys] = plan
+        return plan
+
     def _plan_floats(self, keys):
         """How :meth:`resolve_floats` completes a mapping with these keys: per resolved value,
         a default checked once (0), a given value to check (1: car or spring, range; 2: other
@@ -442,17 +461,8 @@ class QuarterCar:
                     return False
                 for k in geo:
                     merged.pop(k, None)
-        lo, hi = VALUE_RANGE
         springs = {el.symbol for el in self.strut.elements()
                    if el.symbol is not None and isinstance(el, Spring)}
-
-        def ok(v, strict):
-            if type(v) is not float:
-                return False
-            if strict:
-                return lo <= v <= hi
-            return 0.0 <= v < math.inf and (v == 0.0 or lo <= v <= hi)
-
         plan = []
         for key in CAR_KEYS + tuple(s for s in self.strut.symbols if s not in CAR_KEYS):
             strict = key in CAR_KEYS or key in springs
@@ -471,7 +481,8 @@ class QuarterCar:
                 if any(not g and type(v) is not float for g, v in sources):
                     return False
                 plan.append((key, 3, tuple(sources)))
-            elif key in merged and ok(merged[key], strict):
+            elif key in merged and type(merged[key]) is float and _float_in_range(merged[key],
+                                                                                  strict):
                 plan.append((key, 0, merged[key]))
             else:
                 return False
@@ -506,16 +517,9 @@ class QuarterCar:
         for v in params.values():
             if type(v) is not float:
                 return None
-        keys = tuple(params)
-        plans = self._float_plans
-        plan = plans.get(keys)
-        if plan is None:
-            plan = self._plan_floats(keys)
-            if len(plans) < 256:
-                plans[keys] = plan
+        plan = self._float_plan(tuple(params))
         if plan is False:
             return None
-        lo, hi = VALUE_RANGE
         values = {}
         for key, how, arg in plan:
             if how == 0:
@@ -527,14 +531,11 @@ class QuarterCar:
                         and 0.0 < rv < math.inf):
                     return None
                 v = inertance(ev, pv, mv, rv)
-                if not (0.0 <= v < math.inf and (v == 0.0 or lo <= v <= hi)):
+                if not _float_in_range(v, False):
                     return None
             else:
                 v = params[key]
-                if how == 1:
-                    if not lo <= v <= hi:
-                        return None
-                elif not (0.0 <= v < math.inf and (v == 0.0 or lo <= v <= hi)):
+                if not _float_in_range(v, how == 1):
                     return None
             values[key] = v
         return values
@@ -592,9 +593,7 @@ class QuarterCar:
         cache = self._compiled_cache
         hit = cache.get(key, False)
         if hit is False:
-            plan = self._float_plans.get(keys)
-            if plan is None:
-                plan = self._plan_floats(keys)
+            plan = self._float_plan(keys)
             if plan is False:
                 hit = None
             else:
