@@ -103,8 +103,8 @@ class _Value:
     def __abs__(self):
         return self.tape.op("absolute", self)
 
-    def __pow__(self, o):
-        return self.tape.op("power", self, o)
+    # no __pow__: a fractional power's last bit differs between libm and numpy's SIMD
+    # kernels, so the traced routes use none (see _poly.power_of_two_root)
 
     # the trace assumes nonzero values (see the module docstring)
     def __eq__(self, o):
@@ -117,7 +117,7 @@ class _Value:
 
 
 #: Python operators of the scalar lines, by numpy ufunc name.
-_INFIX = {"add": "+", "subtract": "-", "multiply": "*", "divide": "/", "power": "**"}
+_INFIX = {"add": "+", "subtract": "-", "multiply": "*", "divide": "/"}
 
 
 class _Tape:
@@ -243,7 +243,7 @@ def compile_car(car, weighting=None, bumped=False):
     body = ["    try:"] + ["    " + x for x in unpack + lines] + [
         "    except (ZeroDivisionError, OverflowError):", "        return None"]
     src = f"def _evaluate({header}):\n" + "\n".join(body) + "\n"
-    scope = {"inf": math.inf}
+    scope = {"inf": math.inf, "_pow2root": _poly.power_of_two_root}
     exec(compile(src, f"<isd_control scalar evaluator of {car.name}>", "exec"), scope)
     f = scope["_evaluate"]
     f.n_coefficients, f.source = n_live, src
@@ -361,7 +361,8 @@ def compile_batch(car, arrays, weighting=None, bumped=False):
     unpack = [f"    {', '.join(f'fb{i}' for i in range(n_fb))}, = fb_"] if n_fb else []
     rows = [f"    {', '.join(f'w{i}' for i in range(n_rows))}, = work_"] if n_rows else []
     src = f"def _evaluate({header}):\n" + "\n".join(unpack + rows + src) + "\n"
-    scope = {"np": np, "inf": math.inf, "_PIVOT_RTOL": _PIVOT_RTOL}
+    scope = {"np": np, "inf": math.inf, "_PIVOT_RTOL": _PIVOT_RTOL,
+             "_pow2root": _poly.power_of_two_root}
     exec(compile(src, f"<isd_control batch evaluator of {car.name}>", "exec"), scope)
     f = scope["_evaluate"]
     f.n_rows, f.n_coefficients, f.source = max(n_rows, 1), n_live, src
@@ -404,9 +405,10 @@ def _recursion(tape, den, nums):
     if _poly.is_zero(a[-1]):
         ws = 1.0
     else:
-        ws = abs(a[-1] * a0inv) ** (1.0 / n)
-        tape.guard("positive", ws)              # zero or inf: the general route decides
-        tape.guard("finite", ws)
+        r = abs(a[-1] * a0inv)
+        tape.guard("positive", r)               # zero or inf: the general route decides
+        tape.guard("finite", r)
+        ws = tape.op("power_of_two_root", r, n)
     inv = 1.0 / ws
     fac = [a0inv]
     for i in range(n):
@@ -512,6 +514,8 @@ def _emit(tape, argnames, results, scalar=False):
                 expr = f"-{refs[0]}"
             elif name == "absolute":
                 expr = f"abs({refs[0]})"
+            elif name == "power_of_two_root":
+                expr = f"_pow2root({refs[0]}, {int(args[1])})"
             else:                                 # minimum (no NaN passes the guards)
                 expr = f"{refs[1]} if {refs[1]} < {refs[0]} else {refs[0]}"
             d = 1 + max([depth.get(x.id, 0) for x in args if isinstance(x, _Value)] + [0])
@@ -526,7 +530,10 @@ def _emit(tape, argnames, results, scalar=False):
         else:
             row, n_rows = f"w{n_rows}", n_rows + 1
         names[out.id] = row
-        lines.append(f"    np.{name}({', '.join(refs)}, out={row})")
+        if name == "power_of_two_root":
+            lines.append(f"    {row}[...] = _pow2root({refs[0]}, {int(args[1])})")
+        else:
+            lines.append(f"    np.{name}({', '.join(refs)}, out={row})")
     if scalar:
         lines.append(f"    return [{', '.join(_bref(v, names) for v in variances)}], "
                      f"{_bref(margin, names)}")

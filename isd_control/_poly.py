@@ -12,11 +12,13 @@ a million. This is the single arithmetic engine behind every admittance and
 every quarter-car transfer function of the package.
 """
 
+import math
+
 import numpy as np
 
 __all__ = ["Z", "is_zero", "polyadd", "polymul", "polyscale", "shift", "trailing_zeros",
            "drop_trailing", "trim", "to_array", "common_root_factor",
-           "exact_divide", "pad_front"]
+           "exact_divide", "pad_front", "power_of_two_root"]
 
 #: The structural zero coefficient.
 Z = 0
@@ -142,3 +144,40 @@ def exact_divide(p, g):
     if g.size == 1:
         return tuple(p)
     return tuple(float(x) for x in np.atleast_1d(np.polydiv(to_array(p), g)[0]))
+
+
+def power_of_two_root(r, n):
+    """The power of two nearest ``r ** (1/n)`` on a log scale, exactly and on every CPU.
+
+    The frequency scale of Åström's recursion: the integral is scaled by it, so a power of
+    two makes the scaling itself exact. It is computed from the binary exponent alone
+    (:func:`math.frexp` / :func:`numpy.frexp`, integer arithmetic, then ``ldexp``): no
+    fractional power, whose last bit differs between libm and numpy's SIMD kernels (and
+    between numpy's kernels on CPUs with and without AVX-512). Within a factor
+    ``2 ** (1/2 + 1/n)`` of ``r ** (1/n)``; 1.0 where `r` is 0, infinite or NaN.
+
+    Parameters
+    ----------
+    r : float or ndarray
+        A positive ratio (``|a_n / a_0|`` of a denominator of degree `n`).
+    n : int
+        The root's degree, >= 1.
+
+    Returns
+    -------
+    float or ndarray
+        ``2 ** k`` with ``k = floor((2 e - 1 + n) / (2 n))``, ``e`` the exponent of
+        ``r = m 2**e`` (``0.5 <= m < 1``); of `r`'s type (and dtype).
+
+    Examples
+    --------
+    >>> power_of_two_root(4096.0, 6), power_of_two_root(0.001, 3), power_of_two_root(0.0, 4)
+    (4.0, 0.125, 1.0)
+    >>> power_of_two_root(np.array([4096.0, np.inf]), 6)
+    array([4., 1.])
+    """
+    if type(r) is float:
+        return math.ldexp(1.0, (2 * math.frexp(r)[1] - 1 + n) // (2 * n))
+    r = np.asarray(r)
+    k = (2 * np.frexp(r)[1] - 1 + n) // (2 * n)
+    return np.ldexp(np.ones_like(r), k)

@@ -462,12 +462,7 @@ def _astrom_scalar(a, bs):
         return [inf if f else 0.0 for f in feed], True, inf
     # the same factors as the batch route (one per power: 1/a0 ws^-i)
     a0inv = 1.0 / a[0]
-    try:
-        ws = abs(a[-1] * a0inv) ** (1.0 / n)
-    except OverflowError:
-        ws = inf
-    if not 0.0 < ws < inf:
-        ws = 1.0
+    ws = _poly.power_of_two_root(abs(a[-1] * a0inv), n)     # exact, 1.0 for 0 or inf
     inv = 1.0 / ws
     fac = [a0inv]
     for i in range(n):
@@ -514,9 +509,10 @@ def _astrom_array(a, bs):
     # Normalization by a0 and frequency scaling s = ws s~ (root magnitudes near one) in one
     # factor per power: a~_i = a_i/a0 ws^-i, b~_j = b_j/a0 ws^-(j+1); the integral is ws
     # times that of a~, b~.
+    # ws is a power of two (exact scaling, the same bits on every CPU; see
+    # _poly.power_of_two_root), 1.0 where the ratio is 0 or not finite.
     a0inv = 1.0 / a[0]
-    ws = abs(a[-1] * a0inv) ** (1.0 / n)
-    ws = _where(ws > 0, ws, 1.0)
+    ws = _poly.power_of_two_root(abs(a[-1] * a0inv), n)
     inv = 1.0 / ws
     fac = [a0inv]
     for i in range(n):

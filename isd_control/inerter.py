@@ -55,7 +55,10 @@ def inertance(e, p, m=FLYWHEEL_MASS, r=FLYWHEEL_RADIUS):
     r = check_positive("r", r, "m")
     if type(e) is float and type(p) is float and type(m) is float and type(r) is float:
         try:
-            b = (0.5 * m * r * r + m * e * e) * (2.0 * math.pi / p) ** 2
+            # the array route's operations in its order (bit for bit), squares as
+            # products: libm's pow need not round x ** 2 as numpy's square does
+            w = 2.0 * math.pi / p
+            b = (0.5 * m * (r * r) + m * (e * e)) * (w * w)
         except OverflowError:
             b = math.inf
         if math.isfinite(b):

@@ -119,6 +119,7 @@ def test_constrained_objective_in_the_atlas():
     assert e.ratios["dynamic_tire_load"] <= 1 + 1e-9
 
 
+@pytest.mark.bitwise
 @pytest.mark.slow
 def test_dask_gives_the_same_atlas_to_the_last_bit():
     distributed = pytest.importorskip("distributed")

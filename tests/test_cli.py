@@ -94,6 +94,7 @@ def test_help_everywhere(run, cmd):
     assert proc.returncode == 0 and "usage: isd-control" in proc.stdout
 
 
+@pytest.mark.bitwise
 def test_peaks_and_sweep_json(run, tmp_path):
     out = json.loads(run("peaks", "passive", "--json", check=True).stdout)
     ref = isd.frequency_peaks("passive")

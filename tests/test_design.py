@@ -134,6 +134,7 @@ def test_constrained_goal_against_a_grid():
     assert Rg[..., 0][ok].min() - cert.objective < 2e-3
 
 
+@pytest.mark.bitwise
 def test_optimize_any_network_with_de():
     res = isd.optimize(TUNED, variables=TUNED_VARS, algorithm="de", seed=0)
     assert res.feasible and sorted(res.params) == ["b", "c", "k1"]

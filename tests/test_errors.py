@@ -86,6 +86,7 @@ def test_errors_are_value_and_type_errors():
     assert issubclass(isd.ParameterTypeError, TypeError)
 
 
+@pytest.mark.bitwise
 def test_integer_and_float_numpy_scalars_are_numbers():
     ref = isd.h2_rms("passive", {"c": 1000.0}).as_array()
     for c in (1000, np.int64(1000), np.float32(1000.0), np.array(1000.0)):

@@ -31,16 +31,20 @@ def test_fast_equals_control_on_1000_random_designs(layout):
     np.testing.assert_allclose(fast, ref, rtol=1e-9, atol=0)
 
 
-def test_fast_scalar_equals_fast_batch_to_rounding():
-    # Python floats for one set, numpy arrays for a batch: the same operations,
-    # up to the last bit of pow() in the frequency scaling.
-    params = _random_params("series", 50, np.random.default_rng(5))
-    batch = isd.h2_rms("series", params).as_array()
-    for i in range(0, 50, 7):
-        one = isd.h2_rms("series", {k: float(v[i]) for k, v in params.items()}).as_array()
-        np.testing.assert_allclose(one, batch[i], rtol=4e-16, atol=0)
+@pytest.mark.bitwise
+def test_fast_scalar_equals_fast_batch_bit_for_bit():
+    # Python floats for one set, numpy arrays for a batch: the same operations, each
+    # correctly rounded (+ - * / sqrt, frexp/ldexp for the frequency scale; no pow),
+    # so equal bit for bit on every CPU whatever SIMD kernels numpy picks.
+    for layout in ("series", "parallel", USER):
+        params = _random_params(layout, 50, np.random.default_rng(5))
+        batch = isd.h2_rms(layout, params).as_array()
+        for i in range(50):
+            one = isd.h2_rms(layout, {k: float(v[i]) for k, v in params.items()}).as_array()
+            np.testing.assert_array_equal(one, batch[i])
 
 
+@pytest.mark.bitwise
 def test_chunked_batch_equals_unchunked(monkeypatch):
     params = _random_params("parallel", 3000, np.random.default_rng(9))
     whole = isd.h2_rms("parallel", params).as_array()
@@ -151,6 +155,7 @@ def _general(car, params, road=None, weighting=None):
     return variances_checked(den, nums, defer=True)
 
 
+@pytest.mark.bitwise
 @pytest.mark.parametrize("weighting", [None, "Wk"])
 @pytest.mark.parametrize("name", ["passive", "series", "parallel", "user"])
 def test_the_compiled_batch_equals_the_general_route_bit_for_bit(name, weighting):
@@ -175,6 +180,7 @@ def test_the_compiled_batch_equals_the_general_route_bit_for_bit(name, weighting
     assert check.sum() > 0                           # the rounding check is exercised
 
 
+@pytest.mark.bitwise
 def test_the_compiled_rounding_check_decides_as_the_general_one():
     from isd_control.h2 import _compiled_chunk, _moved, _recheck_compiled
     car = isd.get_layout("series")
@@ -230,6 +236,7 @@ def test_the_compiled_batch_hands_over_where_it_does_not_apply(case):
         np.testing.assert_allclose(got[fin], want[fin], rtol=1e-9)
 
 
+@pytest.mark.bitwise
 def test_threads_never_share_the_workspace():
     # each thread has its own rows: concurrent batches give what they give alone
     from concurrent.futures import ThreadPoolExecutor
@@ -243,6 +250,7 @@ def test_threads_never_share_the_workspace():
                 np.testing.assert_array_equal(a, b)
 
 
+@pytest.mark.bitwise
 def test_the_prepared_one_design_route_gives_what_the_general_route_gives():
     # a dict of plain floats takes the prepared route (checks and model in one compiled call);
     # a read-only mapping of the same values takes the general one: equal values, equal errors
@@ -274,6 +282,7 @@ def test_the_prepared_one_design_route_gives_what_the_general_route_gives():
                     np.testing.assert_array_equal(got[0], got[1])
 
 
+@pytest.mark.bitwise
 def test_the_stacked_rounding_check_in_blocks_decides_as_in_one(monkeypatch):
     # reruns longer than a chunk go in blocks (bounded workspace): the same decisions
     from isd_control import h2

@@ -47,6 +47,7 @@ def test_inferred_passive_damping_within_2_percent(name, paper):
     assert abs(ours / paper - 1) < 0.02
 
 
+@pytest.mark.bitwise
 def test_defaults_are_the_paper_designs():
     for layout, params in PAPER_DESIGNS.items():
         a = isd.h2_rms(layout).as_array()

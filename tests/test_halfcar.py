@@ -139,6 +139,7 @@ def test_iso_weighting_decoupled_corners_are_weighted_quarter_cars():
         isd.h2_rms(HalfCar("series", "passive"), weighting="Wk")
 
 
+@pytest.mark.bitwise
 def test_h2_rms_accepts_the_half_car():
     car = HalfCar("series", "series")
     a = isd.h2_rms(car, {"front_c": 1500.0, "rear_e": 0.03})
@@ -161,6 +162,7 @@ def test_sweep_over_the_half_car_is_h2_at_every_point():
                 assert s[k][i, j] == pytest.approx(getattr(ref, k), rel=1e-13)
 
 
+@pytest.mark.bitwise
 def test_tied_parameters_set_both_axles():
     car = HalfCar("series", "series")
     a = isd.h2_rms(car, {"c": 1500.0, "e": 0.03})

@@ -165,6 +165,7 @@ def test_registry_registers_and_unregisters():
         isd.unregister_layout("series")
 
 
+@pytest.mark.bitwise
 def test_eccentric_inerter_is_declared_by_the_layout():
     net = parallel(Spring(), Damper(), Inerter())
     # undeclared: b is an ordinary parameter, e and p are unknown
@@ -181,6 +182,7 @@ def test_eccentric_inerter_is_declared_by_the_layout():
         isd.h2_rms(ecc, {"b": 100.0, "e": 0.02, "p": 0.012})
 
 
+@pytest.mark.bitwise
 def test_an_inerter_named_otherwise_and_two_eccentric_inerters():
     # one eccentric inerter named "bx": its geometry keeps the paper's names e, p, m, r
     one = isd.QuarterCar(parallel(Spring(), series(Inerter("bx"), Damper())), eccentric="bx")
@@ -240,6 +242,7 @@ def test_resolve_of_plain_floats_is_the_general_route():
         assert errors[0] == errors[1], bad
 
 
+@pytest.mark.bitwise
 def test_a_used_car_pickles_without_its_caches():
     # compiled evaluators, prepared plans and read-only views are caches on the car, rebuilt
     # on use: a car pickles (multiprocessing, Dask) after any use, with the same results

@@ -33,6 +33,7 @@ def test_road_axes():
                                4.0, rtol=1e-12)
 
 
+@pytest.mark.bitwise
 def test_chunking_does_not_change_a_bit():
     kw = dict(e=np.linspace(0, 0.1, 13), p=np.linspace(0.005, 0.03, 11))
     a = isd.sweep("parallel", **kw, chunk_size=7)
@@ -45,6 +46,7 @@ class Boom(RuntimeError):
     pass
 
 
+@pytest.mark.bitwise
 def test_interrupted_disk_sweep_resumes_without_recomputing(tmp_path, monkeypatch):
     kw = dict(e=np.linspace(0, 0.1, 10), p=np.linspace(0.005, 0.03, 9), chunk_size=8)
     expected = isd.sweep("series", {"c": 1317.0}, **kw)
@@ -80,6 +82,7 @@ def test_interrupted_disk_sweep_resumes_without_recomputing(tmp_path, monkeypatc
         isd.sweep("series", {"c": 1000.0}, store=store, **kw)
 
 
+@pytest.mark.bitwise
 @pytest.mark.slow
 def test_dask_local_cluster_gives_the_same_bits():
     distributed = pytest.importorskip("distributed")

@@ -187,6 +187,7 @@ def test_simulate_keeps_only_what_is_asked():
         isd.simulate(["series"], duration=10.0, decimate=0)
 
 
+@pytest.mark.bitwise
 def test_the_two_thread_stream_gives_the_one_thread_numbers_in_order():
     # drawing on the calling thread while a worker filters: the same deviates in the same order
     from isd_control.timedomain import stream_outputs
