@@ -175,15 +175,18 @@ def test_tied_parameters_set_both_axles():
 @pytest.mark.slow
 def test_optimize_the_half_car_tied_and_together():
     # eq. (11)-style over the half car's six ratios against the passive half car: the passive
-    # struts on both axles score exactly 6; tied series struts do better
+    # struts on both axles score exactly 6; tied series struts do better. Small searches
+    # (a few seconds): the properties are of the half car's objective, not of the search's
+    # depth, which the quarter-car tests cover.
+    from isd_control.halfcar import HALF_CAR_GOAL_OUTPUTS
     car = HalfCar("series", "series")
     lo, hi = isd.UnifiedObjective("series").b_range
-    res = isd.optimize(car, variables={"c": (0.0, 4000.0), "b": (lo, hi)}, algorithm="de",
-                       seed=0, pop_size=12, stall_generations=8)
-    from isd_control.halfcar import HALF_CAR_GOAL_OUTPUTS
+    tied_vars = {"c": (0.0, 4000.0), "b": (lo, hi)}
+    res = isd.optimize(car, variables=tied_vars, algorithm="de", seed=0, pop_size=8,
+                       stall_generations=3, certify_result=False)      # the optimize route runs
     assert sorted(res.params) == ["b", "c"] and list(res.ratios) == list(HALF_CAR_GOAL_OUTPUTS)
-    tied = res.certificate                   # the short DE is a smoke run; the certificate counts
-    assert tied.feasible and tied.objective < 6.0 and res.objective >= tied.objective - 1e-9
+    tied = isd.certify(isd.UnifiedObjective(car, variables=tied_vars), n_starts=2, n_samples=64)
+    assert tied.feasible and tied.objective < 6.0
     # independent: J recomputed from h2_rms of both cars at the optimum
     r = isd.h2_rms(car, tied.params)
     p = isd.h2_rms(HalfCar("passive", "passive"))
@@ -192,8 +195,12 @@ def test_optimize_the_half_car_tied_and_together():
         None, HALF_CAR_GOAL_OUTPUTS).value(ratios)), rel=1e-12)
     passive = isd.UnifiedObjective(HalfCar("passive", "passive"), variables={"c": (900.0, 1100.0)})
     assert float(passive(params={"c": 1000.0})) == pytest.approx(6.0, rel=1e-12)
-    # front and rear apart can only do as well or better than tied (a larger space)
-    apart = isd.certify(isd.UnifiedObjective(car, variables={
-        "front_c": (0.0, 4000.0), "rear_c": (0.0, 4000.0), "front_b": (lo, hi), "rear_b": (lo, hi)}),
-        n_starts=4, n_samples=256)
+    # front and rear apart (c at the tied optimum): a tied name sets both axles, so the tied
+    # optimum is a point of the larger space with the same J; its search does as well or better
+    apart_obj = isd.UnifiedObjective(car, params={"c": tied.params["c"]},
+                                     variables={"front_b": (lo, hi), "rear_b": (lo, hi)})
+    b = tied.params["b"]
+    assert float(apart_obj(params={"front_b": b, "rear_b": b})) == pytest.approx(
+        tied.objective, rel=1e-12)
+    apart = isd.certify(apart_obj, n_starts=2, n_samples=64)
     assert apart.objective <= tied.objective + 1e-6
