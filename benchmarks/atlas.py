@@ -19,10 +19,13 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse
+import sys
 import time
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import docs_tables  # noqa: E402
 import isd_control as isd
 
 
@@ -30,44 +33,47 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="up to 2 elements (a smoke run)")
     ap.add_argument("--full", action="store_true", help="also the atlas of up to 5 elements")
+    ap.add_argument("--docs", metavar="PATH",
+                    help="also write the tables into section 'atlas' of this page")
     args = ap.parse_args()
-    n_max = 2 if args.quick else 4
+    with docs_tables.tee_into_docs(args.docs, 'atlas'):
+        n_max = 2 if args.quick else 4
 
-    t0 = time.perf_counter()
-    isd.optimize("series", seed=0)
-    t_ga = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        isd.optimize("series", seed=0)
+        t_ga = time.perf_counter() - t0
 
-    a = isd.atlas(n_max)
-    print("| elements of X | structures | per structure, median [s] | max [s] "
-          "| median / paper GA route |")
-    print("|---:|---:|---:|---:|---:|")
-    for n in range(1, n_max + 1):
-        t = [e.wall_time for e in a.entries if e.n_elements == n and np.isfinite(e.objective)]
-        if t:
-            print(f"| {n} | {len(t)} | {np.median(t):.2f} | {max(t):.2f} "
-                  f"| {np.median(t) / t_ga:.3f} |")
-    print(f"\npaper GA route (optimize('series'): GA 40 x stall 200 + certificate): "
-          f"{t_ga:.2f} s")
-    print(f"atlas up to {n_max} elements, 1 process: {a.settings['structures']} structures in "
-          f"{a.settings['wall_time_s']:.1f} s")
+        a = isd.atlas(n_max)
+        print("| elements of X | structures | per structure, median [s] | max [s] "
+              "| median / paper GA route |")
+        print("|---:|---:|---:|---:|---:|")
+        for n in range(1, n_max + 1):
+            t = [e.wall_time for e in a.entries if e.n_elements == n and np.isfinite(e.objective)]
+            if t:
+                print(f"| {n} | {len(t)} | {np.median(t):.2f} | {max(t):.2f} "
+                      f"| {np.median(t) / t_ga:.3f} |")
+        print(f"\npaper GA route (optimize('series'): GA 40 x stall 200 + certificate): "
+              f"{t_ga:.2f} s")
+        print(f"atlas up to {n_max} elements, 1 process: {a.settings['structures']} structures in "
+              f"{a.settings['wall_time_s']:.1f} s")
 
-    from dask.distributed import Client, LocalCluster
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
-        b = isd.atlas(n_max, client=client)
-        same = all(x.params == y.params and x.objective == y.objective
-                   for x, y in zip(a.entries, b.entries))
-        print(f"atlas up to {n_max} elements, Dask LocalCluster of 2 workers: "
-              f"{b.settings['wall_time_s']:.1f} s (speed-up "
-              f"{a.settings['wall_time_s'] / b.settings['wall_time_s']:.2f}x; same result to the "
-              f"last bit: {same})")
-        if args.full:
-            c = isd.atlas(5, client=client)
-            print(f"atlas up to 5 elements, Dask LocalCluster of 2 workers: "
-                  f"{c.settings['structures']} structures in {c.settings['wall_time_s']:.1f} s")
-    best = next(e for e in a.entries if e.feasible)
-    print(f"\nbest: {best.name}, J = {best.objective:.6f}; series layout J = "
-          f"{a.paper_layouts['series'].objective:.6f}")
+        from dask.distributed import Client, LocalCluster
+        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                          dashboard_address=None) as cluster, Client(cluster) as client:
+            b = isd.atlas(n_max, client=client)
+            same = all(x.params == y.params and x.objective == y.objective
+                       for x, y in zip(a.entries, b.entries))
+            print(f"atlas up to {n_max} elements, Dask LocalCluster of 2 workers: "
+                  f"{b.settings['wall_time_s']:.1f} s (speed-up "
+                  f"{a.settings['wall_time_s'] / b.settings['wall_time_s']:.2f}x; same result to the "
+                  f"last bit: {same})")
+            if args.full:
+                c = isd.atlas(5, client=client)
+                print(f"atlas up to 5 elements, Dask LocalCluster of 2 workers: "
+                      f"{c.settings['structures']} structures in {c.settings['wall_time_s']:.1f} s")
+        best = next(e for e in a.entries if e.feasible)
+        print(f"\nbest: {best.name}, J = {best.objective:.6f}; series layout J = "
+              f"{a.paper_layouts['series'].objective:.6f}")
 
 
 if __name__ == "__main__":

@@ -16,40 +16,47 @@ import os
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
+import argparse
 import sys
 import time
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import docs_tables  # noqa: E402
 import isd_control as isd  # noqa: E402
 from baselines import half_car_integral_rms  # noqa: E402
 
 
-def main():
-    road = isd.RoadModel()
-    car = isd.HalfCar("series", "series")
-    isd.h2_rms(car)
-    n = 200
-    t0 = time.perf_counter()
-    for _ in range(n):
-        exact = isd.h2_rms(car).as_array()
-    t_exact = (time.perf_counter() - t0) / n
-    rng = np.random.default_rng(0)
-    designs = [{"front_c": float(c), "rear_c": float(r)} for c, r in rng.uniform(500, 3000, (100, 2))]
-    t0 = time.perf_counter()
-    for p in designs:
-        isd.h2_rms(car, p)
-    t_batch = (time.perf_counter() - t0) / len(designs)
-    t0 = time.perf_counter()
-    ref = half_car_integral_rms(car, None, road)
-    t_int = time.perf_counter() - t0
-    print("| route | per design | speed-up vs integral | max rel. diff to integral |")
-    print("|---|---:|---:|---:|")
-    diff = float(np.max(np.abs(exact / ref - 1)))
-    print(f"| exact, one design | {t_exact * 1e3:.2f} ms | {t_int / t_exact:.0f}x | {diff:.1e} |")
-    print(f"| exact, 100 designs (loop) | {t_batch * 1e3:.2f} ms | {t_int / t_batch:.0f}x | |")
-    print(f"| frequency integral (baseline) | {t_int * 1e3:.0f} ms | 1x | |")
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--docs", metavar="PATH",
+                    help="also write the tables into section 'halfcar' of this page")
+    args = ap.parse_args(argv)
+    with docs_tables.tee_into_docs(args.docs, 'halfcar'):
+        road = isd.RoadModel()
+        car = isd.HalfCar("series", "series")
+        isd.h2_rms(car)
+        n = 200
+        t0 = time.perf_counter()
+        for _ in range(n):
+            exact = isd.h2_rms(car).as_array()
+        t_exact = (time.perf_counter() - t0) / n
+        rng = np.random.default_rng(0)
+        designs = [{"front_c": float(c), "rear_c": float(r)} for c, r in rng.uniform(500, 3000, (100, 2))]
+        t0 = time.perf_counter()
+        for p in designs:
+            isd.h2_rms(car, p)
+        t_batch = (time.perf_counter() - t0) / len(designs)
+        t0 = time.perf_counter()
+        ref = half_car_integral_rms(car, None, road)
+        t_int = time.perf_counter() - t0
+        print("| route | per design | speed-up vs integral | max rel. diff to integral |")
+        print("|---|---:|---:|---:|")
+        diff = float(np.max(np.abs(exact / ref - 1)))
+        print(f"| exact, one design | {t_exact * 1e3:.2f} ms | {t_int / t_exact:.0f}x | {diff:.1e} |")
+        print(f"| exact, 100 designs (loop) | {t_batch * 1e3:.2f} ms | {t_int / t_batch:.0f}x | |")
+        print(f"| frequency integral (baseline) | {t_int * 1e3:.0f} ms | 1x | |")
 
 
 if __name__ == "__main__":

@@ -19,10 +19,13 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse
+import sys
 import time
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import docs_tables  # noqa: E402
 import isd_control as isd
 
 LAYOUTS = ("passive", "series", "parallel")
@@ -77,26 +80,29 @@ def to_one_percent(layout, pilot_total=400.0):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--docs", metavar="PATH",
+                    help="also write the tables into section 'montecarlo' of this page")
     args = ap.parse_args(argv)
-    totals = [100.0, 400.0] if args.quick else [100.0, 400.0, 1600.0, 6400.0]
-    isd.monte_carlo_rms("passive", duration=20.0, seed=0)        # warm up imports and caches
-    print(f"Monte Carlo: {N_REP} independent replicates, dt = {DT} s, exact discretization\n")
-    print("| layout | simulated time [s] | rel. error BA / SWS / DTL [%] | rel. SE [%] "
-          "| SE x sqrt(T) (BA / SWS / DTL) | wall [s] |")
-    print("|---|---:|---|---|---|---:|")
-    for layout in LAYOUTS:
-        for total, err, se, law, wall in convergence(layout, totals):
-            print(f"| {layout} | {total:,.0f} | " + " / ".join(f"{100 * e:.2f}" for e in err)
-                  + " | " + " / ".join(f"{100 * e:.2f}" for e in se) + " | "
-                  + " / ".join(f"{x:.3f}" for x in law) + f" | {wall:.3f} |")
-    print("\n| layout | MC time for 1 % SE: simulated [s] | wall [s] | achieved SE [%] "
-          "| H2 scalar call [us] | speed-up | H2 in a 10^4 batch [us] | speed-up |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|")
-    for layout in LAYOUTS:
-        need, achieved, wall = to_one_percent(layout, 100.0 if args.quick else 400.0)
-        t1, tb = _h2_times(layout)
-        print(f"| {layout} | {need:,.0f} | {wall:.3f} | {100 * achieved:.2f} | {t1 * 1e6:.1f} "
-              f"| {wall / t1:,.0f}x | {tb * 1e6:.3f} | {wall / tb:,.0f}x |")
+    with docs_tables.tee_into_docs(args.docs, 'montecarlo'):
+        totals = [100.0, 400.0] if args.quick else [100.0, 400.0, 1600.0, 6400.0]
+        isd.monte_carlo_rms("passive", duration=20.0, seed=0)        # warm up imports and caches
+        print(f"Monte Carlo: {N_REP} independent replicates, dt = {DT} s, exact discretization\n")
+        print("| layout | simulated time [s] | rel. error BA / SWS / DTL [%] | rel. SE [%] "
+              "| SE x sqrt(T) (BA / SWS / DTL) | wall [s] |")
+        print("|---|---:|---|---|---|---:|")
+        for layout in LAYOUTS:
+            for total, err, se, law, wall in convergence(layout, totals):
+                print(f"| {layout} | {total:,.0f} | " + " / ".join(f"{100 * e:.2f}" for e in err)
+                      + " | " + " / ".join(f"{100 * e:.2f}" for e in se) + " | "
+                      + " / ".join(f"{x:.3f}" for x in law) + f" | {wall:.3f} |")
+        print("\n| layout | MC time for 1 % SE: simulated [s] | wall [s] | achieved SE [%] "
+              "| H2 scalar call [us] | speed-up | H2 in a 10^4 batch [us] | speed-up |")
+        print("|---|---:|---:|---:|---:|---:|---:|---:|")
+        for layout in LAYOUTS:
+            need, achieved, wall = to_one_percent(layout, 100.0 if args.quick else 400.0)
+            t1, tb = _h2_times(layout)
+            print(f"| {layout} | {need:,.0f} | {wall:.3f} | {100 * achieved:.2f} | {t1 * 1e6:.1f} "
+                  f"| {wall / t1:,.0f}x | {tb * 1e6:.3f} | {wall / tb:,.0f}x |")
 
 
 if __name__ == "__main__":

@@ -34,6 +34,7 @@ import tracemalloc
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import docs_tables  # noqa: E402
 import isd_control as isd  # noqa: E402
 from baselines import general_route_rms, tf_algebra_rms  # noqa: E402
 
@@ -133,10 +134,13 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small sizes (a smoke run)")
     ap.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    ap.add_argument("--docs", metavar="PATH",
+                    help="also write the tables into section 'run' of this page")
     args = ap.parse_args(argv)
-    sizes = [1, 100, 1000] if args.quick else [1, 100, 10**4, 10**6]
-    res = run(sizes, n_baseline=3 if args.quick else 30)
-    print(json.dumps(res, indent=2) if args.json else format_table(res))
+    with docs_tables.tee_into_docs(args.docs, 'run'):
+        sizes = [1, 100, 1000] if args.quick else [1, 100, 10**4, 10**6]
+        res = run(sizes, n_baseline=3 if args.quick else 30)
+        print(json.dumps(res, indent=2) if args.json else format_table(res))
 
 
 if __name__ == "__main__":

@@ -33,6 +33,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+import docs_tables  # noqa: E402
 import isd_control as isd  # noqa: E402
 from isd_control import Damper, Inerter, Spring, parallel, series  # noqa: E402
 from baselines import lyapunov_rms  # noqa: E402
@@ -161,42 +162,45 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="small sizes (a smoke run)")
     ap.add_argument("--plot", help="write the log-log plot of the H2 cost to this PNG")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--docs", metavar="PATH",
+                    help="also write the tables into section 'scaling' of this page")
     args = ap.parse_args(argv)
-    sizes = [2, 4, 6] if args.quick else [2, 3, 4, 5, 6, 7, 8]
-    growth = h2_growth(sizes, 10**3 if args.quick else 10**4)
-    if args.quick:
-        cases, loop_cases = [(10**4, 20), (10**4, 5)], {(10**4, 20)}
-    else:
-        cases = [(10**4, 20), (10**5, 20), (10**6, 20), (10**7, 20), (10**5, 5), (10**5, 80)]
-        loop_cases = {(10**5, 20), (10**6, 20)}
-    mc = mc_table(cases, loop_cases)
-    res = {"machine": f"{platform.machine()}, {os.cpu_count()} cores, Python "
-                      f"{platform.python_version()}, numpy {np.__version__}",
-           "h2_growth": growth, "monte_carlo": mc}
-    if args.plot:
-        res["plot"] = plot(growth, args.plot)
-    if args.json:
-        print(json.dumps(res, indent=2))
-        return
-    print(f"machine: {res['machine']}")
-    print("\n| elements | states | batch [us/design] | scalar [us] | control.lyap [us] "
-          "| method='control' [us] | scalar speed-up vs lyap / control | rel. err vs exact |")
-    print("|---:|---:|---:|---:|---:|---:|---|---:|")
-    for r in growth:
-        print(f"| {r['elements']} | {r['states']} | {r['batch_us']:.3f} | {r['scalar_us']:.1f} | "
-              f"{r['lyapunov_us']:.0f} | {r['control_us']:.0f} | "
-              f"{r['lyapunov_us'] / r['scalar_us']:.0f}x / {r['control_us'] / r['scalar_us']:.0f}x | "
-              f"{r['rel_err_vs_exact']:.1e} |")
-    print("\n| steps x replicates | streaming MC [s] | floor (deviates) [s] | ratio to floor "
-          "| one thread [s] | one-thread ratio | peak RSS [MiB] | 0.1.0 loop [s] | loop ratio "
-          "| loop RSS [MiB] |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-    for r in mc:
-        loop = ("", "", "") if r["loop_s"] is None else (
-            f"{r['loop_s']:.2f}", f"{r['loop_ratio_to_floor']:.1f}x", f"{r['loop_rss_MiB']:.0f}")
-        print(f"| {r['steps']:,} x {r['replicates']} | {r['stream_s']:.2f} | {r['floor_s']:.2f} | "
-              f"{r['ratio_to_floor']:.2f}x | {r['one_thread_s']:.2f} | {r['one_thread_ratio']:.2f}x | "
-              f"{r['stream_rss_MiB']:.0f} | {loop[0]} | {loop[1]} | {loop[2]} |")
+    with docs_tables.tee_into_docs(args.docs, 'scaling'):
+        sizes = [2, 4, 6] if args.quick else [2, 3, 4, 5, 6, 7, 8]
+        growth = h2_growth(sizes, 10**3 if args.quick else 10**4)
+        if args.quick:
+            cases, loop_cases = [(10**4, 20), (10**4, 5)], {(10**4, 20)}
+        else:
+            cases = [(10**4, 20), (10**5, 20), (10**6, 20), (10**7, 20), (10**5, 5), (10**5, 80)]
+            loop_cases = {(10**5, 20), (10**6, 20)}
+        mc = mc_table(cases, loop_cases)
+        res = {"machine": f"{platform.machine()}, {os.cpu_count()} cores, Python "
+                          f"{platform.python_version()}, numpy {np.__version__}",
+               "h2_growth": growth, "monte_carlo": mc}
+        if args.plot:
+            res["plot"] = plot(growth, args.plot)
+        if args.json:
+            print(json.dumps(res, indent=2))
+            return
+        print(f"machine: {res['machine']}")
+        print("\n| elements | states | batch [us/design] | scalar [us] | control.lyap [us] "
+              "| method='control' [us] | scalar speed-up vs lyap / control | rel. err vs exact |")
+        print("|---:|---:|---:|---:|---:|---:|---|---:|")
+        for r in growth:
+            print(f"| {r['elements']} | {r['states']} | {r['batch_us']:.3f} | {r['scalar_us']:.1f} | "
+                  f"{r['lyapunov_us']:.0f} | {r['control_us']:.0f} | "
+                  f"{r['lyapunov_us'] / r['scalar_us']:.0f}x / {r['control_us'] / r['scalar_us']:.0f}x | "
+                  f"{r['rel_err_vs_exact']:.1e} |")
+        print("\n| steps x replicates | streaming MC [s] | floor (deviates) [s] | ratio to floor "
+              "| one thread [s] | one-thread ratio | peak RSS [MiB] | 0.1.0 loop [s] | loop ratio "
+              "| loop RSS [MiB] |")
+        print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+        for r in mc:
+            loop = ("", "", "") if r["loop_s"] is None else (
+                f"{r['loop_s']:.2f}", f"{r['loop_ratio_to_floor']:.1f}x", f"{r['loop_rss_MiB']:.0f}")
+            print(f"| {r['steps']:,} x {r['replicates']} | {r['stream_s']:.2f} | {r['floor_s']:.2f} | "
+                  f"{r['ratio_to_floor']:.2f}x | {r['one_thread_s']:.2f} | {r['one_thread_ratio']:.2f}x | "
+                  f"{r['stream_rss_MiB']:.0f} | {loop[0]} | {loop[1]} | {loop[2]} |")
 
 
 if __name__ == "__main__":

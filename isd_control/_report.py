@@ -41,10 +41,12 @@ def plain(v):
     return v
 
 
-def md_table(rows, cols, fmt=None):
-    """A markdown table of `rows` (dicts) in the columns `cols` (floats by `fmt`, default .6g)."""
-    fmt = fmt or {}
-    head = "| " + " | ".join(cols) + " |\n|" + "---|" * len(cols) + "\n"
+def md_table(rows, cols, fmt=None, headers=None):
+    """A markdown table of `rows` (dicts) in the columns `cols` (floats by `fmt`, default
+    .6g), each headed by its key or by `headers` (where a unit such as [%] belongs)."""
+    fmt, headers = fmt or {}, headers or {}
+    head = ("| " + " | ".join(headers.get(c, c) for c in cols) + " |\n|" + "---|" * len(cols)
+            + "\n")
     body = ""
     for r in rows:
         cells = [format(r[c], fmt.get(c, ".6g")) if isinstance(r[c], float) else str(r[c])

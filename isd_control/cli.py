@@ -1,7 +1,9 @@
 """The ``isd-control`` command line.
 
 Subcommands: ``reproduce`` (the whole paper study into a report folder),
-``rms``, ``peaks``, ``optimize``, ``sweep``. ``--json`` prints strict JSON on
+``rms``, ``halfcar``, ``mc`` (Monte Carlo beside the analytic value), ``comfort``
+(ISO 2631-1 a_w, reaction bands, vibration dose), ``loads``, ``peaks``, ``optimize``,
+``sweep`` and ``atlas``. ``--json`` prints strict JSON on
 stdout, where an unbounded value (an infinite variance or gain) is ``null``;
 progress goes to stderr. A user's mistake (bad usage, a bad parameter, an output
 path that cannot be written) exits with status 2 and one line naming it; an
@@ -141,12 +143,101 @@ def _cmd_rms(args):
     from .quarter_car import OUTPUT_UNITS
     r = h2_rms(args.layout, _parse_set(args.set), _road(args), method=args.method,
                weighting=args.weighting)
-    d = r.as_dict()
+    d = _labelled(r.as_dict(), args.weighting)
     if args.json:
-        print(to_json(d))
+        print(to_json({"weighting": args.weighting, **d}))
     else:
         for k, v in d.items():
-            print(f"{k:26s} {v:.6g} {OUTPUT_UNITS[k]}")
+            print(f"{k if k != 'a_w' else _aw_label(args.weighting):34s} "
+                  f"{_num(v)} {OUTPUT_UNITS.get(k, 'm/s^2')}")
+
+
+def _aw_label(weighting):
+    return f"a_w (ISO 2631-1 {weighting}-weighted body acceleration)"
+
+
+def _labelled(d, weighting):
+    """Output values keyed as shown: the weighted body acceleration is ``a_w``, not the raw one."""
+    if weighting is None:
+        return dict(d)
+    return {("a_w" if k == "body_acceleration" else k): v for k, v in d.items()}
+
+
+def _num(x, digits=6):
+    """A value with the digits that mean something (the H2 routes guarantee ~1e-11)."""
+    return "inf" if x == math.inf else f"{x:.{digits}g}"
+
+
+def _coord(x):
+    """A grid coordinate as the user would write it (linspace's 0.022250000000000002 is 0.02225)."""
+    return x if isinstance(x, str) else float(f"{float(x):.12g}")
+
+
+def _cmd_halfcar(args):
+    from .h2 import h2_rms
+    from .halfcar import HALF_CAR_UNITS, HalfCar
+    car = HalfCar(args.front, args.rear)
+    weighting = {"none": None, "iso": "iso"}[args.weighting]
+    r = h2_rms(car, _parse_set(args.set), _road(args), method=args.method, weighting=weighting)
+    d = r.as_dict()
+    if args.json:
+        print(to_json({"front": args.front, "rear": args.rear, "weighting": weighting,
+                       "delay_s": r.delay, **d}))
+        return
+    note = "" if weighting is None else " (ISO 2631-1: heave and body points Wk, pitch We)"
+    print(f"half car, front {args.front}, rear {args.rear}; rear road delayed by "
+          f"{r.delay:.4g} s{note}")
+    for k, v in d.items():
+        print(f"  {k:32s} {_num(v)} {HALF_CAR_UNITS.get(k, 'm/s^2')}")
+
+
+def _cmd_mc(args):
+    from .h2 import h2_rms
+    from .quarter_car import OUTPUT_UNITS
+    from .timedomain import monte_carlo_rms
+    params, road = _parse_set(args.set), _road(args)
+    mc = monte_carlo_rms(args.layout, params, road, duration=args.duration, dt=args.dt,
+                         seed=args.seed, n_replicates=args.replicates, weighting=args.weighting)
+    exact = h2_rms(args.layout, params, road, weighting=args.weighting)
+    z = dict(zip(OUTPUT_UNITS, np.asarray(mc.z_scores(exact), dtype=float).tolist()))
+    rows = {}
+    for k in OUTPUT_UNITS:
+        rows[k] = {"analytic": getattr(exact, k), "monte_carlo": getattr(mc, k),
+                   "standard_error": getattr(mc.standard_error, k), "z": z[k]}
+    rows = _labelled(rows, args.weighting)
+    if args.json:
+        print(to_json({"layout": args.layout, "weighting": args.weighting,
+                       "duration_s": args.duration, "dt_s": args.dt,
+                       "replicates": args.replicates, "seed": args.seed, **rows}))
+        return
+    print(f"{args.layout}: Monte Carlo, {args.replicates} replicates of {args.duration:g} s "
+          f"(dt {args.dt:g} s, seed {args.seed}) beside the exact H2 value")
+    for k, v in rows.items():
+        unit = OUTPUT_UNITS.get(k, "m/s^2")
+        label = _aw_label(args.weighting) if k == "a_w" else k
+        print(f"  {label:34s} H2 {_num(v['analytic'])}  MC {_num(v['monte_carlo'], 5)} "
+              f"± {_num(v['standard_error'], 2)} {unit}  z = {v['z']:+.2f}")
+
+
+def _cmd_comfort(args):
+    from .comfort import comfort_reaction, vibration_dose
+    from .h2 import h2_rms
+    a_w = h2_rms(args.layout, _parse_set(args.set), _road(args),
+                 weighting=args.weighting).body_acceleration
+    dose = vibration_dose(a_w, args.duration)
+    bands = comfort_reaction(a_w)
+    if args.json:
+        print(to_json({"layout": args.layout, "weighting": args.weighting, "a_w": a_w,
+                       "reaction": list(bands), "duration_s": args.duration,
+                       "vdv_expected": dose.expected, "vdv_estimated": dose.estimated}))
+        return
+    print(f"{args.layout}: ISO 2631-1, {args.weighting}-weighted body acceleration at the strut "
+          "(no seat model)")
+    print(f"  {_aw_label(args.weighting):34s} {_num(a_w, 4)} m/s^2")
+    print(f"  {'reaction (Annex C, overlapping)':34s} {' / '.join(bands)}")
+    print(f"  {'VDV over ' + format(args.duration, 'g') + ' s, exact Gaussian':34s} "
+          f"{_num(dose.expected, 4)} m/s^1.75")
+    print(f"  {'VDV estimate 1.4 a_w T^(1/4)':34s} {_num(dose.estimated, 4)} m/s^1.75")
 
 
 def _cmd_loads(args):
@@ -168,30 +259,39 @@ def _cmd_loads(args):
 
 def _cmd_peaks(args):
     from .frequency import GAIN_UNITS, frequency_peaks
-    pk = frequency_peaks(args.layout, _parse_set(args.set))
-    out = {k: {w: {"frequency_hz": getattr(v, w).frequency_hz, "gain": getattr(v, w).gain}
-               for w in ("low", "high")} for k, v in pk.items()}
+    pk = frequency_peaks(args.layout, _parse_set(args.set), weighting=args.weighting)
+    out = _labelled({k: {w: {"frequency_hz": getattr(v, w).frequency_hz,
+                             "gain": getattr(v, w).gain}
+                         for w in ("low", "high")} for k, v in pk.items()}, args.weighting)
     if args.json:
-        print(to_json(out))
+        print(to_json({"weighting": args.weighting, **out}))
     else:
         for k, v in out.items():
-            print(f"{k:26s} low {v['low']['frequency_hz']:7.3f} Hz {v['low']['gain']:11.6g}   "
-                  f"high {v['high']['frequency_hz']:7.3f} Hz {v['high']['gain']:11.6g} {GAIN_UNITS[k]}")
+            unit = GAIN_UNITS["body_acceleration" if k == "a_w" else k]
+            label = f"a_w ({args.weighting}-weighted)" if k == "a_w" else k
+            print(f"{label:26s} low {v['low']['frequency_hz']:7.3f} Hz {v['low']['gain']:11.6g}   "
+                  f"high {v['high']['frequency_hz']:7.3f} Hz {v['high']['gain']:11.6g} {unit}")
 
 
 def _cmd_optimize(args):
     from .ga import optimize
     res = optimize(args.layout, params=_parse_set(args.set), road=_road(args), pop_size=args.pop,
-                   stall_generations=args.stall, seed=args.seed, progress=not args.no_progress)
+                   stall_generations=args.stall, seed=args.seed, progress=not args.no_progress,
+                   objective=args.objective, weighting=args.weighting)
     if args.json:
         cert = res.certificate
-        print(to_json({"layout": res.layout, "x": res.x, "objective": res.objective,
+        print(to_json({"layout": res.layout, "objective_kind": args.objective,
+                       "weighting": args.weighting, "params": res.params,
+                       "x": res.x, "objective": res.objective,
                        "feasible": res.feasible, "ratios": res.ratios,
-                       "rms": res.rms.as_dict(), "n_generations": res.n_generations,
+                       "rms": _labelled(res.rms.as_dict(), args.weighting),
+                       "n_generations": res.n_generations,
                        "certificate": None if cert is None else
                        {"params": cert.params, "objective": cert.objective,
                         "feasible": cert.feasible, "gap": res.gap}}))
     else:
+        if args.weighting:
+            print(f"(body_acceleration below is a_w, ISO 2631-1 {args.weighting}-weighted)")
         print(res.summary())
 
 
@@ -220,7 +320,8 @@ def _cmd_sweep(args):
     if args.store:
         _check_output_folder(args.store, "--store")
     axes = {name: make() for name, _, make in specs}
-    res = sweep(car, params, _road(args), progress=not args.no_progress, store=args.store, **axes)
+    res = sweep(car, params, _road(args), progress=not args.no_progress, store=args.store,
+                weighting=args.weighting, **axes)
     summary = {"layout": res.layout, "dims": list(res.dims), "shape": list(res.shape),
                "minimum": {}}
     for k, v in res.data.items():
@@ -228,8 +329,9 @@ def _cmd_sweep(args):
         finite = np.isfinite(arr)
         at = res.argmin(k) if finite.any() else {}
         summary["minimum"][k] = {"value": float(arr[finite].min()) if finite.any() else None,
-                                 "at": {d: (x if isinstance(x, str) else float(x))
-                                        for d, x in at.items()}}
+                                 "at": {d: _coord(x) for d, x in at.items()}}
+    summary["minimum"] = _labelled(summary["minimum"], args.weighting)
+    summary["weighting"] = args.weighting
     if out_file:
         import io
         from ._io import atomic_write_bytes
@@ -245,7 +347,8 @@ def _cmd_sweep(args):
         print(f"{res.layout}: sweep over {', '.join(res.dims)}, shape {res.shape}")
         for k, v in summary["minimum"].items():
             val = "unbounded everywhere" if v["value"] is None else f"{v['value']:.6g}"
-            print(f"  min {k:26s} {val} at {v['at']}")
+            label = f"a_w ({args.weighting}-weighted)" if k == "a_w" else k
+            print(f"  min {label:26s} {val} at {v['at']}")
         if out_file:
             print(f"  written: {out_file}")
 
@@ -317,56 +420,125 @@ def _positive_int(text):
     return value
 
 
+def _add_weighting(p, what="report"):
+    p.add_argument("--weighting", choices=("Wk", "Wd", "We"), default=None,
+                   help=f"{what} the body acceleration ISO 2631-1 weighted, as a_w (Wk: vertical "
+                        "comfort)")
+
+
+def _add_method(p):
+    p.add_argument("--method", default="fast", choices=("fast", "control", "exact"),
+                   help="fast: batched polynomial path, checked; control: python-control state "
+                        "space and Lyapunov; exact: 60-digit reference (default fast)")
+
+
+def _positive_float(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid value {text!r}: a positive number")
+    if not 0.0 < value < math.inf:
+        raise argparse.ArgumentTypeError(f"invalid value {text!r}: a positive finite number")
+    return value
+
+
 def build_parser():
-    """The argument parser of ``isd-control``.
+    """The argument parser of ``isd-control``; each subcommand's handler is its ``func``.
 
     Examples
     --------
     >>> build_parser().parse_args(["rms", "series", "--set", "c=1200"]).set
     ['c=1200']
+    >>> build_parser().parse_args(["mc", "passive"]).func.__name__
+    '_cmd_mc'
     """
-    p = _Parser(prog="isd-control", description="Vehicle suspensions with inerters: exact RMS, "
-                "peaks, optimization, sweeps, the structure atlas and the paper reproduction.")
+    p = _Parser(prog="isd-control", description="Vehicle suspensions with inerters: exact RMS "
+                "(quarter and half car), Monte Carlo, comfort, loads, peaks, optimization, "
+                "sweeps, the structure atlas and the paper reproduction.")
     p.add_argument("--version", action="version", version=f"isd-control {__version__}")
     p.add_argument("--traceback", action="store_true",
                    help="on an internal error, show the Python traceback (for developers)")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    r = sub.add_parser("reproduce", help="recompute every table and figure of the paper into a report")
+
+    def command(name, func, help):
+        s = sub.add_parser(name, help=help, description=help)
+        s.set_defaults(func=func)
+        return s
+
+    r = command("reproduce", _cmd_reproduce,
+                "recompute every table and figure of the paper into a report")
     r.add_argument("--out", required=True, help="report folder (new, empty, or a previous report, "
                    "which is replaced whole at the end)")
     r.add_argument("--quick", action="store_true", help="reduced grids and GA (a smoke run)")
     r.add_argument("--seed", type=_seed, default=0, help="seed of the GA and simulations (default 0)")
     _add_progress(r)
     _add_json(r)
-    s = sub.add_parser("rms", help="RMS body acceleration, working space, tire load of one design")
+    s = command("rms", _cmd_rms, "RMS body acceleration, working space, tire load of one design")
     _add_design(s)
+    _add_road(s)
+    _add_method(s)
+    _add_weighting(s)
+    _add_json(s)
+    s = command("halfcar", _cmd_halfcar, "RMS heave, pitch, body points, working spaces and tire "
+                "loads of a half car (the rear road the front one, delayed)")
+    s.add_argument("front", help="front strut layout: passive, series, parallel")
+    s.add_argument("rear", help="rear strut layout")
+    s.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
+                   help="body ms, iy, lf, lr, muf, mur, ktf, ktr; struts front_c=..., rear_b=...; "
+                        "a strut name without prefix sets both axles")
     _add_road(s)
     s.add_argument("--method", default="fast", choices=("fast", "control"),
-                   help="fast: batched polynomial path; control: python-control state space and "
-                        "Lyapunov (default fast)")
-    s.add_argument("--weighting", choices=("Wk", "Wd", "We"), default=None,
-                   help="report the body acceleration ISO 2631-1 weighted (Wk: vertical comfort)")
+                   help="fast: scipy's Lyapunov solver; control: control.lyap (default fast)")
+    s.add_argument("--weighting", choices=("none", "iso"), default="none",
+                   help="iso: heave and body points Wk-, pitch We-weighted (ISO 2631-1)")
     _add_json(s)
-    s = sub.add_parser("loads", help="RMS force and velocity of every strut element, flywheel "
-                       "speed and unbalance force of one design")
+    s = command("mc", _cmd_mc, "Monte Carlo RMS on a simulated random road beside the exact "
+                "H2 value, with standard errors and z-scores")
+    _add_design(s)
+    _add_road(s)
+    s.add_argument("--duration", type=_positive_float, default=200.0,
+                   help="simulated time of each replicate [s] (default 200)")
+    s.add_argument("--dt", type=_positive_float, default=0.01, help="time step [s] (default 0.01)")
+    s.add_argument("--replicates", type=_positive_int, default=20,
+                   help="independent replicates (default 20)")
+    s.add_argument("--seed", type=_seed, default=0, help="seed of the road (default 0)")
+    _add_weighting(s)
+    _add_json(s)
+    s = command("comfort", _cmd_comfort, "ISO 2631-1 ride comfort of one design: a_w, the "
+                "Annex C reaction bands, the vibration dose value over a duration")
+    _add_design(s)
+    _add_road(s)
+    s.add_argument("--weighting", choices=("Wk", "Wd", "We"), default="Wk",
+                   help="frequency weighting (default Wk: vertical, seated)")
+    s.add_argument("--duration", type=_positive_float, default=3600.0,
+                   help="exposure for the vibration dose value [s] (default 3600)")
+    _add_json(s)
+    s = command("loads", _cmd_loads, "RMS force and velocity of every strut element, flywheel "
+                "speed and unbalance force of one design")
     _add_design(s)
     _add_road(s)
     _add_json(s)
-    s = sub.add_parser("peaks", help="body-mode and wheel-hop peaks of the three gains per unit "
-                       "road displacement (road-independent)")
+    s = command("peaks", _cmd_peaks, "body-mode and wheel-hop peaks of the three gains per unit "
+                "road displacement (road-independent)")
     _add_design(s)
+    _add_weighting(s)
     _add_json(s)
-    s = sub.add_parser("optimize", help="the paper's GA on the unified objective, certified")
+    s = command("optimize", _cmd_optimize, "the paper's GA on the unified objective, certified")
     _add_design(s)
     _add_road(s)
+    s.add_argument("--objective", type=_objective, default="eq11",
+                   help="eq11 (default), or an output minimized with the other two not worse "
+                        "than passive: body_acceleration, suspension_working_space, "
+                        "dynamic_tire_load")
+    _add_weighting(s, "judge")
     s.add_argument("--seed", type=_seed, default=0, help="seed of the GA (default 0)")
     s.add_argument("--pop", type=_positive_int, default=40, help="population size (default 40)")
     s.add_argument("--stall", type=_positive_int, default=200,
                    help="stop after this many generations without improvement (default 200)")
     _add_progress(s)
     _add_json(s)
-    s = sub.add_parser("atlas", help="optimize and certify every series-parallel strut "
-                       "structure k ∥ X, ranked, into a report folder")
+    s = command("atlas", _cmd_atlas, "optimize and certify every series-parallel strut "
+                "structure k ∥ X, ranked, into a report folder")
     s.add_argument("--max-elements", type=_positive_int, default=4,
                    help="largest network X besides the main spring (default 4)")
     s.add_argument("--max-inerters", type=_count, default=1,
@@ -378,11 +550,10 @@ def build_parser():
     s.add_argument("--out", required=True, help="report folder (new, empty, or a previous "
                    "report, which is replaced whole at the end)")
     s.add_argument("--seed", type=_seed, default=0, help="seed of the atlas (default 0)")
-    s.add_argument("--weighting", choices=("Wk", "Wd", "We"), default=None,
-                   help="judge the body acceleration ISO 2631-1 weighted (Wk: vertical comfort)")
+    _add_weighting(s, "judge")
     _add_progress(s)
     _add_json(s)
-    s = sub.add_parser("sweep", help="RMS values over a grid of parameters")
+    s = command("sweep", _cmd_sweep, "RMS values over a grid of parameters")
     _add_design(s)
     _add_road(s)
     s.add_argument("--axis", action="append", default=[], metavar="NAME=START:STOP:NUM",
@@ -391,6 +562,7 @@ def build_parser():
     s.add_argument("--out", help="write sweep.npz into this folder")
     s.add_argument("--store", help="chunk store folder (resumable, verified; needed beyond "
                    "2 GiB of results)")
+    _add_weighting(s)
     _add_progress(s)
     _add_json(s)
     return p
@@ -406,11 +578,8 @@ def main(argv=None):
     """
     parser = build_parser()
     args = parser.parse_args(argv)
-    handler = {"reproduce": _cmd_reproduce, "rms": _cmd_rms, "peaks": _cmd_peaks,
-               "optimize": _cmd_optimize, "sweep": _cmd_sweep, "atlas": _cmd_atlas,
-               "loads": _cmd_loads}[args.command]
     try:
-        handler(args)
+        args.func(args)
     except (ParameterError, ParameterTypeError) as err:
         sys.stderr.write(f"isd-control: error: {err}\n")
         return 2

@@ -46,7 +46,8 @@ from .paper_data import TABLE1
 from .quarter_car import CAR_KEYS, simo_statespace
 from .road import RoadModel
 
-__all__ = ["ISO_WEIGHTS", "HALF_CAR_GOAL_OUTPUTS", "HalfCar", "HalfCarRMS", "HALF_CAR_OUTPUTS", "HALF_CAR_DEFAULTS", "half_car_h2",
+__all__ = ["ISO_WEIGHTS", "HALF_CAR_GOAL_OUTPUTS", "HalfCar", "HalfCarRMS", "HALF_CAR_OUTPUTS",
+           "HALF_CAR_UNITS", "HALF_CAR_DEFAULTS", "half_car_h2",
            "half_car_polynomials", "half_car_frequency_response", "half_car_monte_carlo",
            "HalfCarMonteCarlo"]
 
@@ -68,6 +69,8 @@ HALF_CAR_GOAL_OUTPUTS = ("heave_acceleration", "pitch_acceleration",
                          "front_suspension_working_space", "rear_suspension_working_space",
                          "front_dynamic_tire_load", "rear_dynamic_tire_load")
 _UNITS = ("m/s^2", "rad/s^2", "m/s^2", "m/s^2", "m", "m", "N", "N")
+#: The unit of each output of :class:`HalfCarRMS` (SI; body points are m/s^2).
+HALF_CAR_UNITS = dict(zip(HALF_CAR_OUTPUTS, _UNITS))
 _BODY = ("ms", "iy", "lf", "lr", "muf", "mur", "ktf", "ktr")
 
 

@@ -10,7 +10,7 @@ import numpy as np
 from .errors import ParameterError
 from .frequency import GAIN_UNITS, frequency_response
 from .layouts import design_list
-from .quarter_car import OUTPUTS
+from .quarter_car import OUTPUTS, parameter_unit
 
 __all__ = ["gain_plot", "time_response_plot", "pareto_plot", "sweep_plot", "atlas_plot",
            "weighting_plot", "load_spectrum_plot", "TITLES", "UNITS"]
@@ -21,6 +21,8 @@ TITLES = {"body_acceleration": "Body acceleration", "suspension_working_space":
 
 
 #: Units of the three responses in the time domain, for axis labels.
+_LINESTYLES = ("-", "--", ":", "-.")
+
 UNITS = {"body_acceleration": "m/s²", "suspension_working_space": "m", "dynamic_tire_load": "N"}
 
 
@@ -243,7 +245,9 @@ def sweep_plot(result, name, *, kind="contour", mark=None, ax=None, levels=20):
         ax = fig.add_subplot(projection="3d" if kind == "surface" else None)
     fig = ax.figure
     if kind == "surface":
-        ax.plot_surface(X, Y, Z, cmap="viridis", linewidth=0, antialiased=True)
+        # drawn in the order given (not by depth), so the mark is never hidden by the surface
+        ax.computed_zorder = False
+        ax.plot_surface(X, Y, Z, cmap="viridis", linewidth=0, antialiased=True, zorder=1)
         ax.set_zlabel(f"{label} [{units[name]}]")
     else:
         cs = ax.contourf(X, Y, Z, levels=levels, cmap="viridis")
@@ -252,14 +256,20 @@ def sweep_plot(result, name, *, kind="contour", mark=None, ax=None, levels=20):
         mx, my = mark[xname], mark[yname]
         if kind == "surface":
             zi = Z[np.abs(result.coords[xname] - mx).argmin(), np.abs(result.coords[yname] - my).argmin()]
-            ax.scatter([mx], [my], [zi], color="r", s=40, label=mark.get("label", "optimum"))
+            ax.scatter([mx], [my], [zi], color="r", edgecolor="k", s=60, depthshade=False,
+                       zorder=10, label=mark.get("label", "optimum"))
         else:
             ax.plot([mx], [my], "r*", ms=14, label=mark.get("label", "optimum"))
         ax.legend(loc="upper right", fontsize="small")
-    ax.set_xlabel(f"{xname}")
-    ax.set_ylabel(f"{yname}")
+    ax.set_xlabel(_axis_label(xname))
+    ax.set_ylabel(_axis_label(yname))
     ax.set_title(f"{result.layout}: {label}", fontsize="medium")
     return fig, ax
+
+
+def _axis_label(name):
+    unit = parameter_unit(name)
+    return f"{name} [{unit}]" if unit else str(name)
 
 
 def atlas_plot(result, top=12, *, axes=None):
@@ -319,7 +329,10 @@ def atlas_plot(result, top=12, *, axes=None):
     labels = [f"{e.name}  [{paper[e.name]}]" if e.name in paper else e.name for e in rows]
     axes[0].set_yticks(y, labels, fontsize=8)
     axes[0].set_xlabel("J")
-    axes[0].set_title(f"Atlas ranking ({result.settings['structures']} structures)", fontsize=10)
+    shown = len(rows)
+    total = result.settings["structures"]
+    axes[0].set_title(f"Atlas ranking: the best {shown} of {total} structures" if shown < total
+                      else f"Atlas ranking: all {total} structures", fontsize=10)
     h = 0.26
     for i, (k, c) in enumerate(zip(OUTPUTS, ("tab:green", "tab:purple", "tab:red"))):
         vals = [min(e.ratios[k], 2.0) for e in rows]
@@ -415,7 +428,10 @@ def load_spectrum_plot(spectra, *, quantity="force", ax=None):
         fig = ax.figure
     unit = "N²/Hz" if quantity == "force" else "(m/s)²/Hz"
     for key, psd in getattr(spectra, quantity).items():
-        ax.loglog(spectra.frequency, psd, label=str(key))
+        # elements that carry the same force (an inerter in series with a damper) draw the
+        # same curve: later ones dashed and dotted, so none lies hidden under another
+        style = _LINESTYLES[len(ax.lines) % len(_LINESTYLES)]
+        ax.loglog(spectra.frequency, psd, label=str(key), ls=style, lw=1.6 if style == "-" else 1.2)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(f"{quantity} PSD [{unit}]")
     ax.set_title(f"Strut element {quantity} spectra ({spectra.layout})", fontsize=10)

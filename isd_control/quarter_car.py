@@ -43,7 +43,7 @@ from .road import RoadModel
 
 __all__ = ["QuarterCar", "car_polynomials", "simo_statespace", "OUTPUTS", "OUTPUT_UNITS",
            "DEFAULT_VEHICLE", "PASSIVE_DAMPING", "INERTER_KEYS", "CAR_KEYS", "geometry_keys",
-           "VALUE_RANGE"]
+           "VALUE_RANGE", "PARAMETER_UNITS", "parameter_unit"]
 
 #: Names of the three responses, in the order of every array axis of size 3.
 OUTPUTS = ("body_acceleration", "suspension_working_space", "dynamic_tire_load")
@@ -67,6 +67,32 @@ INERTER_KEYS = ("e", "p", "m", "r")
 
 _UNITS = {"ms": "kg", "mu": "kg", "kt": "N/m", "k": "N/m", "c": "N s/m", "b": "kg",
           "e": "m", "p": "m", "m": "kg", "r": "m"}
+#: SI units of the parameters by kind (a spring k, a damper c, an inerter b, ...), the road
+#: speed v and the half car's body (iy pitch inertia, lf/lr axle distances, per-axle masses
+#: and tire stiffnesses).
+PARAMETER_UNITS = MappingProxyType({**_UNITS, "v": "m/s", "iy": "kg m²", "lf": "m", "lr": "m",
+                                    "muf": "kg", "mur": "kg", "ktf": "N/m", "ktr": "N/m"})
+
+
+def parameter_unit(name):
+    """The SI unit of a parameter by its name, '' where the name has none.
+
+    A numbered element takes its kind's unit (``k1`` a spring), an axle prefix is dropped
+    (``front_c``), an eccentric inerter's geometry keeps its quantity's (``e_b1``).
+
+    Examples
+    --------
+    >>> parameter_unit("k1"), parameter_unit("front_c"), parameter_unit("e_b1"), parameter_unit("x")
+    ('N/m', 'N s/m', 'm', '')
+    """
+    name = str(name)
+    for prefix in ("front_", "rear_"):
+        if name.startswith(prefix):
+            name = name[len(prefix):]
+    if name in PARAMETER_UNITS:
+        return PARAMETER_UNITS[name]
+    head = name.split("_", 1)[0].rstrip("0123456789")
+    return PARAMETER_UNITS.get(head, "")
 
 
 def geometry_keys(inerter, n_eccentric=1):

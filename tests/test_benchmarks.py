@@ -75,3 +75,45 @@ def test_atlas_benchmark_quick_mode():
     out = subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", "atlas.py"), "--quick"],
                          capture_output=True, text=True, check=True, timeout=600)
     assert "same result to the last bit: True" in out.stdout
+
+
+def _docs_tables():
+    sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
+    try:
+        import docs_tables
+    finally:
+        sys.path.pop(0)
+    return docs_tables
+
+
+def test_the_performance_page_is_generated_with_the_machine_named():
+    docs_tables = _docs_tables()
+    with open(os.path.join(ROOT, "docs", "performance.md"), encoding="utf-8") as f:
+        page = f.read()
+    for name, command in docs_tables.SECTIONS.items():
+        body = page.split(f"<!-- begin {name} -->\n", 1)[1].split(f"<!-- end {name} -->", 1)[0]
+        # written by the script: its command, a date and the machine head the section
+        assert body.startswith(f"`{command}`, 20"), (name, body[:80])
+        assert " cores" in body.splitlines()[0] and "numpy " in body.splitlines()[0], name
+        assert "|---" in body, name                       # a table
+
+
+def test_write_section_replaces_only_its_own_section(tmp_path):
+    docs_tables = _docs_tables()
+    page = tmp_path / "perf.md"
+    docs_tables.write_section(page, "run", "| a |\n|---|\n| 1 |")
+    docs_tables.write_section(page, "halfcar", "| b |\n|---|\n| 2 |")
+    docs_tables.write_section(page, "run", "| a |\n|---|\n| 3 |")
+    text = page.read_text()
+    assert "| 3 |" in text and "| 1 |" not in text and "| 2 |" in text
+    assert not list(tmp_path.glob("*.tmp-*"))           # written beside, then renamed
+    with pytest.raises(ValueError, match="section"):
+        docs_tables.write_section(page, "nope", "x")
+
+
+def test_the_readme_types_no_timing_by_hand():
+    import re
+    with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as f:
+        readme = f.read()
+    timings = re.findall(r"\d[\d.,]*\s*(?:µs|us|ms)\b|\d[\d.,]*\s*s (?:per|in all)|\d+x\b", readme)
+    assert not timings, timings

@@ -57,7 +57,7 @@ def test_console_script_end_to_end():
 def test_rms_json_matches_h2_rms(run):
     out = run("rms", "series", "--set", "e=0.046", "c=1317", "p=0.015", "--json", check=True)
     data = json.loads(out.stdout)
-    assert list(data) == list(isd.OUTPUTS)
+    assert list(data) == ["weighting"] + list(isd.OUTPUTS) and data["weighting"] is None
     ref = isd.h2_rms("series", {"e": 0.046, "c": 1317.0, "p": 0.015}).as_dict()
     for k in isd.OUTPUTS:
         assert data[k] == pytest.approx(ref[k], rel=1e-12)
@@ -88,7 +88,14 @@ def test_bad_usage_exits_2_with_one_line(run):
     assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize("cmd", [[], ["reproduce"], ["rms"], ["peaks"], ["optimize"], ["sweep"]])
+def _subcommands():
+    import argparse
+    from isd_control.cli import build_parser
+    (sub,) = [a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction)]
+    return list(sub.choices)
+
+
+@pytest.mark.parametrize("cmd", [[]] + [[c] for c in _subcommands()])
 def test_help_everywhere(run, cmd):
     proc = run(*cmd, "--help")
     assert proc.returncode == 0 and "usage: isd-control" in proc.stdout
@@ -196,7 +203,7 @@ def test_json_is_strict_with_null_for_unbounded(run):
         assert "Infinity" not in out and "NaN" not in out
         json.loads(out, parse_constant=lambda c: pytest.fail(f"non-strict JSON constant {c}"))
     data = json.loads(run("rms", "passive", "--set", "c=0", "--json").stdout)
-    assert data == {k: None for k in isd.OUTPUTS}
+    assert data == {"weighting": None, **{k: None for k in isd.OUTPUTS}}
     peaks = json.loads(run("peaks", "passive", "--set", "c=0", "--json").stdout)
     assert peaks["body_acceleration"]["low"]["gain"] is None
     # the undamped car's gain is unbounded at its body mode, which the peak names
@@ -222,3 +229,85 @@ def test_progress_in_a_log_has_no_carriage_returns(run):
     proc = run("optimize", "series", "--stall", "5", "--seed", "1")
     assert proc.returncode == 0
     assert "\r" not in proc.stderr and "GA series: generation" in proc.stderr
+
+
+def test_every_subcommand_has_an_example_in_the_readme():
+    from pathlib import Path
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    for cmd in _subcommands():
+        assert f"isd-control {cmd} " in readme, cmd
+
+
+def test_rms_exact_method_and_the_weighted_output_is_labelled_a_w(run):
+    exact = json.loads(run("rms", "series", "--method", "exact", "--json", check=True).stdout)
+    fast = isd.h2_rms("series").as_dict()
+    for k in isd.OUTPUTS:                       # 60-digit reference against the checked fast path
+        assert exact[k] == pytest.approx(fast[k], rel=1e-11)
+    data = json.loads(run("rms", "series", "--weighting", "Wk", "--json", check=True).stdout)
+    assert data["weighting"] == "Wk" and "body_acceleration" not in data
+    # a_w against the 60-digit reference and the python-control route (the frequency
+    # integral of the weighted gain is checked in test_comfort)
+    for method in ("exact", "control"):
+        ref = isd.h2_rms("series", weighting="Wk", method=method).body_acceleration
+        assert data["a_w"] == pytest.approx(ref, rel=1e-8)
+    text = run("rms", "series", "--weighting", "Wk", check=True).stdout
+    assert text.startswith("a_w (ISO 2631-1 Wk-weighted body acceleration)")
+
+
+def test_halfcar_subcommand_equals_the_exact_route(run):
+    data = json.loads(run("halfcar", "series", "passive", "--set", "front_c=1200", "--json",
+                          check=True).stdout)
+    # the CLI's default (scipy's Lyapunov solver) against control.lyap (slycot)
+    ref = isd.h2_rms(isd.HalfCar("series", "passive"), {"front_c": 1200.0}, method="control")
+    for k, v in ref.as_dict().items():
+        assert data[k] == pytest.approx(v, rel=1e-9), k
+    assert data["delay_s"] == pytest.approx((1.2 + 1.4) / 20.0)     # (lf + lr) / v, defaults
+    text = run("halfcar", "series", "series", "--weighting", "iso", check=True).stdout
+    assert "pitch_acceleration" in text and "rad/s^2" in text and "We" in text
+
+
+def test_mc_subcommand_reports_consistent_z_scores(run):
+    data = json.loads(run("mc", "series", "--duration", "50", "--replicates", "8", "--seed", "4",
+                          "--json", check=True).stdout)
+    exact = isd.h2_rms("series", method="exact").as_dict()
+    mc = isd.monte_carlo_rms("series", duration=50.0, n_replicates=8, seed=4)
+    for k in isd.OUTPUTS:
+        row = data[k]
+        assert row["analytic"] == pytest.approx(exact[k], rel=1e-11)
+        assert row["monte_carlo"] == getattr(mc, k)                  # the same seeded run
+        assert row["z"] == pytest.approx((row["monte_carlo"] - row["analytic"])
+                                         / row["standard_error"], rel=1e-12)
+        assert abs(row["z"]) < 5
+
+
+def test_comfort_subcommand_against_the_closed_forms(run):
+    data = json.loads(run("comfort", "series", "--duration", "600", "--json", check=True).stdout)
+    a_w = isd.h2_rms("series", weighting="Wk", method="exact").body_acceleration
+    assert data["a_w"] == pytest.approx(a_w, rel=1e-11)
+    # Gaussian record: E[VDV^4] = 3 T a_w^4; the standard's estimate 1.4 a_w T^(1/4)
+    assert data["vdv_expected"] == pytest.approx((3 * 600.0) ** 0.25 * a_w, rel=1e-12)
+    assert data["vdv_estimated"] == pytest.approx(1.4 * a_w * 600.0 ** 0.25, rel=1e-12)
+    for band in data["reaction"]:                # Annex C: the bands that contain a_w
+        lo, hi = {name: (lo, hi) for name, lo, hi in isd.COMFORT_BANDS}[band]
+        assert lo <= a_w <= hi
+    assert len(data["reaction"]) == sum(lo <= a_w <= hi for _, lo, hi in isd.COMFORT_BANDS)
+
+
+def test_weighting_on_peaks_sweep_and_optimize(run):
+    pk = json.loads(run("peaks", "series", "--weighting", "Wk", "--json", check=True).stdout)
+    ref = isd.frequency_peaks("series", weighting="Wk")["body_acceleration"]
+    assert pk["weighting"] == "Wk" and pk["a_w"]["low"]["gain"] == pytest.approx(ref.low.gain)
+    sw = json.loads(run("sweep", "series", "--axis", "p=0.005:0.03:5", "--weighting", "Wk",
+                        "--json", "--no-progress", check=True).stdout)
+    ref = isd.sweep("series", p=np.linspace(0.005, 0.03, 5), weighting="Wk")
+    assert sw["minimum"]["a_w"]["value"] == float(np.min(ref["body_acceleration"]))
+    # coordinates as the user would write them, not linspace's float noise
+    assert sw["minimum"]["a_w"]["at"]["p"] == 0.02375
+    text = run("sweep", "series", "--axis", "p=0.005:0.03:5", "--no-progress", check=True).stdout
+    assert "00000000" not in text
+    opt = json.loads(run("optimize", "series", "--objective", "body_acceleration", "--weighting",
+                         "Wk", "--pop", "10", "--stall", "3", "--no-progress", "--json",
+                         check=True).stdout)
+    assert opt["objective_kind"] == "body_acceleration" and opt["weighting"] == "Wk"
+    got = isd.h2_rms("series", opt["params"], weighting="Wk").body_acceleration
+    assert opt["rms"]["a_w"] == pytest.approx(got, rel=1e-12)

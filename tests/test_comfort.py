@@ -245,4 +245,6 @@ def test_cli_rms_weighting(capsys):
     assert main(["rms", "series", "--weighting", "Wk", "--json"]) == 0
     import json
     d = json.loads(capsys.readouterr().out)
-    assert d["body_acceleration"] == pytest.approx(isd.h2_rms("series", weighting="Wk").body_acceleration)
+    # the weighted value is keyed a_w, never as the raw body acceleration
+    assert "body_acceleration" not in d and d["weighting"] == "Wk"
+    assert d["a_w"] == pytest.approx(isd.h2_rms("series", weighting="Wk").body_acceleration)

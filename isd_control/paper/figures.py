@@ -5,7 +5,7 @@ returns the matplotlib objects.
 """
 
 from ..frequency import GAIN_UNITS
-from ..paper_data import PAPER_DESIGNS
+from ..paper_data import PAPER_DESIGNS, PUNISHMENT
 from ..plotting import TITLES, UNITS, gain_plot, sweep_plot
 from ..quarter_car import OUTPUTS
 from ..errors import ParameterError
@@ -53,12 +53,24 @@ def eccentricity_gain_plot(layout="series", eccentricities=EXTRA_ECCENTRICITIES,
         raise ParameterError("layout", layout, "must be 'series' or 'parallel'")
     design = {**dict(PAPER_DESIGNS[layout]), **dict(params or {})}
     designs = [("conventional", "passive", dict(PAPER_DESIGNS["passive"])),
-               (f"ISD, e = {design['e']:g} m (optimum)", layout, design)]
+               (f"ISD, e = {design['e']:g} m{_design_note(layout, design)}", layout, design)]
     designs += [(f"ISD, e = {e:g} m", layout, {**design, "e": e}) for e in eccentricities]
     fig, axes = gain_plot(designs, omega, hz=hz, axes=axes)
     fig.suptitle(f"{layout} layout: gain per unit road displacement", fontsize="medium")
     fig.tight_layout()
     return fig, axes
+
+
+def _design_note(layout, design):
+    """How the paper's design is labelled: its optimum only where it is feasible (the
+    parallel layout's Table 3 design is not better than passive: a punished point)."""
+    from .tables import design_objective
+    if dict(design) != dict(PAPER_DESIGNS[layout]):
+        return ""
+    table = "Table 2" if layout == "series" else "Table 3"
+    if design_objective(layout) < PUNISHMENT:
+        return " (optimum)"
+    return f" ({table} design, infeasible)"
 
 
 def paper_time_simulation(duration=10.0, dt=0.005, *, seed=0, road=None):
@@ -133,7 +145,7 @@ def paper_time_figures(duration=10.0, dt=0.005, *, seed=0, road=None, sim=None):
             for lab in ("conventional", other):
                 ax.plot(sim.t, sim.outputs[lab][name], label=lab, lw=0.8)
             ax.set_title(f"{tag} conventional vs {other}", fontsize="small")
-            ax.set_ylabel(f"[{UNITS[name]}]")
+            ax.set_ylabel(f"{TITLES[name].lower()} [{UNITS[name]}]", fontsize="small")
             ax.grid(True, alpha=0.3)
             ax.legend(loc="upper right", fontsize="small")
         axes[-1].set_xlabel("time [s]")
@@ -178,7 +190,7 @@ def gain_figure(response, eccentricities=EXTRA_ECCENTRICITIES, omega=None):
     for ax, layout, tag in zip(axes, ("series", "parallel"), ("(a)", "(b)")):
         design = dict(PAPER_DESIGNS[layout])
         designs = [("conventional", "passive", dict(PAPER_DESIGNS["passive"])),
-                   (f"ISD e = {design['e']:g} m (optimum)", layout, design)]
+                   (f"ISD e = {design['e']:g} m{_design_note(layout, design)}", layout, design)]
         designs += [(f"ISD e = {e:g} m", layout, {**design, "e": e}) for e in eccentricities]
         gain_plot(designs, omega, axes=[ax], responses=[response])
         ax.set_title(f"{tag} {layout} layout: {TITLES[response].lower()} "
@@ -209,6 +221,6 @@ def section5_figure(result, name):
     >>> fig, ax = section5_figure(section5_study("series", n=6), "b")
     """
     d = PAPER_DESIGNS[result.layout]
-    label = "Table 2" if result.layout == "series" else "Table 3"
+    note = _design_note(result.layout, d).strip(" ()")
     return sweep_plot(result, name, kind="surface",
-                      mark={"e": d["e"], "p": d["p"], "label": f"paper optimum ({label})"})
+                      mark={"e": d["e"], "p": d["p"], "label": f"paper design ({note})"})

@@ -177,8 +177,10 @@ def compute_study(*, quick=False, seed=0, progress=False):
         front = pareto_front(layout, pop_size=settings["pareto_pop_size"],
                              n_generations=settings["pareto_generations"], seed=seed)
         obj = UnifiedObjective(layout)
+        ga = results[layout]
+        ga_label = "our GA optimum" if ga.feasible else "our GA's best (infeasible)"
         fronts[layout] = (front, {"paper design": obj.ratios(design_vector(layout)),
-                                  "our GA optimum": np.array(list(results[layout].ratios.values()))})
+                                  ga_label: np.array(list(ga.ratios.values()))})
     bar.log("beyond the paper: ISO 2631-1 comfort")
     return PaperStudy(settings, table4, float(eq10), results, opt_rows, table5, mc_rows, findings,
                       sweeps, sim, fronts, comfort_rows(), load_rows())
@@ -354,7 +356,10 @@ def _render(study, F, version):
           md_table(study.table5, ["response", "peak", "frequency_hz_passive", "passive_paper",
                                    "passive_ours", "series_paper", "series_ours",
                                    "improvement_paper", "improvement_ours"],
-                    {"frequency_hz_passive": ".3f", "improvement_ours": ".1f"}),
+                    {"frequency_hz_passive": ".3f", "improvement_ours": ".1f"},
+                    {"frequency_hz_passive": "frequency, passive [Hz]",
+                     "improvement_paper": "improvement, paper [%]",
+                     "improvement_ours": "improvement, ours [%]"}),
           "The paper's peaks are below our exact maxima at low frequency, likely read from a coarse "
           "or estimated response.", "",
           "## Analytic vs Monte Carlo", "",
