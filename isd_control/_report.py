@@ -114,6 +114,15 @@ def check_report_folder(out):
     out
     """
     out = os.fspath(out)
+    if not isinstance(out, str) or not out.strip():
+        # "" resolves to the working directory, which the swap would move away
+        raise ParameterError("out", out, "must name a folder (an empty path is the working "
+                             "directory, which is never replaced)")
+    full = os.path.realpath(out)
+    here = os.path.realpath(os.getcwd())
+    if here == full or here.startswith(full.rstrip(os.sep) + os.sep):
+        raise ParameterError("out", out, f"contains the working directory {here}; give a "
+                             "folder beside or below it")
     if os.path.exists(out):
         if not os.path.isdir(out):
             raise ParameterError("out", out, "is an existing file; give a folder for the report")
@@ -169,12 +178,23 @@ def write_report_folder(out, render):
 
 
 def _remove_stale(parent, base):
-    """Half-built or half-swapped folders of runs that were killed (their pid is gone)."""
-    for name in os.listdir(parent):
+    """Half-built or half-swapped folders of runs that were killed (their pid is gone).
+
+    A half-built folder is removed. The previous report moved aside by a run killed
+    between the two renames of the swap is put back where the report belongs when
+    nothing is there, and removed only when a complete report stands in its place.
+    """
+    out = os.path.join(parent, base)
+    for name in sorted(os.listdir(parent)):
         for kind in ("building", "old"):
             prefix = f".{base}.{kind}-"
             if not name.startswith(prefix):
                 continue
             pid = name[len(prefix):].split("-", 1)[0]
-            if pid.isdigit() and not pid_alive(pid):
-                shutil.rmtree(os.path.join(parent, name), ignore_errors=True)
+            if not pid.isdigit() or pid_alive(pid):
+                continue
+            path = os.path.join(parent, name)
+            if kind == "old" and not os.path.lexists(out):
+                os.rename(path, out)                # the only copy: restore it
+            else:
+                shutil.rmtree(path, ignore_errors=True)

@@ -305,3 +305,37 @@ def test_load_rows_by_force_balance():
     import math
     p = paper.PAPER_DESIGNS["parallel"]["p"]
     assert par["flywheel_speed"] == pytest.approx(2 * math.pi * par["inerter_velocity"] / p, rel=1e-14)
+
+
+@pytest.mark.parametrize("target", ["", "   ", ".", ".."])
+def test_the_working_directory_is_never_a_report_target(tmp_path, monkeypatch, target):
+    # issue 22 (1): "--out ''" resolved to the working directory and wiped it
+    from isd_control.paper.report import check_report_folder
+    work = tmp_path / "work"
+    work.mkdir()
+    (work / "thesis.tex").write_text("mine")
+    monkeypatch.chdir(work)
+    with pytest.raises(isd.ParameterError, match="'out'"):
+        check_report_folder(target)
+    from isd_control.cli import main
+    assert main(["reproduce", "--quick", "--no-progress", "--out", target]) == 2
+    assert (work / "thesis.tex").read_text() == "mine"
+
+
+def test_a_kill_between_the_renames_keeps_the_previous_report(tmp_path, quick_study):
+    # issue 22 (3): killed after moving the old report aside and before moving the new one in,
+    # only the ".old" copy is left; the next run restores it, and a failing run keeps it
+    out = tmp_path / "report"
+    paper.write_report(quick_study, out)
+    manifest = (out / "manifest.json").read_text()
+    aside = tmp_path / ".report.old-999999999-abc"
+    out.rename(aside)                                   # the state a kill -9 leaves
+    import isd_control.paper.report as rep
+
+    def boom(*a, **k):
+        raise KeyboardInterrupt
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(rep, "gain_figure", boom)
+        with pytest.raises(KeyboardInterrupt):
+            paper.write_report(quick_study, out)
+    assert (out / "manifest.json").read_text() == manifest and not aside.exists()
