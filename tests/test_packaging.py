@@ -75,12 +75,14 @@ def test_the_installed_wheel_runs_outside_the_source_tree(dist, tmp_path):
     env_dir = tmp_path / "venv"
     venv.create(env_dir, with_pip=True)
     py = env_dir / ("Scripts" if os.name == "nt" else "bin") / "python"
-    # the dependencies are this environment's (no download); the package is the wheel's
+    subprocess.run([str(py), "-m", "pip", "install", "--no-deps", "--no-index", "-q", str(wheel)],
+                   check=True, capture_output=True, timeout=300)
+    # then the dependencies from this environment (no download), after the wheel's own
+    # site-packages on the path: where this environment has isd_control installed too, the
+    # wheel's copy is the one imported (and pip, above, did not see this one)
     child_site = subprocess.run([str(py), "-c", "import sysconfig; print(sysconfig.get_paths()"
                                  "['purelib'])"], capture_output=True, text=True, check=True)
     Path(child_site.stdout.strip(), "deps.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
-    subprocess.run([str(py), "-m", "pip", "install", "--no-deps", "--no-index", "-q", str(wheel)],
-                   check=True, capture_output=True, timeout=300)
     smoke = ("import isd_control as isd, pathlib, sys\n"
              "assert pathlib.Path(isd.__file__).is_relative_to(pathlib.Path(sys.prefix)), "
              "isd.__file__\n"
