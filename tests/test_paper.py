@@ -322,6 +322,7 @@ def test_the_working_directory_is_never_a_report_target(tmp_path, monkeypatch, t
     assert (work / "thesis.tex").read_text() == "mine"
 
 
+@pytest.mark.slow
 def test_a_kill_between_the_renames_keeps_the_previous_report(tmp_path, quick_study):
     # issue 22 (3): killed after moving the old report aside and before moving the new one in,
     # only the ".old" copy is left; the next run restores it, and a failing run keeps it
