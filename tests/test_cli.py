@@ -40,6 +40,7 @@ def run(capsys):
     return _run
 
 
+@pytest.mark.slow
 def test_console_script_end_to_end():
     # the one subprocess test: the installed script parses, computes and exits like main()
     proc = subprocess.run(_CMD + ["rms", "series", "--set", "c=1200", "--json"],

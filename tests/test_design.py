@@ -109,6 +109,7 @@ def _grid_min(objective, n):
     return float(np.min(J))
 
 
+@pytest.mark.slow
 def test_certificate_is_no_worse_than_an_exhaustive_grid():
     J = UnifiedObjective(TUNED, variables=TUNED_VARS)
     cert = isd.certify(J)
