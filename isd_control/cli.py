@@ -148,12 +148,20 @@ def _cmd_rms(args):
         print(to_json({"weighting": args.weighting, **d}))
     else:
         for k, v in d.items():
-            print(f"{k if k != 'a_w' else _aw_label(args.weighting):34s} "
-                  f"{_num(v)} {OUTPUT_UNITS.get(k, 'm/s^2')}")
+            print(f"{_label(k, args.weighting):34s} {_num(v)} {OUTPUT_UNITS[_raw(k)]}")
 
 
-def _aw_label(weighting):
-    return f"a_w (ISO 2631-1 {weighting}-weighted body acceleration)"
+def _raw(key):
+    """The API's output name of a key as shown (``a_w`` is the weighted body acceleration)."""
+    return "body_acceleration" if key == "a_w" else key
+
+
+def _label(key, weighting, short=False):
+    """How an output is named in text: the weighted body acceleration says so."""
+    if key != "a_w":
+        return key
+    return (f"a_w ({weighting}-weighted)" if short else
+            f"a_w (ISO 2631-1 {weighting}-weighted body acceleration)")
 
 
 def _labelled(d, weighting):
@@ -213,10 +221,9 @@ def _cmd_mc(args):
     print(f"{args.layout}: Monte Carlo, {args.replicates} replicates of {args.duration:g} s "
           f"(dt {args.dt:g} s, seed {args.seed}) beside the exact H2 value")
     for k, v in rows.items():
-        unit = OUTPUT_UNITS.get(k, "m/s^2")
-        label = _aw_label(args.weighting) if k == "a_w" else k
-        print(f"  {label:34s} H2 {_num(v['analytic'])}  MC {_num(v['monte_carlo'], 5)} "
-              f"± {_num(v['standard_error'], 2)} {unit}  z = {v['z']:+.2f}")
+        print(f"  {_label(k, args.weighting):34s} H2 {_num(v['analytic'])}  "
+              f"MC {_num(v['monte_carlo'], 5)} ± {_num(v['standard_error'], 2)} "
+              f"{OUTPUT_UNITS[_raw(k)]}  z = {v['z']:+.2f}")
 
 
 def _cmd_comfort(args):
@@ -233,7 +240,7 @@ def _cmd_comfort(args):
         return
     print(f"{args.layout}: ISO 2631-1, {args.weighting}-weighted body acceleration at the strut "
           "(no seat model)")
-    print(f"  {_aw_label(args.weighting):34s} {_num(a_w, 4)} m/s^2")
+    print(f"  {_label('a_w', args.weighting):34s} {_num(a_w, 4)} m/s^2")
     print(f"  {'reaction (Annex C, overlapping)':34s} {' / '.join(bands)}")
     print(f"  {'VDV over ' + format(args.duration, 'g') + ' s, exact Gaussian':34s} "
           f"{_num(dose.expected, 4)} m/s^1.75")
@@ -267,10 +274,10 @@ def _cmd_peaks(args):
         print(to_json({"weighting": args.weighting, **out}))
     else:
         for k, v in out.items():
-            unit = GAIN_UNITS["body_acceleration" if k == "a_w" else k]
-            label = f"a_w ({args.weighting}-weighted)" if k == "a_w" else k
-            print(f"{label:26s} low {v['low']['frequency_hz']:7.3f} Hz {v['low']['gain']:11.6g}   "
-                  f"high {v['high']['frequency_hz']:7.3f} Hz {v['high']['gain']:11.6g} {unit}")
+            print(f"{_label(k, args.weighting, short=True):26s} "
+                  f"low {v['low']['frequency_hz']:7.3f} Hz {v['low']['gain']:11.6g}   "
+                  f"high {v['high']['frequency_hz']:7.3f} Hz {v['high']['gain']:11.6g} "
+                  f"{GAIN_UNITS[_raw(k)]}")
 
 
 def _cmd_optimize(args):
@@ -347,8 +354,7 @@ def _cmd_sweep(args):
         print(f"{res.layout}: sweep over {', '.join(res.dims)}, shape {res.shape}")
         for k, v in summary["minimum"].items():
             val = "unbounded everywhere" if v["value"] is None else f"{v['value']:.6g}"
-            label = f"a_w ({args.weighting}-weighted)" if k == "a_w" else k
-            print(f"  min {label:26s} {val} at {v['at']}")
+            print(f"  min {_label(k, args.weighting, short=True):26s} {val} at {v['at']}")
         if out_file:
             print(f"  written: {out_file}")
 

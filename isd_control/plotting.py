@@ -20,9 +20,10 @@ TITLES = {"body_acceleration": "Body acceleration", "suspension_working_space":
           "Suspension working space", "dynamic_tire_load": "Dynamic tire load"}
 
 
-#: Units of the three responses in the time domain, for axis labels.
+#: Line styles cycled where curves may coincide (see load_spectrum_plot).
 _LINESTYLES = ("-", "--", ":", "-.")
 
+#: Units of the three responses in the time domain, for axis labels.
 UNITS = {"body_acceleration": "m/s²", "suspension_working_space": "m", "dynamic_tire_load": "N"}
 
 
