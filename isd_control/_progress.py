@@ -8,6 +8,8 @@ last, so that a log never fills with carriage returns.
 import sys
 import time
 
+from .errors import check_flag
+
 __all__ = ["Progress"]
 
 
@@ -37,7 +39,9 @@ class Progress:
     """
 
     def __init__(self, enabled, label, *, stream=None, interval=1.0):
-        self.enabled, self.label, self.interval = bool(enabled), label, float(interval)
+        # every public progress= keyword ends here: a flag, named as the user knows it
+        self.enabled = check_flag("progress", enabled)
+        self.label, self.interval = label, float(interval)
         self._stream = stream
         self.t0 = time.perf_counter()
         self._last = None

@@ -1,7 +1,15 @@
 """Report folders, complete or absent: built beside the target, swapped in whole (private helper).
 
 A report is a folder of files (markdown, CSV/JSON tables, PNG figures) and a
-``manifest.json`` with the SHA-256 of every file. :func:`write_report_folder` builds it
+``manifest.json`` with a format marker (:data:`REPORT_FORMAT`) and the SHA-256 of
+every file. An existing folder is replaced only if it is empty or is such a report,
+unchanged: its manifest is ours and every file in it is one the manifest lists, with
+its checksum (a listed file that was deleted loses nothing and is allowed). Anything
+else (a user's notes added to a report, an edited table, a ``manifest.json`` someone
+else wrote) is refused, naming what is foreign, both before the work starts and again
+just before the swap. A target that is a symbolic link or a read-only folder is
+refused too (the link would be replaced by a folder; the read-only flag says: do not
+touch). :func:`write_report_folder` builds it
 in ``.NAME.building-<pid>-*`` beside the target and renames it into place at the end,
 so that an interrupted run leaves the previous report intact and a finished one is never
 a mix of two runs; leftovers of killed runs (their pid gone) are removed.
@@ -14,19 +22,26 @@ import hashlib
 import io
 import json
 import os
+import re
 import shutil
+import stat
 import tempfile
 
 import numpy as np
 
-from ._io import atomic_write_bytes, atomic_write_text, nearest_existing, pid_alive, umask
+from ._io import (atomic_write_bytes, atomic_write_text, nearest_existing, pid_alive,
+                  read_regular, sha256_of_file, umask)
 from .errors import ParameterError
 
-__all__ = ["MANIFEST", "ReportFolder", "check_report_folder", "write_report_folder", "plain",
-           "md_table"]
+__all__ = ["MANIFEST", "REPORT_FORMAT", "REPORT_FORMAT_VERSION", "ReportFolder",
+           "check_report_folder", "replace_problem", "write_report_folder", "plain", "md_table"]
 
 #: Name of the manifest file in a report folder.
 MANIFEST = "manifest.json"
+#: The marker in a report's manifest ("format") and its version ("format_version").
+REPORT_FORMAT, REPORT_FORMAT_VERSION = "isd_control report", 1
+_MANIFEST_LIMIT = 1 << 24            # largest manifest read [bytes]
+_HEX64 = re.compile(r"[0-9a-f]{64}\Z")
 
 
 def plain(v):
@@ -93,15 +108,18 @@ class ReportFolder:
 
     def manifest(self, content):
         """Write :data:`MANIFEST`: `content` plus the checksums of every file written."""
-        data = {**content, "files": dict(sorted(self.files.items()))}
+        data = {"format": REPORT_FORMAT, "format_version": REPORT_FORMAT_VERSION, **content,
+                "files": dict(sorted(self.files.items()))}
         atomic_write_text(os.path.join(self.path, MANIFEST), json.dumps(data, indent=1) + "\n")
 
 
 def check_report_folder(out):
-    """Refuse a target that is not a report folder: a file, or a folder of other files.
+    """Refuse a target that may not be replaced by a report, before any work is done.
 
-    An existing folder is replaced only when it is empty or holds a previous
-    report (its :data:`MANIFEST`), so that no unrelated file is ever removed.
+    A new path, an empty folder and an unchanged previous report may be replaced;
+    a file, a symbolic link, a read-only folder, the working directory (or a folder
+    holding it), and a folder with anything that is not an unchanged report of ours
+    are refused (see the module docstring).
 
     Examples
     --------
@@ -123,17 +141,72 @@ def check_report_folder(out):
     if here == full or here.startswith(full.rstrip(os.sep) + os.sep):
         raise ParameterError("out", out, f"contains the working directory {here}; give a "
                              "folder beside or below it")
+    if os.path.islink(out):
+        raise ParameterError("out", out, f"is a symbolic link (to {os.readlink(out)}); give "
+                             "the folder itself: a link is never replaced")
     if os.path.exists(out):
         if not os.path.isdir(out):
             raise ParameterError("out", out, "is an existing file; give a folder for the report")
-        entries = os.listdir(out)
-        if entries and MANIFEST not in entries:
-            raise ParameterError("out", out, "is a folder that holds other files and no report "
-                                 f"({MANIFEST}); give an empty or new folder")
+        if not os.stat(out).st_mode & stat.S_IWUSR or not os.access(out, os.W_OK):
+            raise ParameterError("out", out, "is a read-only folder; it is not replaced")
+        problem = replace_problem(out)
+        if problem:
+            raise ParameterError("out", out, problem)
     probe = nearest_existing(os.path.dirname(os.path.abspath(out)))   # new folders go below it
     if not os.path.isdir(probe) or not os.access(probe, os.W_OK | os.X_OK):
         raise ParameterError("out", out, f"cannot be written: {probe} is not a writable folder")
     return out
+
+
+def _some(names, n=4):
+    return ", ".join(names[:n]) + (f" and {len(names) - n} more" if len(names) > n else "")
+
+
+def replace_problem(folder):
+    """Why an existing folder may not be replaced by a report ('' if it may: empty, or an
+    unchanged report of ours).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> replace_problem(tempfile.mkdtemp())
+    ''
+    """
+    entries = sorted(os.listdir(folder))
+    if not entries:
+        return ""
+    if MANIFEST not in entries:
+        return (f"is a folder that holds other files ({_some(entries)}) and no report "
+                f"({MANIFEST}); give an empty or new folder")
+    try:
+        manifest = json.loads(read_regular(os.path.join(folder, MANIFEST), _MANIFEST_LIMIT))
+    except (OSError, ValueError):
+        manifest = None
+    files = manifest.get("files") if isinstance(manifest, dict) else None
+    legacy = isinstance(manifest, dict) and "format" not in manifest and \
+        str(manifest.get("generator", "")).startswith("isd_control")      # reports of <= 0.3.0
+    ours = isinstance(manifest, dict) and (legacy or (
+        manifest.get("format") == REPORT_FORMAT and
+        manifest.get("format_version") == REPORT_FORMAT_VERSION))
+    if not ours or not isinstance(files, dict) or not all(
+            isinstance(k, str) and os.sep not in k and k not in (".", "..", MANIFEST) and
+            isinstance(v, str) and _HEX64.match(v) for k, v in files.items()):
+        return (f"holds a {MANIFEST} that is not an isd_control report's; give an empty or new "
+                "folder")
+    foreign = [e for e in entries if e != MANIFEST and e not in files]
+    changed = []
+    for name in sorted(set(files) & set(entries)):
+        try:
+            if sha256_of_file(os.path.join(folder, name)) != files[name]:
+                changed.append(name)
+        except OSError:
+            changed.append(name)                 # a link, a folder, unreadable: not ours
+    if foreign or changed:
+        what = ([f"files that are not the report's: {_some(foreign)}"] if foreign else []) + \
+            ([f"report files changed since it was written: {_some(changed)}"] if changed else [])
+        return (f"holds a previous report with {'; '.join(what)}; move them away (or give a "
+                "new folder): the report is not replaced")
+    return ""
 
 
 def write_report_folder(out, render):
@@ -163,7 +236,8 @@ def write_report_folder(out, render):
         os.chmod(tmp, 0o777 & ~umask())
         render(ReportFolder(tmp))
         old = None
-        if os.path.exists(out):
+        if os.path.lexists(out):
+            check_report_folder(out)          # again: files may have been added meanwhile
             old = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.old-{os.getpid()}-",
                                    dir=parent)
             os.rmdir(old)

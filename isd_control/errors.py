@@ -1,7 +1,8 @@
 """Exceptions raised for bad input: they name the parameter, its value and what is allowed."""
 
 __all__ = ["ParameterError", "ParameterTypeError", "AccuracyWarning", "check_positive", "check_nonnegative",
-           "check_finite", "check_count", "check_seed", "check_choice", "check_path"]
+           "check_finite", "check_count", "check_seed", "check_choice", "check_path", "check_flag",
+           "check_memory", "MAX_IN_MEMORY_BYTES"]
 
 import math
 import numbers
@@ -150,8 +151,30 @@ def check_nonnegative(name, value, unit=""):
     return _checked(name, value, lambda v: v >= 0, f"must be >= 0{(' ' + unit) if unit else ''}")
 
 
-def check_count(name, value, least=0):
-    """`value` as an int >= `least`; booleans, floats and strings refused.
+#: Largest array a call allocates for its result [bytes] (a sweep beyond it needs a store).
+MAX_IN_MEMORY_BYTES = 2 * 1024**3
+
+
+def check_memory(name, value, need, hint=""):
+    """Refuse, before allocating, a result of `need` bytes beyond :data:`MAX_IN_MEMORY_BYTES`,
+    naming the parameter that makes it so large.
+
+    Examples
+    --------
+    >>> try:
+    ...     check_memory("n_grid", 10**9, 8 * 10**9)
+    ... except ParameterError as err:
+    ...     print(err.name)
+    n_grid
+    """
+    if need > MAX_IN_MEMORY_BYTES:
+        raise ParameterError(name, value, f"needs {need / 1024**3:.3g} GiB in memory, more than "
+                             f"the limit of {MAX_IN_MEMORY_BYTES / 1024**3:g} GiB"
+                             + (f"; {hint}" if hint else ""))
+
+
+def check_count(name, value, least=0, most=None):
+    """`value` as an int >= `least` (and <= `most`); booleans, floats and strings refused.
 
     Examples
     --------
@@ -163,10 +186,12 @@ def check_count(name, value, least=0):
     ...     print(err)
     parameter 'n_replicates' = 2.5: must be an integer >= 2
     """
+    allowed = f"must be an integer >= {least}" if most is None else \
+        f"must be an integer in [{least}, {most:,}]"
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral,)):
-        raise ParameterTypeError(name, value, f"must be an integer >= {least}")
-    if value < least:
-        raise ParameterError(name, value, f"must be an integer >= {least}")
+        raise ParameterTypeError(name, value, allowed)
+    if value < least or (most is not None and value > most):
+        raise ParameterError(name, value, allowed)
     return int(value)
 
 
@@ -195,6 +220,25 @@ def check_seed(name, seed, *, generator=True):
     if not 0 <= seed < 2**32:
         raise ParameterError(name, seed, allowed.replace(" or a numpy.random.Generator", ""))
     return int(seed)
+
+
+def check_flag(name, value):
+    """`value` as a bool if it is one (``True``/``False`` or a numpy boolean), else a named
+    error: a string such as ``"no"`` or a number is never taken for a flag.
+
+    Examples
+    --------
+    >>> check_flag("hz", True)
+    True
+    >>> try:
+    ...     check_flag("hz", "no")
+    ... except ParameterTypeError as err:
+    ...     print(err)
+    parameter 'hz' = 'no': must be True or False
+    """
+    if not isinstance(value, (bool, np.bool_)):
+        raise ParameterTypeError(name, value, "must be True or False")
+    return bool(value)
 
 
 def check_choice(name, value, choices):

@@ -15,13 +15,16 @@ import scipy.optimize
 
 from . import _poly
 from .comfort import check_weighting
-from .errors import ParameterError, check_count, check_positive
+from .errors import ParameterError, check_count, check_positive, check_flag
 from .layouts import as_car
 from .network import Damper, Parallel, Series
 from .quarter_car import OUTPUTS, QuarterCar
 
 __all__ = ["FrequencyResponse", "frequency_response", "Peak", "PeakPair", "frequency_peaks",
-           "natural_frequencies", "GAIN_UNITS"]
+           "natural_frequencies", "GAIN_UNITS", "MAX_GRID"]
+
+#: Largest frequency grid of :func:`frequency_peaks` (its peaks are refined between points).
+MAX_GRID = 10**6
 
 #: Unit of each gain per unit road displacement.
 GAIN_UNITS = {"body_acceleration": "(m/s^2)/m", "suspension_working_space": "m/m",
@@ -115,6 +118,7 @@ def frequency_response(layout, params=None, omega=None, *, hz=False, weighting=N
     >>> fr.gain["suspension_working_space"].round(3)
     array([1.297, 2.677])
     """
+    hz = check_flag("hz", hz)
     car = as_car(layout)
     values = car.resolve(params)
     w = _omega_grid(omega, hz)
@@ -289,7 +293,8 @@ def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000
     f_max = float(check_positive("f_max", f_max, "Hz"))
     if np.ndim(f_min) or np.ndim(f_max) or f_max <= f_min:
         raise ParameterError("f_max", f_max, f"must be a number above f_min = {f_min} Hz")
-    n_grid = check_count("n_grid", n_grid, 16)
+    # the peaks are refined between grid points: beyond a million points only memory grows
+    n_grid = check_count("n_grid", n_grid, 16, MAX_GRID)
     den, nums = car.polynomials(values, input="displacement", weighting=check_weighting(weighting))
     fn = natural_frequencies(car, params)
     split = np.sqrt(fn[0] * fn[-1]) if fn.size >= 2 else np.sqrt(f_min * f_max)

@@ -17,18 +17,24 @@ from pymoo.core.termination import Termination
 
 from ._progress import Progress
 from .certificate import certify
-from .errors import ParameterTypeError, check_choice, check_count, check_seed
+from .errors import (ParameterError, check_choice, check_count, check_flag, check_nonnegative,
+                     check_seed)
 from .h2 import RMSResult, h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS
 from .objective import UnifiedObjective, equivalent_geometries, pymoo_problem
 from .paper_data import GA_POPULATION, GA_STALL_GENERATIONS, PAPER_BOUNDS
 
 
-__all__ = ["OptimizationResult", "optimize", "StallTermination", "BestHistory", "ALGORITHMS"]
+__all__ = ["OptimizationResult", "optimize", "StallTermination", "BestHistory", "ALGORITHMS",
+           "MAX_POPULATION"]
 
 #: Global methods of :func:`optimize`: pymoo's GA (the paper's) and scipy's differential
 #: evolution (vectorized over the population).
 ALGORITHMS = ("ga", "de")
+
+#: Largest population of :func:`optimize` (every generation is one batch of this many
+#: designs, each holding its polynomials and its variances: about 10 kB).
+MAX_POPULATION = 100_000
 
 @dataclass(frozen=True)
 class OptimizationResult:
@@ -150,7 +156,7 @@ class StallTermination(Termination):
     def __init__(self, stall_generations, max_generations=5000, tol=1e-12, progress=None):
         super().__init__()
         self.stall_generations, self.max_generations = int(stall_generations), int(max_generations)
-        self.tol, self.progress = float(tol), progress
+        self.tol, self.progress = check_nonnegative("tol", tol), progress
         self.best, self.last = np.inf, 0
 
     def _update(self, algorithm):
@@ -186,12 +192,6 @@ class BestHistory(Callback):
 
     def notify(self, algorithm):
         self.best.append(float(np.min(algorithm.opt.get("F"))))
-
-
-def _flag(name, value):
-    if not isinstance(value, (bool, np.bool_)):
-        raise ParameterTypeError(name, value, "must be True or False")
-    return bool(value)
 
 
 def _geometry_curve(objective, x):
@@ -322,11 +322,15 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
     >>> res.feasible, bool(res.ratios["body_acceleration"] < 0.97), bool(res.gap < 1e-6)
     (True, True, True)
     """
+    certify_result = check_flag("certify_result", certify_result)
     pop_size = check_count("pop_size", pop_size, 2)
+    if pop_size > MAX_POPULATION:                 # checked before anything is allocated
+        raise ParameterError("pop_size", pop_size, f"must be at most {MAX_POPULATION:,} "
+                             "(the paper: 40); a larger population does not fit in memory")
     stall_generations = check_count("stall_generations", stall_generations, 1)
     max_generations = check_count("max_generations", max_generations, 1)
     seed = check_seed("seed", seed, generator=False)
-    certify_result = _flag("certify_result", certify_result)
+    tol = check_nonnegative("tol", tol)
     algorithm = check_choice("algorithm", algorithm, ALGORITHMS)
     goal = UnifiedObjective(layout, params or {}, None, road, bounds, variables, objective,
                             weighting, limits)

@@ -26,7 +26,7 @@ import numpy as np
 from . import _poly
 from .halfcar import HalfCar, half_car_h2
 from .comfort import check_weighting
-from .errors import ParameterError, ParameterTypeError, check_choice
+from .errors import ParameterError, ParameterTypeError, check_choice, check_flag
 from .layouts import as_car
 from .quarter_car import OUTPUT_UNITS, OUTPUTS
 from .road import RoadModel
@@ -602,6 +602,7 @@ def variance_exact(car, values, road=None, digits=EXACT_DIGITS, *, cancel=False,
     >>> float(v[0]) ** 0.5                   # RMS body acceleration [m/s^2]
     1.3217472...
     """
+    cancel = check_flag("cancel", cancel)
     import mpmath
     road = road if road is not None else _DEFAULT_ROAD
 

@@ -39,7 +39,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .errors import ParameterError, ParameterTypeError, check_choice, check_positive
+from .errors import ParameterError, ParameterTypeError, check_choice, check_positive, check_flag
 from .layouts import as_car
 from .network import Network
 from .paper_data import TABLE1
@@ -551,6 +551,7 @@ def half_car_frequency_response(car, params=None, omega=None, *, hz=False, v=20.
     >>> sorted(g)[:2], round(tau, 3)
     (['front_body_acceleration', 'front_dynamic_tire_load'], 0.13)
     """
+    hz = check_flag("hz", hz)
     body, front, rear = car.resolve(params)
     tau = (body["lf"] + body["lr"]) / float(check_positive("v", v))
     w = np.geomspace(2 * np.pi * 0.1, 2 * np.pi * 30.0, 600) if omega is None else \

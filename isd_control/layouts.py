@@ -15,7 +15,7 @@ unless given directly; eq. (2) at the rounded e and p of Tables 2-3 gives
 are data, in :mod:`isd_control.paper_data`.
 """
 
-from .errors import ParameterError, ParameterTypeError
+from .errors import ParameterError, ParameterTypeError, check_flag
 from .network import Damper, Inerter, Network, Spring, parallel, series
 from .paper_data import PAPER_DESIGNS
 from .quarter_car import QuarterCar
@@ -60,6 +60,7 @@ def register_layout(name, strut, defaults=None, description="", *, eccentric=Non
     ('ms', 'mu', 'kt', 'k', 'k2', 'c')
     >>> unregister_layout("two_dampers_demo")
     """
+    replace = check_flag("replace", replace)
     if not isinstance(name, str) or not name:
         raise ParameterTypeError("name", name, "must be a non-empty string")
     if name in LAYOUTS and not replace:
@@ -184,6 +185,11 @@ def design_list(designs):
                                      "(label, layout) or (label, layout, params)")
     if not out:
         raise ParameterError("designs", designs, "needs at least one design")
+    labels = [label for label, _, _ in out]
+    for label in labels:
+        if labels.count(label) > 1:          # results are keyed by label: one would be lost
+            raise ParameterError("designs", label, "is the label of two designs; give each "
+                                 "design its own label, as (label, layout, params)")
     return out
 
 

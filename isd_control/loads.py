@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-from .errors import ParameterTypeError
+from .errors import ParameterTypeError, check_nonnegative
 from .h2 import variance_exact_polynomials, variances_checked
 from .inerter import FLYWHEEL_MASS
 from .layouts import as_car
@@ -119,7 +119,7 @@ class InerterLoad(ElementLoad):
         float or ndarray
             Crossings of +speed upward plus of -speed downward, per second.
         """
-        u = np.asarray(speed, dtype=float)
+        u = np.asarray(check_nonnegative("speed", speed, "rad/s"))
         s, sd = self.flywheel_speed, self.flywheel_acceleration
         rate = sd / (math.pi * s) * np.exp(-u ** 2 / (2 * s ** 2))
         return float(rate) if rate.ndim == 0 else rate
@@ -176,9 +176,11 @@ class StrutLoads(Mapping):
         return out
 
     def __repr__(self):
+        def show(v):                      # a batch (array input) shows its shape
+            return f"{v:.4g}" if np.ndim(v) == 0 else f"array{np.shape(v)}"
         return (f"StrutLoads({self.layout!r}: " + ", ".join(
-            f"{k}: {ld.force:.4g} N, {ld.velocity:.4g} m/s" for k, ld in zip(self._keys, self._loads))
-            + ")")
+            f"{k}: {show(ld.force)} N, {show(ld.velocity)} m/s"
+            for k, ld in zip(self._keys, self._loads)) + ")")
 
 
 def strut_loads(layout, params=None, road=None):

@@ -21,7 +21,7 @@ import numpy as np
 
 from .design import DesignSpace
 from .halfcar import HALF_CAR_GOAL_OUTPUTS, HalfCar, HalfCarRMS
-from .errors import ParameterError, ParameterTypeError
+from .errors import ParameterError, ParameterTypeError, check_choice, check_nonnegative
 from .h2 import RMSResult, h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance  # noqa: F401 (doctest)
 from .layouts import as_car
@@ -111,6 +111,26 @@ class Goal:
     weights: tuple = (1.0, 1.0, 1.0)
     index: str = ""
     outputs: tuple = OUTPUTS
+
+    def __post_init__(self):
+        # the fields may be given directly (not only through parse): checked the same way
+        check_choice("kind", self.kind, ("eq11", "weighted", "constrained"))
+        if isinstance(self.outputs, str) or not isinstance(self.outputs, (tuple, list)) or \
+                not self.outputs or not all(isinstance(o, str) for o in self.outputs):
+            raise ParameterTypeError("outputs", self.outputs, "must be a tuple of output names")
+        if isinstance(self.weights, (str, bytes)) or not hasattr(self.weights, "__len__") or \
+                len(self.weights) != len(self.outputs):
+            raise ParameterTypeError("weights", self.weights, f"must be {len(self.outputs)} "
+                                     f"numbers, one per output ({', '.join(self.outputs)})")
+        if any(isinstance(w, (bool, np.bool_)) for w in self.weights):
+            raise ParameterTypeError("weights", self.weights, "must be numbers (not booleans)")
+        weights = check_nonnegative("weights", list(self.weights))
+        if self.kind == "weighted" and not np.any(weights):
+            raise ParameterError("weights", self.weights, "needs at least one weight > 0")
+        if self.kind == "constrained":
+            check_choice("index", self.index, tuple(self.outputs))
+        object.__setattr__(self, "outputs", tuple(self.outputs))
+        object.__setattr__(self, "weights", tuple(float(w) for w in np.atleast_1d(weights)))
 
     @classmethod
     def parse(cls, spec, outputs=OUTPUTS):

@@ -7,7 +7,7 @@ objects for further styling. They work headless (Agg) and in a notebook.
 
 import numpy as np
 
-from .errors import ParameterError
+from .errors import ParameterError, check_flag
 from .frequency import GAIN_UNITS, frequency_response
 from .layouts import design_list
 from .quarter_car import OUTPUTS, parameter_unit
@@ -74,6 +74,8 @@ def gain_plot(designs, omega=None, *, hz=True, axes=None, responses=OUTPUTS, log
     >>> len(axes), len(axes[0].lines)
     (3, 2)
     """
+    hz = check_flag("hz", hz)
+    logy = check_flag("logy", logy)
     designs = design_list(designs)
     for r in responses:
         if r not in OUTPUTS:

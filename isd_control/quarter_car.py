@@ -322,6 +322,15 @@ class QuarterCar:
                                      f"{', '.join(sorted(x for x in inerters if x)) or 'none'}")
         if len(set(ecc)) != len(ecc):
             raise ParameterError("eccentric", ecc, "names an inerter twice")
+        # a strut parameter may not reuse a car parameter's name (Spring("ms") would silently
+        # take the sprung mass's value) nor an eccentric inerter's geometry name
+        geometry = sorted(set().union(*(geometry_keys(b, len(ecc)) for b in ecc)))
+        for sym in self.strut.symbols:
+            if sym in CAR_KEYS or sym in geometry:
+                also = f" or an eccentric inerter's geometry ({', '.join(geometry)})" \
+                    if geometry else ""
+                raise ParameterError("strut", sym, "a strut parameter may not be named like a "
+                                     f"car parameter ({', '.join(CAR_KEYS)}){also}; rename it")
         object.__setattr__(self, "eccentric", ecc)
 
     def __getstate__(self):

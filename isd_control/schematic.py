@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ParameterTypeError
+from .errors import ParameterTypeError, check_flag
 from .network import Damper, Inerter, Network, Series, Spring
 from .structures import compact_name, ordered_parts
 
@@ -174,6 +174,7 @@ def network_plot(network, ax=None, *, title=None, terminals=True):
     >>> ax.get_title()
     'k ∥ (b — c)'
     """
+    terminals = check_flag("terminals", terminals)
     import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection
     lay = network_layout(network)

@@ -16,21 +16,24 @@ or a user network's names) and the road: ``v`` [m/s], ``gq`` [m³/cycle] or
 ``road_class`` (ISO 8608 letters).
 """
 
+import contextlib
 from dataclasses import dataclass
 import os
+import warnings
 
 import numpy as np
 
 from ._io import nearest_existing
 from ._progress import Progress
 from .comfort import check_weighting
-from .errors import ParameterError, ParameterTypeError, check_choice, check_count, check_path
+from .errors import (MAX_IN_MEMORY_BYTES, ParameterError, check_choice, check_count, check_finite,
+                     check_path)
 from .h2 import h2_rms
 from .layouts import as_car
 from .halfcar import HALF_CAR_OUTPUTS, HalfCar
 from .quarter_car import OUTPUTS
 from .road import ISO8608_CLASSES, RoadModel
-from .store import ChunkStore
+from .store import ChunkStore, StoreWarning
 
 __all__ = ["SweepResult", "sweep", "check_sweep_size", "ROAD_AXES", "MAX_IN_MEMORY_BYTES"]
 
@@ -101,10 +104,8 @@ def _spec(car, base, axes, road, chunk_size):
                 if v not in ISO8608_CLASSES:
                     raise ParameterError("road_class", v, "must be ISO 8608 A-H")
         else:
-            try:
-                vals = np.atleast_1d(np.asarray(values, dtype=float))
-            except (TypeError, ValueError):
-                raise ParameterTypeError(name, values, "an axis must be a 1-D array of numbers") from None
+            # booleans, strings and complex numbers refused (not cast: c=True is not 1)
+            vals = np.atleast_1d(check_finite(name, values))
         if vals.ndim != 1 or vals.size == 0:
             raise ParameterError(name, values, "an axis must be a non-empty 1-D array")
         coords[name] = vals
@@ -153,8 +154,10 @@ def _evaluate_chunk(spec, start, stop):
             road = RoadModel(gq=fields["gq"], v=fields["v"], n0=base_road.n0,
                              cutoff=base_road.cutoff, gain=base_road.gain)
         sub = {k: (v[rows] if np.ndim(v) else v) for k, v in params.items()}
-        out[rows, :len(outputs)] = h2_rms(car, sub, road, weighting=spec.get("weighting")
-                                          ).as_array().reshape(len(rows), -1)
+        res = h2_rms(car, sub, road, weighting=spec.get("weighting")).as_array()
+        # one design where no car parameter varies within the group (a road axis with a
+        # repeated value): broadcast over the group's rows
+        out[rows, :len(outputs)] = res.reshape(-1, len(outputs))
     if extra:
         full = car.resolve(params)
         for j, b in enumerate(extra):
@@ -233,19 +236,21 @@ def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=Non
         st = ChunkStore(store, ChunkStore.fingerprint_of(desc), desc, names)
     bar = _ChunkProgress(progress, len(bounds))
     results = {}
-    if st is None:
-        todo = list(range(len(bounds)))
-    else:
-        done = st.completed()
-        todo = [i for i in range(len(bounds)) if i not in done]
-        bar.step(len(bounds) - len(todo))
-    if client is not None:
-        _run_dask(client, spec, bounds, todo, st, results, bar)
-    else:
-        _run_local(spec, bounds, todo, st, results, bar)
-    if st is not None:
-        _wait_for_others(spec, bounds, st, bar)
-    return _assemble(spec, shape, bounds, results, st)
+    with contextlib.ExitStack() as stack:
+        if st is None:
+            todo = list(range(len(bounds)))
+        else:
+            stack.enter_context(st)            # ends this writer's registration, always
+            done = st.completed()
+            todo = [i for i in range(len(bounds)) if i not in done]
+            bar.step(len(bounds) - len(todo))
+        if client is not None:
+            _run_dask(client, spec, bounds, todo, st, results, bar)
+        else:
+            _run_local(spec, bounds, todo, st, results, bar)
+        if st is not None:
+            _wait_for_others(spec, bounds, st, bar)
+        return _assemble(spec, shape, bounds, results, st)
 
 
 class _ChunkProgress:
@@ -277,11 +282,21 @@ def _run_local(spec, bounds, todo, st, results, bar):
         bar.step()
 
 
+#: Seconds a sweep waits on another writer's chunks before it says so (a StoreWarning).
+WAIT_NOTICE = 10.0
+
+
 def _wait_for_others(spec, bounds, st, bar, poll=0.05):
-    """Chunks claimed by another writer of the same sweep: wait, or take over if it died."""
+    """Chunks claimed by another writer of the same sweep: wait, or take over if it died.
+
+    The wait polls at most once a second (every poll costs one look at each missing
+    chunk); after :data:`WAIT_NOTICE` seconds it warns, naming the writers waited for.
+    """
     import time
+    waited, told = 0.0, False
     while True:
-        missing = [i for i in range(len(bounds)) if i not in st.completed()]
+        done = st.completed()
+        missing = [i for i in range(len(bounds)) if i not in done]
         if not missing:
             return
         progressed = False
@@ -289,8 +304,24 @@ def _wait_for_others(spec, bounds, st, bar, poll=0.05):
             if st.claim(i):
                 _run_local(spec, bounds, [i], st, {}, bar)
                 progressed = True
-        if not progressed:
-            time.sleep(poll)
+        if progressed:
+            continue
+        if waited >= WAIT_NOTICE and not told:
+            who = "; ".join(f"chunks {_span(o['chunks'])} by pid {o['pid']} on {o['host']}"
+                            for o in st.claimants(missing)) or "a writer that just finished"
+            warnings.warn(f"sweep store {st.path}: waiting for {len(missing)} of {len(bounds)} "
+                          f"chunks claimed by another live writer of this sweep ({who})",
+                          StoreWarning, stacklevel=3)
+            told = True
+        time.sleep(poll)
+        waited += poll
+        poll = min(2 * poll, 1.0)
+
+
+def _span(chunks):
+    """Chunk numbers for a message: '3, 4, 9' or '3 .. 250 (17)'."""
+    return ", ".join(map(str, chunks)) if len(chunks) <= 4 else \
+        f"{chunks[0]} .. {chunks[-1]} ({len(chunks)})"
 
 
 def _run_dask(client, spec, bounds, todo, st, results, bar):
@@ -351,10 +382,6 @@ def _description(spec, names):
                      "gain": road.gain},
             "chunk_size": spec["chunk_size"], "method": "fast", "quantities": names,
             "weighting": spec.get("weighting")}
-
-
-#: Largest sweep result held in memory without a store [bytes]; beyond it, pass ``store=``.
-MAX_IN_MEMORY_BYTES = 2 * 1024**3
 
 
 def check_sweep_size(shape, n_quantities, store=None):

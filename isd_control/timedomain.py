@@ -21,7 +21,7 @@ import scipy.linalg
 
 from .comfort import check_weighting
 from .errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_finite,
-                     check_positive, check_seed)
+                     check_memory, check_positive, check_seed)
 from .h2 import RMSResult
 from .layouts import as_car, design_list
 from .quarter_car import OUTPUTS
@@ -186,6 +186,9 @@ def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replic
     rows = [np.eye(1, A.shape[0])[0]] + [C[3 * d + OUTPUTS.index(name)]
                                          for d in range(len(designs)) for name in keep]
     n_keep = (n_t - 1) // decimate + 1
+    check_memory("duration", duration, 8 * len(rows) * reps * n_keep,
+                 f"{n_keep:,} samples x {reps} replicates x {len(rows)} records; shorten it, "
+                 "raise dt or decimate, keep fewer outputs, or use monte_carlo_rms (streamed)")
     records = np.empty((len(rows), reps, n_keep))
 
     def store(start, y):                      # y: (rows, m, reps) at steps start..start+m-1

@@ -160,10 +160,16 @@ def test_report_folder_is_complete_and_checksummed(tmp_path):
         assert name in manifest["files"]
     rows = json.loads((out / "atlas.json").read_text())
     assert [r["name"] for r in rows] == [e.name for e in a.entries]
-    # replaced whole: a stray file of the old report does not survive
-    (out / "stray.txt").write_text("old")
+    # a file the user added to the report is never deleted: the report is refused...
+    (out / "stray.txt").write_text("mine")
+    with pytest.raises(isd.ParameterError, match="'out'.*stray.txt"):
+        isd.write_atlas_report(a, out)
+    assert (out / "stray.txt").read_text() == "mine"
+    # ...and replaced whole once it is moved away
+    os.remove(out / "stray.txt")
+    (out / "atlas.csv").unlink()                            # a deleted report file loses nothing
     isd.write_atlas_report(a, out)
-    assert not (out / "stray.txt").exists()
+    assert (out / "atlas.csv").exists()
     assert not [p for p in os.listdir(tmp_path) if p.startswith(".atlas.")]
 
 

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import isd_control as isd
+from isd_control.h2 import variance_exact
 
 
 @pytest.mark.parametrize("call, name, cls", [
@@ -63,10 +64,86 @@ import isd_control as isd
     (lambda: isd.frequency_peaks("passive", n_grid=100.5), "n_grid", isd.ParameterTypeError),
 ])
 def test_bad_input_is_named(call, name, cls):
+    assert_named(call, name, cls)
+
+
+def assert_named(call, name, cls):
     with pytest.raises(cls) as info:
         call()
     assert info.value.name == name, str(info.value)
     assert f"parameter {name!r} = " in str(info.value)
+
+
+def _b():
+    return isd.strut_loads("series")["b"]
+
+
+# issue 22 (11, 12): each was accepted silently (or ran out of memory) in 0.3.0
+@pytest.mark.parametrize("call, name, cls", [
+    # flags are booleans: "no" was taken as True
+    (lambda: isd.frequency_response("passive", hz="no"), "hz", isd.ParameterTypeError),
+    (lambda: isd.frequency_response("passive", hz=1), "hz", isd.ParameterTypeError),
+    (lambda: isd.half_car_frequency_response(isd.HalfCar("passive", "passive"), hz="yes"), "hz",
+     isd.ParameterTypeError),
+    (lambda: variance_exact(isd.as_car("passive"), isd.as_car("passive").resolve(),
+                            cancel="no"), "cancel", isd.ParameterTypeError),
+    (lambda: isd.sweep("passive", c=[1e3, 2e3], progress="no"), "progress",
+     isd.ParameterTypeError),
+    (lambda: isd.optimize("series", certify_result="no"), "certify_result",
+     isd.ParameterTypeError),
+    (lambda: isd.register_layout("passive", isd.parallel(isd.Spring(), isd.Damper()),
+                                 replace="yes"), "replace", isd.ParameterTypeError),
+    (lambda: isd.gain_plot(["passive"], hz="no"), "hz", isd.ParameterTypeError),
+    (lambda: isd.gain_plot(["passive"], logy=0), "logy", isd.ParameterTypeError),
+    (lambda: isd.network_plot(isd.get_layout("series").strut, terminals="no"), "terminals",
+     isd.ParameterTypeError),
+    # a strut parameter may not take a car parameter's value
+    (lambda: isd.QuarterCar(isd.parallel(isd.Spring("ms"), isd.Damper())), "strut",
+     isd.ParameterError),
+    (lambda: isd.QuarterCar(isd.parallel(isd.Spring(), isd.Damper("e"), isd.Inerter()),
+                            eccentric="b"), "strut", isd.ParameterError),
+    # two designs of one label were one
+    (lambda: isd.simulate(["passive", ("passive", "series")], duration=5.0), "designs",
+     isd.ParameterError),
+    # goals and optimizer options
+    (lambda: isd.Goal(weights=(1, float("nan"), 1)), "weights", isd.ParameterError),
+    (lambda: isd.Goal(weights=(1, -1, 1), kind="weighted"), "weights", isd.ParameterError),
+    (lambda: isd.Goal(weights=(True, 1, 1)), "weights", isd.ParameterTypeError),
+    (lambda: isd.Goal(weights=(1, 1)), "weights", isd.ParameterTypeError),
+    (lambda: isd.Goal(kind="nope"), "kind", isd.ParameterError),
+    (lambda: isd.Goal(kind="constrained", index="comfort"), "index", isd.ParameterError),
+    (lambda: isd.optimize("series", tol=float("nan")), "tol", isd.ParameterError),
+    (lambda: isd.optimize("series", tol=-1.0), "tol", isd.ParameterError),
+    # sweep axes take real numbers only: c=True became 1, 1000+1j lost its imaginary part
+    (lambda: isd.sweep("passive", c=True), "c", isd.ParameterTypeError),
+    (lambda: isd.sweep("passive", c=[True, False]), "c", isd.ParameterTypeError),
+    (lambda: isd.sweep("passive", c="1000"), "c", isd.ParameterTypeError),
+    (lambda: isd.sweep("passive", c=[1000 + 1j]), "c", isd.ParameterTypeError),
+    (lambda: isd.sweep("passive", v=[20.0, float("nan")]), "v", isd.ParameterError),
+    (lambda: _b().exceedance_rate(float("nan")), "speed", isd.ParameterError),
+    (lambda: _b().exceedance_rate(-1.0), "speed", isd.ParameterError),
+    # sizes checked before allocating (n_grid=10**9 was killed by the OOM killer)
+    (lambda: isd.frequency_peaks("passive", n_grid=10**9), "n_grid", isd.ParameterError),
+    (lambda: isd.optimize("series", pop_size=10**11), "pop_size", isd.ParameterError),
+    (lambda: isd.simulate(["passive"], duration=1e7, dt=1e-4), "duration", isd.ParameterError),
+])
+def test_what_was_silently_accepted_is_named(call, name, cls):
+    assert_named(call, name, cls)
+
+
+def test_what_the_new_checks_still_accept():
+    # the limiting cases of the checks above: numpy booleans are flags, a repeated road
+    # value is two equal points, array loads have a repr
+    a = isd.frequency_response("passive", omega=[1.0, 2.0], hz=np.bool_(True))
+    b = isd.frequency_response("passive", omega=[1.0, 2.0], hz=True)
+    np.testing.assert_array_equal(a.gain["body_acceleration"], b.gain["body_acceleration"])
+    res = isd.sweep("series", None, v=[20.0, 20.0, 25.0])
+    at25 = isd.h2_rms("series", road=isd.RoadModel(v=25.0)).body_acceleration
+    ba = res["body_acceleration"]
+    assert ba[0] == ba[1] == isd.h2_rms("series").body_acceleration and ba[2] == at25
+    text = repr(isd.strut_loads("series", {"c": np.array([1000.0, 1500.0])}))
+    assert "array(2,) N" in text
+    assert isd.Goal(kind="weighted", weights=(0, 0, 2)).weights == (0.0, 0.0, 2.0)
 
 
 def test_the_value_shown_is_the_value_given():

@@ -234,9 +234,12 @@ def quick_study():
 
 def test_interrupted_report_leaves_the_previous_one_intact(tmp_path, monkeypatch, quick_study):
     out = tmp_path / "report"
-    out.mkdir()
-    (out / "manifest.json").write_text('{"files": {}}')     # a previous report
-    (out / "report.md").write_text("previous report")
+    from isd_control._report import write_report_folder
+
+    def previous(F):                                        # a previous report of ours
+        F.write("report.md", b"previous report")
+        F.manifest({"generator": "isd_control"})
+    write_report_folder(out, previous)
     import isd_control.paper.report as rep
 
     def boom(*args, **kwargs):

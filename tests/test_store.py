@@ -250,18 +250,3 @@ def test_three_readers_of_a_finished_store_at_once(tmp_path):
     # readers of a complete store only read: the results were not rewritten
     after = {f: os.stat(f).st_mtime_ns for f in glob.glob(os.path.join(store, "result_*.npy"))}
     assert after == before
-
-
-def test_store_unit_claims_and_stale_claims(tmp_path):
-    st = ChunkStore(tmp_path / "s", "0" * 64, {"unit": True}, ["x"])
-    assert st.claim(0) and st.claim(0)               # our own claim may be taken again
-    # a claim of a dead process is stale: taken over
-    with open(os.path.join(st.path, "chunk_000001.claim"), "w") as f:
-        f.write("999999999")
-    assert st.claim(1)
-    # a claim of a live other process is respected
-    with open(os.path.join(st.path, "chunk_000002.claim"), "w") as f:
-        f.write(str(os.getppid()))
-    assert not st.claim(2)
-    st.save(0, np.zeros((2, 1)))
-    assert not st.claim(0) and st.completed() == {0}

@@ -64,8 +64,9 @@ def test_interrupted_disk_sweep_resumes_without_recomputing(tmp_path, monkeypatc
     store = tmp_path / "sweep"
     with pytest.raises(Boom):
         isd.sweep("series", {"c": 1317.0}, store=store, **kw)
-    done = sorted(f for f in os.listdir(store) if f.startswith("chunk_"))
+    done = sorted(f for f in os.listdir(store) if f.startswith("chunk_") and f.endswith(".npy"))
     assert len(done) == 4                                   # the four finished chunks
+    assert not [f for f in os.listdir(store) if f.endswith(".claim")]   # the claim released
     assert not [f for f in os.listdir(store) if "tmp" in f]  # nothing half-written
     calls.clear()
     monkeypatch.setattr(sweep_mod, "_evaluate_chunk", real)

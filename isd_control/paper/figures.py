@@ -8,7 +8,7 @@ from ..frequency import GAIN_UNITS
 from ..paper_data import PAPER_DESIGNS, PUNISHMENT
 from ..plotting import TITLES, UNITS, gain_plot, sweep_plot
 from ..quarter_car import OUTPUTS
-from ..errors import ParameterError
+from ..errors import ParameterError, check_flag
 from ..timedomain import simulate
 
 __all__ = ["EXTRA_ECCENTRICITIES", "eccentricity_gain_plot", "paper_time_simulation",
@@ -49,6 +49,7 @@ def eccentricity_gain_plot(layout="series", eccentricities=EXTRA_ECCENTRICITIES,
     >>> [line.get_label() for line in axes[0].lines]
     ['conventional', 'ISD, e = 0.046 m (optimum)', 'ISD, e = 0.07 m', 'ISD, e = 0.1 m']
     """
+    hz = check_flag("hz", hz)
     if layout not in ("series", "parallel"):
         raise ParameterError("layout", layout, "must be 'series' or 'parallel'")
     design = {**dict(PAPER_DESIGNS[layout]), **dict(params or {})}

@@ -16,6 +16,7 @@ import numpy as np
 
 from .._progress import Progress
 from .._report import MANIFEST, check_report_folder, md_table, write_report_folder
+from ..errors import check_flag
 from ..ga import optimize
 from ..comfort import comfort_reaction, vibration_dose
 from ..loads import element_spectra, strut_loads
@@ -117,6 +118,7 @@ def compute_study(*, quick=False, seed=0, progress=False):
     >>> st.optimization["parallel"].feasible     # doctest: +SKIP
     False
     """
+    quick = check_flag("quick", quick)
     bar = Progress(progress, "reproduce")
     settings = {"quick": bool(quick), "seed": seed, "n_grid": 41 if quick else 201,
                 "stall_generations": 20 if quick else 200,
@@ -468,6 +470,7 @@ def reproduce(out, *, quick=False, seed=0, progress=False):
     >>> reproduce("report", quick=True)                  # doctest: +SKIP
     '.../report/report.md'
     """
+    quick = check_flag("quick", quick)
     check_report_folder(out)          # before hours of computing, not after
     study = compute_study(quick=quick, seed=seed, progress=progress)
     path = write_report(study, out)
