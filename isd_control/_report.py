@@ -31,7 +31,7 @@ import numpy as np
 
 from ._io import (atomic_write_bytes, atomic_write_text, nearest_existing, pid_alive,
                   read_regular, sha256_of_file, umask)
-from .errors import ParameterError
+from .errors import ParameterError, check_path
 
 __all__ = ["MANIFEST", "REPORT_FORMAT", "REPORT_FORMAT_VERSION", "ReportFolder",
            "check_report_folder", "replace_problem", "write_report_folder", "plain", "md_table"]
@@ -136,6 +136,7 @@ def check_report_folder(out):
         # "" resolves to the working directory, which the swap would move away
         raise ParameterError("out", out, "must name a folder (an empty path is the working "
                              "directory, which is never replaced)")
+    check_path("out", out)
     full = os.path.realpath(out)
     here = os.path.realpath(os.getcwd())
     if here == full or here.startswith(full.rstrip(os.sep) + os.sep):

@@ -38,7 +38,11 @@ from .quarter_car import OUTPUTS
 from .structures import OPEN, SHORT, Structure, compact_name, enumerate_networks, reduce_tree
 
 __all__ = ["atlas", "Atlas", "AtlasEntry", "optimize_structure", "DEFAULT_ATLAS_BOUNDS",
-           "AT_BOUND", "SAME_J", "SAME_RMS", "SAME_ADMITTANCE"]
+           "AT_BOUND", "SAME_J", "SAME_RMS", "SAME_ADMITTANCE", "MAX_ATLAS_ELEMENTS"]
+
+#: Largest `max_elements` of :func:`atlas`: 1,889 structures, each optimized and certified
+#: (the count grows about fourfold per element: 2, 6, 16, 47, 152, 525, 1,889).
+MAX_ATLAS_ELEMENTS = 7
 
 #: Default ranges by kind: the eccentric inerter's geometry (e [m], p [m]; b from eq. 2),
 #: each damper c [N s/m], each extra spring k [N/m].
@@ -483,7 +487,7 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
     >>> [(e.name, e.feasible) for e in a.entries]
     [('k ∥ c', True), ('k ∥ b', False)]
     """
-    max_elements = check_count("max_elements", max_elements, 1)
+    max_elements = check_count("max_elements", max_elements, 1, MAX_ATLAS_ELEMENTS)
     max_inerters = check_count("max_inerters", max_inerters, 0)
     seed = check_seed("seed", seed, generator=False)
     seed = 0 if seed is None else seed

@@ -12,24 +12,89 @@ unexpected internal error exits with status 1 and one line with a hint
 """
 
 import argparse
+import codecs
 import json
 import math
 import os
 import sys
+import warnings
 
 import numpy as np
 
 from ._io import nearest_existing
 from ._version import __version__
-from .errors import ParameterError, ParameterTypeError
+from .errors import ParameterError, ParameterTypeError, check_path
 from .road import ISO8608_CLASSES, ROAD_GAINS, RoadModel
 
 __all__ = ["main", "build_parser", "to_json"]
 
 
 class _Parser(argparse.ArgumentParser):
+    """argparse's parser, one-line errors, and a record of its options (dest -> the option as
+    typed, ``--max-elements``) so that an error in a value names the option, not a keyword."""
+
+    def __init__(self, *args, **kwargs):
+        self.options = {}
+        super().__init__(*args, **kwargs)
+
+    def add_argument(self, *args, **kwargs):
+        action = super().add_argument(*args, **kwargs)
+        if action.option_strings:
+            self.options[action.dest] = max(action.option_strings, key=len)
+        return action
+
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+#: The API keyword behind an option whose name differs (the rest share their names).
+_KEYWORD_OPTION = {"pop_size": "pop", "stall_generations": "stall", "n_replicates": "replicates"}
+
+
+def _error_text(err, options):
+    """A named error as the user typed it: ``option --out = '': ...`` for an option's value,
+    ``parameter 'c' = ...`` for a model parameter (given with --set or --axis)."""
+    option = options.get(_KEYWORD_OPTION.get(err.name, err.name))
+    if option is None:
+        return str(err)
+    shown = repr(err.value)
+    return f"option {option} = {shown if len(shown) <= 200 else shown[:197] + '...'}: {err.allowed}"
+
+
+#: ASCII stand-ins for the characters of network names and units, where stdout cannot
+#: encode them (a C locale, PYTHONIOENCODING=ascii, a pipe with an ASCII encoding).
+_ASCII = {"∥": "||", "—": "--", "–": "-", "²": "^2", "³": "^3", "·": "*", "×": "x",
+          "±": "+/-", "≤": "<=", "≥": ">=", "≈": "~", "π": "pi", "ω": "w", "σ": "sigma",
+          "τ": "tau", "√": "sqrt", "…": "...", "’": "'", "°": "deg"}
+
+
+def _ascii_fallback(err):
+    bad = err.object[err.start:err.end]
+    return "".join(_ASCII.get(ch, ch.encode("ascii", "backslashreplace").decode())
+                   for ch in bad), err.end
+
+
+codecs.register_error("isd_control_ascii", _ascii_fallback)
+
+
+def _printable_streams():
+    """Make stdout and stderr print every message, with stand-ins where their encoding
+    lacks a character (never a UnicodeEncodeError after the work is done)."""
+    for stream in (sys.stdout, sys.stderr):
+        enc = getattr(stream, "encoding", None) or "ascii"
+        try:
+            "∥—²".encode(enc)
+            continue                        # (UTF-8 and friends: nothing to do)
+        except (UnicodeEncodeError, LookupError):
+            pass
+        if hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors="isd_control_ascii")
+
+
+def _one_line_warning(message, category, filename, lineno, file=None, line=None):
+    """Warnings as the other messages are: one line, no source line."""
+    text = " ".join(str(message).split())
+    (file or sys.stderr).write(f"isd-control: warning: {text} ({category.__name__})\n")
 
 
 def to_json(obj):
@@ -105,7 +170,7 @@ def _road(args):
 def _check_output_folder(path, what):
     """A folder we may create files in: refuse an existing file or an unwritable folder now,
     before any computing."""
-    path = os.fspath(path)
+    path = check_path(what, path)
     if os.path.exists(path) and not os.path.isdir(path):
         raise ParameterError(what, path, "is an existing file; give a folder")
     probe = nearest_existing(path)
@@ -124,7 +189,8 @@ def _add_design(p):
 def _add_road(p):
     p.add_argument("--road-class", default="C", choices=list(ISO8608_CLASSES),
                    help="ISO 8608 road class A-H (default C)")
-    p.add_argument("--speed", type=float, default=20.0, help="vehicle speed [m/s] (default 20)")
+    p.add_argument("--speed", type=_positive_float, default=20.0,
+                   help="vehicle speed [m/s] (default 20)")
     p.add_argument("--gain", default="iso8608", choices=ROAD_GAINS,
                    help="road noise gain convention (default iso8608)")
 
@@ -322,10 +388,10 @@ def _cmd_sweep(args):
     check_sweep_size(tuple(s[1] for s in specs), 3 + n_b, args.store)   # before allocating
     out_file = None
     if args.out:
-        _check_output_folder(args.out, "--out")
+        _check_output_folder(args.out, "out")
         out_file = os.path.join(args.out, "sweep.npz")
     if args.store:
-        _check_output_folder(args.store, "--store")
+        _check_output_folder(args.store, "store")
     axes = {name: make() for name, _, make in specs}
     res = sweep(car, params, _road(args), progress=not args.no_progress, store=args.store,
                 weighting=args.weighting, **axes)
@@ -468,7 +534,7 @@ def build_parser():
 
     def command(name, func, help):
         s = sub.add_parser(name, help=help, description=help)
-        s.set_defaults(func=func)
+        s.set_defaults(func=func, options=s.options)   # (filled as its options are added)
         return s
 
     r = command("reproduce", _cmd_reproduce,
@@ -582,12 +648,15 @@ def main(argv=None):
     >>> main(["rms", "series", "--set", "p=0"])     # a user's mistake: one line, status 2
     2
     """
+    _printable_streams()
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        args.func(args)
+        with warnings.catch_warnings():        # restored on return (main may be called again)
+            warnings.showwarning = _one_line_warning
+            args.func(args)
     except (ParameterError, ParameterTypeError) as err:
-        sys.stderr.write(f"isd-control: error: {err}\n")
+        sys.stderr.write(f"isd-control: error: {_error_text(err, args.options)}\n")
         return 2
     except OSError as err:            # a path the user gave cannot be written or read
         sys.stderr.write(f"isd-control: error: {err.strerror or err}"

@@ -271,4 +271,7 @@ def check_path(name, value):
     path = os.fspath(value)
     if not path:
         raise ParameterError(name, value, "must be a non-empty path")
+    if any(ord(ch) < 32 for ch in path):       # a newline, a tab, a NUL: a slip, never meant
+        raise ParameterError(name, value, "must not contain control characters (a newline, "
+                             "a tab, a NUL byte)")
     return path

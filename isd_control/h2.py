@@ -245,7 +245,11 @@ MARGIN_TOL = 1e-6
 def variances_checked(den, nums, *, defer=False):
     """Fast variances and, per entry, whether float64 cannot vouch for them.
 
-    An entry is suspect when a Routh pivot is within :data:`MARGIN_TOL` of zero
+    An entry is suspect when float64 finds it unstable (a car whose strut is passive,
+    every parameter >= 0, is at worst marginally stable, so an unstable verdict is
+    either a marginal design or a nearly undamped one whose pivots float64 got wrong:
+    measured at a pivot ratio of -3e-4 for a mode float64 puts on the imaginary axis;
+    only the exact route can tell), when a Routh pivot is within :data:`MARGIN_TOL` of zero
     relative to its scale (stability undecided by the arithmetic), or when its
     pivots cancel by more than :data:`COND_SAFE` and a rerun on coefficients
     perturbed at rounding level (8 ulp, alternating signs) moves the result by more
@@ -279,7 +283,7 @@ def variances_checked(den, nums, *, defer=False):
     if np.ndim(margin) == 0:                   # one design
         margin = float(margin)
         if not stable:
-            return out, not margin <= -MARGIN_TOL
+            return out, True
         if margin >= MARGIN_TOL and not margin < 1.0 / COND_SAFE:
             return out, False
         return out, bool(not margin >= MARGIN_TOL or _moved(den, nums, out))
@@ -329,7 +333,8 @@ def _triage(stable, margin):
     """Per entry of a batch: the sign of a pivot undecided (near), or pivots cancelling
     enough for the rounding check (check)."""
     with np.errstate(invalid="ignore"):
-        near = ~(np.abs(margin) >= MARGIN_TOL)         # undecided sign (NaN counts as near)
+        # undecided sign (NaN counts as near), or unstable: never vouched for in float64
+        near = ~(np.abs(margin) >= MARGIN_TOL) | ~np.asarray(stable, bool)
         check = stable & ~near & (margin < 1.0 / COND_SAFE)
     return near, check
 

@@ -37,7 +37,11 @@ from .network import Damper, Inerter, Network, Parallel, Series, Spring, paralle
 from .quarter_car import QuarterCar
 
 __all__ = ["Structure", "enumerate_networks", "compact_name", "ordered_parts", "kind_order", "conducts_spring",
-           "from_network", "reduce_tree", "OPEN", "SHORT"]
+           "from_network", "reduce_tree", "OPEN", "SHORT", "MAX_NETWORK_ELEMENTS"]
+
+#: Largest network :func:`enumerate_networks` builds (5,090 networks of 8 elements take
+#: seconds; the count grows about fourfold per element).
+MAX_NETWORK_ELEMENTS = 8
 
 _KIND = {Spring: "k", Damper: "c", Inerter: "b"}
 _LEAF_ORDER = {"P": ("c", "b", "k"), "S": ("b", "c", "k")}
@@ -228,7 +232,7 @@ def enumerate_networks(n, *, max_inerters=1):
     >>> [len(enumerate_networks(n)) for n in (1, 2, 3)]
     [2, 4, 10]
     """
-    n = check_count("n", n, 1)
+    n = check_count("n", n, 1, MAX_NETWORK_ELEMENTS)
     max_inerters = check_count("max_inerters", max_inerters, 0)
     if n == 1:
         trees = [t for t in ("c", "b") if t != "b" or max_inerters >= 1]

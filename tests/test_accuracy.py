@@ -4,7 +4,9 @@ polynomials in 60-digit arithmetic), and the exact handling of cancellations.
 Measured ranges (each parameter of the car and strut scaled independently, log-uniform, by up
 to 10^d from the layout's defaults; docs in README "How the numbers are checked"):
 * fast path: <= 3e-13 for d = 1, <= 4e-13 for d = 2, <= 6e-13 for d = 4, no inf/finite
-  disagreement; before the checks it was 1e-6 with inf/finite disagreements at d = 2.
+  disagreement (also for nine layouts at d = 3, where float64 once called a nearly undamped
+  design unstable: see UNDAMPED); before the checks it was 1e-6 with inf/finite
+  disagreements at d = 2.
 * control path: accepted only within CONTROL_TOL = 1e-8 of a checked value, else the exact value
   with an AccuracyWarning; measured <= 2e-12 for d = 1 on the paper's layouts.
 """
@@ -224,3 +226,51 @@ def test_designs_float64_cannot_vouch_for_are_vouched_in_the_wider_float_or_exac
     assert rel_err(np.sqrt(wide[:, ok].T), ref[ok]) < ERROR_TOL
     got = isd.h2_rms(car, P).as_array()[bad]
     assert rel_err(got, ref) < ERROR_TOL
+
+
+# issue 22 (13): a nearly undamped design whose Routh pivot float64 computed at -2.9e-4 of its
+# scale (clearly "unstable"); its variances are finite (and huge). Both float paths returned
+# inf without a warning; a passive strut cannot be unstable, so float64's verdict is never
+# trusted and the exact route decides.
+UNDAMPED = isd.QuarterCar(parallel(Spring(), Inerter(), series(Damper(), Spring("k1"))),
+                          {"k1": 30000.0, "b": 300.0}, name="b-ck")
+P_UNDAMPED = {"ms": 9.61530183986963, "mu": 728.6817455825916, "kt": 85379067.05472827,
+              "b": 120142.70815016839, "c": 8209.55550447738, "k1": 112.2068202375841}
+
+
+def test_a_design_float64_calls_unstable_is_decided_by_the_exact_route():
+    from isd_control.h2 import _core
+    den, nums = UNDAMPED.polynomials(UNDAMPED.resolve(P_UNDAMPED), isd.RoadModel())
+    _, stable, margin = _core(den, nums)
+    assert not stable and margin < -1e-4                 # the precondition: float64 says unstable
+    ref = isd.h2_rms(UNDAMPED, P_UNDAMPED, method="exact").as_array()
+    assert np.all(np.isfinite(ref)) and ref[0] > 1e10
+    assert rel_err(isd.h2_rms(UNDAMPED, P_UNDAMPED).as_array(), ref) < 1e-12
+    batch = {k: np.full(3, v) for k, v in P_UNDAMPED.items()}
+    assert rel_err(isd.h2_rms(UNDAMPED, batch).as_array(), np.tile(ref, (3, 1))) < 1e-12
+    with pytest.warns(AccuracyWarning, match="ill-conditioned"):   # control.lyap: inf
+        assert rel_err(isd.h2_rms(UNDAMPED, P_UNDAMPED, method="control").as_array(), ref) < 1e-12
+
+
+NINE = {**CARS, "b-ck": UNDAMPED,
+        "c-bk": isd.QuarterCar(parallel(Spring(), series(Inerter(), Spring("k1")), Damper()),
+                               {"k1": 30000.0, "b": 300.0}),
+        "c-(b|k)": isd.QuarterCar(parallel(Spring(), series(Damper(), parallel(Inerter(),
+                                  Spring("k1")))), {"k1": 30000.0, "b": 300.0}),
+        "bck": isd.QuarterCar(parallel(Spring(), series(Inerter(), Damper(), Spring("k1"))),
+                              {"k1": 30000.0, "b": 300.0}),
+        "c-(c|b)": isd.QuarterCar(parallel(Spring(), series(Damper("c1"), parallel(
+            Damper("c2"), Inerter()))), {"c1": 1500.0, "c2": 1500.0, "b": 300.0})}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", list(NINE))
+def test_inf_and_finite_agree_with_the_exact_route_within_three_decades(name):
+    # the audit's setting: every parameter within 10^±3 of its default, each design of the
+    # fast batch against the exact route (300 a layout, 2,700 in all)
+    car = NINE[name]
+    P = designs(car, 3, 300, seed=22)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AccuracyWarning)
+        got = isd.h2_rms(car, P).as_array()
+    assert rel_err(got, exact(car, P)) < 1e-11             # and no inf/finite mix-up (rel_err)

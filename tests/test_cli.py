@@ -152,7 +152,7 @@ def test_console_script_is_registered():
     (["sweep", "series", "--axis", "e=0:0.1:2000", "--axis", "p=0.005:0.03:2000",
       "--axis", "c=0:4000:100"], "'axes'"),
     (["peaks", "passive", "--speed", "-5"], "--speed"),       # peaks take no road options
-    (["rms", "passive", "--speed", "-5"], "'v'"),
+    (["rms", "passive", "--speed", "-5"], "--speed"),
     (["rms", "passive", "--road-class", "Z"], "--road-class"),
     (["peaks", "passive", "--set", "c=1e308"], "'c'"),
     (["rms", "passive", "--set", "ms=1e-320"], "'ms'"),
@@ -179,7 +179,7 @@ def test_outputs_are_checked_before_computing(run, tmp_path, monkeypatch):
         assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
     assert not calls
     proc = run("reproduce", "--out", str(f), "--quick", "--no-progress")
-    assert proc.returncode == 2 and "'out'" in proc.stderr and "existing file" in proc.stderr
+    assert proc.returncode == 2 and "option --out = " in proc.stderr and "existing file" in proc.stderr
 
 
 def test_an_internal_error_exits_1_with_a_hint_and_traceback_on_request(run, monkeypatch):
@@ -312,3 +312,66 @@ def test_weighting_on_peaks_sweep_and_optimize(run):
     assert opt["objective_kind"] == "body_acceleration" and opt["weighting"] == "Wk"
     got = isd.h2_rms("series", opt["params"], weighting="Wk").body_acceleration
     assert opt["rms"]["a_w"] == pytest.approx(got, rel=1e-12)
+
+
+# -- issue 22 (14) ---------------------------------------------------------------------
+@pytest.mark.parametrize("encoding", ["ascii", "latin-1"])
+def test_a_stdout_that_cannot_print_unicode_gets_stand_ins(monkeypatch, tmp_path, encoding):
+    # with PYTHONIOENCODING=ascii, --help printed a 27-line traceback and atlas exited 1
+    # after writing its report: the network names' ∥ and — now print as || and --
+    import io
+    for argv, expect in [(["--help"], "k || X"),
+                         (["atlas", "--max-elements", "1", "--out", str(tmp_path / "a"),
+                           "--no-progress"], "best: k || c")]:
+        raw = io.BytesIO()
+        out = io.TextIOWrapper(raw, encoding=encoding, errors="strict", write_through=True)
+        monkeypatch.setattr(sys, "stdout", out)
+        try:
+            code = main(argv)
+        except SystemExit as exc:
+            code = exc.code
+        monkeypatch.undo()
+        text = raw.getvalue().decode(encoding)
+        assert code == 0 and expect in text, text[-500:]
+        if argv[0] == "atlas":                     # the report itself keeps the true names
+            assert "∥" in (tmp_path / "a" / "report.md").read_text(encoding="utf-8")
+
+
+def test_a_repeated_road_axis_value_is_two_equal_points(run, tmp_path):
+    # was an internal error (a reshape of one design into the group's rows)
+    run("sweep", "series", "--axis", "v=20,20,25", "--out", str(tmp_path / "s"), check=True)
+    with np.load(tmp_path / "s" / "sweep.npz") as f:
+        ba = f["body_acceleration"]
+    assert ba[0] == ba[1] == isd.h2_rms("series").body_acceleration        # the scalar route
+    assert ba[2] == isd.h2_rms("series", road=isd.RoadModel(v=25.0)).body_acceleration
+
+
+@pytest.mark.parametrize("argv, message", [
+    # options named as typed, not as the API's keyword
+    (["atlas", "--max-elements", "40", "--out", "X"],
+     "option --max-elements = 40: must be an integer in [1, 7]"),
+    (["optimize", "series", "--pop", "100000000000"], "option --pop = 100000000000"),
+    (["reproduce", "--out", ""], "option --out = ''"),
+    (["sweep", "series", "--axis", "e=0:0.1:3", "--out", "a\nb"],
+     r"option --out = 'a\nb': must not contain control characters"),
+    (["sweep", "series", "--axis", "e=0:0.1:3", "--store", "s\tt"], "option --store = "),
+    (["reproduce", "--out", "r\nr"], "option --out = 'r\\nr'"),
+])
+def test_mistakes_are_one_line_naming_the_option_before_any_work(run, monkeypatch, argv, message):
+    import isd_control.sweeps as sweeps_mod
+
+    def never(*a, **k):
+        raise AssertionError("computed before the check")
+    monkeypatch.setattr(sweeps_mod, "_evaluate_chunk", never)
+    r = run(*argv)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], r.stderr
+
+
+def test_a_warning_is_one_line(run):
+    # method=control's AccuracyWarning printed as a raw two-line Python warning
+    r = run("rms", "passive", "--set", "c=1e12", "--method", "control", check=True)
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("isd-control: warning: method='control'")
+    assert lines[0].endswith("(AccuracyWarning)")
