@@ -28,7 +28,8 @@ import numpy as np
 
 from ._progress import Progress
 from .comfort import check_weighting
-from .errors import AccuracyWarning, ParameterError, ParameterTypeError, check_count, check_seed
+from .errors import (AccuracyWarning, ParameterError, ParameterTypeError, check_count,
+                    check_mapping, check_seed)
 from .h2 import h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .loads import FLYWHEEL_QUANTITIES
@@ -493,7 +494,8 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
     seed = 0 if seed is None else seed
     Goal.parse(objective)                              # errors before any work
     check_weighting(weighting)
-    params = dict(params or {})
+    params = check_mapping("params", params)
+    limits = check_mapping("limits", limits)
     rng = _bounds(bounds, params)
     structures = [s for n in range(1, max_elements + 1)
                   for s in enumerate_networks(n, max_inerters=max_inerters)]

@@ -230,7 +230,7 @@ def certify(objective, *, n_starts=8, n_samples=None, seed=0):
     (True, True, ['b', 'c'])
     """
     from scipy.stats import qmc
-    n_starts = check_count("n_starts", n_starts, 1)
+    n_starts = check_count("n_starts", n_starts, 1, 10**4)
     seed = check_seed("seed", seed, generator=False)
     seed = 0 if seed is None else seed
     from .loads import FLYWHEEL_QUANTITIES
@@ -239,7 +239,8 @@ def certify(objective, *, n_starts=8, n_samples=None, seed=0):
     space = objective.space if flywheel else objective.space.dynamic()
     obj = objective.with_space(space)
     n = len(space.variables)
-    n_samples = check_count("n_samples", max(256, 128 * n) if n_samples is None else n_samples, 1)
+    n_samples = check_count("n_samples", max(256, 128 * n) if n_samples is None else n_samples, 1,
+                            2**24)
     m = int(np.ceil(np.log2(max(n_samples, n_starts))))
     U = qmc.Sobol(n, scramble=True, seed=seed).random_base2(m)
     worst_min = [np.inf]

@@ -44,6 +44,8 @@ class _Parser(argparse.ArgumentParser):
         return action
 
     def error(self, message):
+        # one line, whatever the user typed (an argument with a newline is shown as \n)
+        message = "".join(ch if ch >= " " else repr(ch)[1:-1] for ch in message)
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 

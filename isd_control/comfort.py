@@ -19,7 +19,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .errors import ParameterError, check_choice
+from .errors import ParameterError, check_choice, check_finite, check_number
 
 __all__ = ["WEIGHTINGS", "check_weighting", "weighting_filter", "weighting_coefficients", "COMFORT_BANDS",
            "comfort_reaction", "VibrationDose", "vibration_dose", "RecordComfort",
@@ -138,9 +138,10 @@ def comfort_reaction(a_w):
     >>> comfort_reaction(0.2)
     ('not uncomfortable',)
     """
-    a = float(a_w)
-    if not a >= 0:
-        raise ParameterError("a_w", a_w, "is an RMS acceleration in m/s², >= 0")
+    if isinstance(a_w, (float, np.floating)) and a_w == np.inf:
+        a = np.inf                       # an unbounded variance: the worst band
+    else:
+        a = check_number("a_w", a_w, low=0.0, low_open=False, unit="m/s² (an RMS acceleration)")
     return tuple(name for name, lo, hi in COMFORT_BANDS
                  if (lo <= a < hi) or (np.isinf(a) and np.isinf(hi)))
 
@@ -194,7 +195,8 @@ def vibration_dose(a_w, duration):
     >>> round(vibration_dose(1.0, 1.0).expected ** 4, 12)      # E[VDV^4] = 3 T a_w^4
     3.0
     """
-    a, T = float(a_w), float(duration)
+    a = check_number("a_w", a_w, low=0.0, low_open=False, unit="m/s² (an RMS acceleration)")
+    T = check_number("duration", duration, low=0.0, unit="s")
     if not a >= 0 or not np.isfinite(a):
         raise ParameterError("a_w", a_w, "is a finite RMS acceleration in m/s², >= 0")
     if not T > 0 or not np.isfinite(T):
@@ -262,11 +264,17 @@ def record_comfort(a_w, dt, *, window=1.0):
     >>> round(rc.rms, 4), round(rc.crest_factor, 3), round(rc.mtvv, 4)
     (0.7071, 1.414, 0.7071)
     """
-    a = np.asarray(a_w, dtype=float).ravel()
-    dt, window = float(dt), float(window)
-    if not dt > 0 or not np.isfinite(dt):
-        raise ParameterError("dt", dt, "is a sample interval in s, > 0")
-    n_w = int(round(window / dt))
+    a = np.atleast_1d(check_finite("a_w", a_w)).ravel()
+    dt = check_number("dt", dt, low=0.0, unit="s")
+    window = check_number("window", window, low=0.0, unit="s")
+    ratio = window / dt
+    if not ratio >= 0.5:
+        raise ParameterError("window", window, f"must be at least the sample interval dt = "
+                             f"{dt:g} s")
+    if not ratio <= a.size:
+        raise ParameterError("a_w", a.size, f"needs samples covering at least the {window:g} s "
+                             f"window (it covers {a.size * dt:g} s at dt = {dt:g} s)")
+    n_w = int(round(ratio))
     if a.size < max(n_w, 2) or not np.all(np.isfinite(a)):
         raise ParameterError("a_w", a.size, f"needs finite samples covering at least the "
                              f"{window:g} s window ({n_w} samples at dt = {dt:g} s)")

@@ -17,7 +17,7 @@ import numbers
 
 import numpy as np
 
-from .errors import ParameterError, ParameterTypeError
+from .errors import ParameterError, ParameterTypeError, check_mapping
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .layouts import as_car
 
@@ -117,7 +117,7 @@ class DesignSpace:
         if not hasattr(variables, "items") or not variables:
             raise ParameterTypeError("variables", variables,
                                      "must be a non-empty mapping of parameter names to ranges")
-        fixed = dict(params or {})
+        fixed = check_mapping("params", params)
         allowed = getattr(car, "variable_names", car.parameter_names)
         out = []
         for name, spec in variables.items():

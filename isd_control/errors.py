@@ -2,8 +2,10 @@
 
 __all__ = ["ParameterError", "ParameterTypeError", "AccuracyWarning", "check_positive", "check_nonnegative",
            "check_finite", "check_count", "check_seed", "check_choice", "check_path", "check_flag",
+           "check_mapping", "check_number",
            "check_memory", "MAX_IN_MEMORY_BYTES"]
 
+from collections.abc import Mapping
 import math
 import numbers
 import os
@@ -220,6 +222,55 @@ def check_seed(name, seed, *, generator=True):
     if not 0 <= seed < 2**32:
         raise ParameterError(name, seed, allowed.replace(" or a numpy.random.Generator", ""))
     return int(seed)
+
+
+def check_mapping(name, value, *, pairs=False):
+    """`value` as a dict: None is empty, a mapping is copied; anything else (a number, a
+    string, a list of pairs) is a named error. With `pairs`, a tuple of (key, value) pairs
+    is a mapping too (the form frozen dataclasses keep their defaults in).
+
+    Examples
+    --------
+    >>> check_mapping("params", None), check_mapping("params", {"c": 1.0})
+    ({}, {'c': 1.0})
+    >>> try:
+    ...     check_mapping("params", "c=1")
+    ... except ParameterTypeError as err:
+    ...     print(err)
+    parameter 'params' = 'c=1': must be a mapping (a dict of names to values) or None
+    """
+    if value is None:
+        return {}
+    if pairs and isinstance(value, tuple) and all(
+            isinstance(x, tuple) and len(x) == 2 for x in value):
+        return dict(value)
+    if not isinstance(value, Mapping):
+        raise ParameterTypeError(name, value, "must be a mapping (a dict of names to values) "
+                                 "or None")
+    return dict(value)
+
+
+def check_number(name, value, *, low=None, low_open=True, unit=""):
+    """`value` as one finite float (not an array), above `low` (or at least it, with
+    ``low_open=False``) when given.
+
+    Examples
+    --------
+    >>> check_number("duration", 60, low=0.0, unit="s")
+    60.0
+    >>> try:
+    ...     check_number("duration", [1.0, 2.0], low=0.0)
+    ... except ParameterTypeError as err:
+    ...     print(err)
+    parameter 'duration' = [1.0, 2.0]: must be a single number, not an array
+    """
+    v = check_finite(name, value)
+    if np.ndim(v):
+        raise ParameterTypeError(name, value, "must be a single number, not an array")
+    if low is not None and not (v > low if low_open else v >= low):
+        raise ParameterError(name, v, f"must be {'>' if low_open else '>='} {low:g}"
+                             + (f" {unit}" if unit else ""))
+    return float(v)
 
 
 def check_flag(name, value):

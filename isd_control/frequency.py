@@ -15,7 +15,7 @@ import scipy.optimize
 
 from . import _poly
 from .comfort import check_weighting
-from .errors import ParameterError, check_count, check_positive, check_flag
+from .errors import ParameterError, check_count, check_flag, check_number, check_positive
 from .layouts import as_car
 from .network import Damper, Parallel, Series
 from .quarter_car import OUTPUTS, QuarterCar
@@ -289,8 +289,8 @@ def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000
     """
     car = as_car(layout)
     values = car.resolve(params, scalar=True)
-    f_min = float(check_positive("f_min", f_min, "Hz"))
-    f_max = float(check_positive("f_max", f_max, "Hz"))
+    f_min = check_number("f_min", f_min, low=0.0, unit="Hz")
+    f_max = check_number("f_max", f_max, low=0.0, unit="Hz")
     if np.ndim(f_min) or np.ndim(f_max) or f_max <= f_min:
         raise ParameterError("f_max", f_max, f"must be a number above f_min = {f_min} Hz")
     # the peaks are refined between grid points: beyond a million points only memory grows

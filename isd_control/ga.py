@@ -17,8 +17,8 @@ from pymoo.core.termination import Termination
 
 from ._progress import Progress
 from .certificate import certify
-from .errors import (ParameterError, check_choice, check_count, check_flag, check_nonnegative,
-                     check_seed)
+from .errors import (ParameterError, check_choice, check_count, check_flag, check_mapping,
+                    check_number, check_seed)
 from .h2 import RMSResult, h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS
 from .objective import UnifiedObjective, equivalent_geometries, pymoo_problem
@@ -156,7 +156,7 @@ class StallTermination(Termination):
     def __init__(self, stall_generations, max_generations=5000, tol=1e-12, progress=None):
         super().__init__()
         self.stall_generations, self.max_generations = int(stall_generations), int(max_generations)
-        self.tol, self.progress = check_nonnegative("tol", tol), progress
+        self.tol, self.progress = check_number("tol", tol, low=0.0, low_open=False), progress
         self.best, self.last = np.inf, 0
 
     def _update(self, algorithm):
@@ -330,9 +330,9 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
     stall_generations = check_count("stall_generations", stall_generations, 1)
     max_generations = check_count("max_generations", max_generations, 1)
     seed = check_seed("seed", seed, generator=False)
-    tol = check_nonnegative("tol", tol)
+    tol = check_number("tol", tol, low=0.0, low_open=False)
     algorithm = check_choice("algorithm", algorithm, ALGORITHMS)
-    goal = UnifiedObjective(layout, params or {}, None, road, bounds, variables, objective,
+    goal = UnifiedObjective(layout, check_mapping("params", params), None, road, bounds, variables, objective,
                             weighting, limits)
     name = goal.layout.name
     bar = Progress(progress, f"{algorithm.upper()} {name}")

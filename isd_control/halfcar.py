@@ -39,7 +39,8 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .errors import ParameterError, ParameterTypeError, check_choice, check_positive, check_flag
+from .errors import (ParameterError, ParameterTypeError, check_choice, check_flag, check_mapping,
+                    check_number, check_positive)
 from .layouts import as_car
 from .network import Network
 from .paper_data import TABLE1
@@ -109,7 +110,7 @@ class HalfCar:
                 raise ParameterTypeError(side, value, "must be a layout name, a Network or a "
                                          "QuarterCar")
             object.__setattr__(self, side, as_car(value))
-        object.__setattr__(self, "defaults", tuple(sorted(dict(self.defaults or {}).items())))
+        object.__setattr__(self, "defaults", tuple(sorted(check_mapping("defaults", self.defaults, pairs=True).items())))
         if not self.name:
             object.__setattr__(self, "name", f"half car ({self.front.name} / {self.rear.name})")
 
@@ -161,7 +162,7 @@ class HalfCar:
         """
         out = {}
         tied = self.tied_names
-        for key, v in dict(params or {}).items():
+        for key, v in check_mapping("params", params).items():
             if key in tied and key not in _BODY:
                 for side in ("front", "rear"):
                     if f"{side}_{key}" in params:
@@ -473,14 +474,14 @@ def half_car_h2(car, params=None, road=None, *, method="fast", points=None, weig
     if not road.pole > 0:
         raise ParameterError("road", road, "the half car needs a stationary road (cutoff > 0): "
                              "the white-velocity road has no stationary variance with a delay")
-    points = dict(points or {})
+    points = check_mapping("points", points)
     for label, x in points.items():
         if isinstance(x, bool) or not np.isfinite(float(x)):
             raise ParameterError(f"points[{label!r}]", x, "is a distance in m ahead of the "
                                  "centre of mass")
     if weighting is not None:
         check_choice("weighting", weighting, (None, "iso"))
-    params = dict(params or {})
+    params = check_mapping("params", params)
     if any(np.ndim(v) for v in params.values()):
         # a batch: every design on the exact route, one by one
         try:
@@ -553,9 +554,10 @@ def half_car_frequency_response(car, params=None, omega=None, *, hz=False, v=20.
     """
     hz = check_flag("hz", hz)
     body, front, rear = car.resolve(params)
-    tau = (body["lf"] + body["lr"]) / float(check_positive("v", v))
+    tau = (body["lf"] + body["lr"]) / check_number("v", v, low=0.0, unit="m/s")
     w = np.geomspace(2 * np.pi * 0.1, 2 * np.pi * 30.0, 600) if omega is None else \
-        np.asarray(omega, dtype=float) * (2 * np.pi if hz else 1.0)
+        np.atleast_1d(check_positive("omega", omega, "Hz" if hz else "rad/s")) * \
+        (2 * np.pi if hz else 1.0)
     den, nf, nr = half_car_polynomials(car, body, front, rear)
     s = 1j * w
     d = np.polyval(den, s)
@@ -630,23 +632,26 @@ def half_car_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_p
     True
     """
     from .errors import check_count, check_seed
-    from .timedomain import stream_outputs
+    from .timedomain import check_samples, stream_outputs
     if not isinstance(car, HalfCar):
         raise ParameterTypeError("car", car, "must be a HalfCar")
     road = road if road is not None else RoadModel()
+    if not isinstance(road, RoadModel):
+        raise ParameterTypeError("road", road, "must be a RoadModel")
     if not road.pole > 0:
         raise ParameterError("road", road, "the half car needs a stationary road (cutoff > 0)")
-    m = check_count("steps_per_delay", steps_per_delay, 1)
+    m = check_count("steps_per_delay", steps_per_delay, 1, 10**6)
     reps = check_count("n_replicates", n_replicates, 2)
     seed = check_seed("seed", seed)
     body, front, rear = car.resolve(params)
     tau = (body["lf"] + body["lr"]) / road.v
-    duration = float(check_positive("duration", duration))
+    duration = check_number("duration", duration, low=0.0, unit="s")
     den, nf, nr = half_car_polynomials(car, body, front, rear, road)
     n = len(den)
     rows = [np.concatenate([np.zeros(max(0, n - len(x))), x]) for x in nf + nr]
     A, B, C, D = simo_statespace(den, rows)
     dt = tau / m
+    check_samples(duration, dt, reps)
     n_t = int(duration / dt) + 1 + m
     k = len(HALF_CAR_OUTPUTS)
     sums = np.zeros((k, reps))

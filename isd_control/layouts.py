@@ -15,7 +15,7 @@ unless given directly; eq. (2) at the rounded e and p of Tables 2-3 gives
 are data, in :mod:`isd_control.paper_data`.
 """
 
-from .errors import ParameterError, ParameterTypeError, check_flag
+from .errors import ParameterError, ParameterTypeError, check_flag, check_mapping
 from .network import Damper, Inerter, Network, Spring, parallel, series
 from .paper_data import PAPER_DESIGNS
 from .quarter_car import QuarterCar
@@ -66,7 +66,7 @@ def register_layout(name, strut, defaults=None, description="", *, eccentric=Non
     if name in LAYOUTS and not replace:
         raise ParameterError("name", name, "is already registered (pass replace=True)")
     if isinstance(strut, QuarterCar):
-        car = QuarterCar(strut.strut, {**dict(strut.defaults), **dict(defaults or {})},
+        car = QuarterCar(strut.strut, {**dict(strut.defaults), **check_mapping("defaults", defaults)},
                          name, description or strut.description,
                          strut.eccentric if eccentric is None else eccentric)
     else:
@@ -173,6 +173,9 @@ def design_list(designs):
     if isinstance(designs, dict):
         designs = [(label, *spec) if isinstance(spec, tuple) else (label, spec)
                    for label, spec in designs.items()]
+    if isinstance(designs, (str, bytes)) or not isinstance(designs, (list, tuple)):
+        raise ParameterTypeError("designs", designs, "must be a list of designs (layout names, "
+                                 "(label, layout) or (label, layout, params)) or a dict")
     out = []
     for d in designs:
         if isinstance(d, str):

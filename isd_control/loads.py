@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-from .errors import ParameterTypeError, check_nonnegative
+from .errors import ParameterTypeError, check_mapping, check_nonnegative, check_positive
 from .h2 import variance_exact_polynomials, variances_checked
 from .inerter import FLYWHEEL_MASS
 from .layouts import as_car
@@ -214,7 +214,7 @@ def strut_loads(layout, params=None, road=None):
     road = road if road is not None else RoadModel()
     if not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
-    params = dict(params or {})
+    params = check_mapping("params", params)
     values = car.resolve(params)
     rms = np.sqrt(element_variances(car, values, road))
     merged = {**dict(car.defaults), **params}
@@ -343,7 +343,8 @@ def element_spectra(layout, params=None, road=None, *, frequency=None):
     road = road if road is not None else RoadModel()
     if not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
-    f = np.geomspace(0.1, 100.0, 600) if frequency is None else np.asarray(frequency, dtype=float)
+    f = np.geomspace(0.1, 100.0, 600) if frequency is None else \
+        np.atleast_1d(check_positive("frequency", frequency, "Hz"))
     values = car.resolve(params, scalar=True)
     den, internal = car.element_polynomials(values, road)
     s = 2j * np.pi * f

@@ -21,7 +21,8 @@ import numpy as np
 
 from .design import DesignSpace
 from .halfcar import HALF_CAR_GOAL_OUTPUTS, HalfCar, HalfCarRMS
-from .errors import ParameterError, ParameterTypeError, check_choice, check_nonnegative
+from .errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_mapping,
+                    check_nonnegative, check_number)
 from .h2 import RMSResult, h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance  # noqa: F401 (doctest)
 from .layouts import as_car
@@ -125,6 +126,8 @@ class Goal:
         if any(isinstance(w, (bool, np.bool_)) for w in self.weights):
             raise ParameterTypeError("weights", self.weights, "must be numbers (not booleans)")
         weights = check_nonnegative("weights", list(self.weights))
+        if np.ndim(weights) != 1:
+            raise ParameterTypeError("weights", self.weights, "must be numbers, one per output")
         if self.kind == "weighted" and not np.any(weights):
             raise ParameterError("weights", self.weights, "needs at least one weight > 0")
         if self.kind == "constrained":
@@ -246,7 +249,8 @@ def passive_reference(params=None, road=None, weighting=None):
     >>> round(passive_reference({"c": 5000.0, "b": 300.0}).body_acceleration, 4)
     1.3217
     """
-    vehicle = {k: v for k, v in dict(params or {}).items() if k in ("ms", "mu", "k", "kt")}
+    vehicle = {k: v for k, v in check_mapping("params", params).items()
+               if k in ("ms", "mu", "k", "kt")}
     return h2_rms("passive", {"c": PASSIVE_DAMPING, **vehicle}, road, weighting=weighting)
 
 
@@ -344,7 +348,7 @@ class UnifiedObjective:
         half = isinstance(self.layout, HalfCar)
         car = self.layout if half else as_car(self.layout)
         object.__setattr__(self, "layout", car)
-        params = dict(self.params or {})
+        params = check_mapping("params", self.params)
         if half and self.weighting not in (None, "iso"):
             raise ParameterError("weighting", self.weighting, "for the half car: None or 'iso' "
                                  "(Wk for the vertical accelerations, We for pitch)")
@@ -572,9 +576,15 @@ def equivalent_geometries(b, bounds=None, n=60, m=FLYWHEEL_MASS, r=FLYWHEEL_RADI
     >>> bool(np.allclose(inertance(ep[:, 0], ep[:, 1]), 499.43))
     True
     """
+    b = check_number("b", b, low=0.0, unit="kg")
+    n = check_count("n", n, 2, 10**6)
+    m = check_number("m", m, low=0.0, unit="kg")
+    r = check_number("r", r, low=0.0, unit="m")
+    if not 0.5 * m * r * r < 1e200:           # (a product: r**2 raises OverflowError)
+        raise ParameterError("r", r, "gives a flywheel inertia beyond float64 (m r² >= 1e200)")
     lb, ub = check_bounds(bounds)
-    e = np.linspace(lb[0], ub[0], int(n))
-    p = 2 * np.pi * np.sqrt((0.5 * m * r**2 + m * e**2) / float(b))
+    e = np.linspace(lb[0], ub[0], n)
+    p = 2 * np.pi * np.sqrt((0.5 * m * r**2 + m * e**2) / b)
     keep = (p >= lb[2]) & (p <= ub[2])
     return np.column_stack([e[keep], p[keep]])
 

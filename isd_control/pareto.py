@@ -8,6 +8,8 @@ from pymoo.core.callback import Callback
 from ._progress import Progress
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .objective import UnifiedObjective, pymoo_problem
+from .errors import check_count, check_mapping, check_seed
+from .ga import MAX_POPULATION
 
 __all__ = ["ParetoFront", "pareto_front"]
 
@@ -71,9 +73,11 @@ def pareto_front(layout, *, params=None, bounds=None, road=None, pop_size=100,
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.optimize import minimize
 
-    objective = UnifiedObjective(layout, params or {}, None, road, bounds)
+    pop_size = check_count("pop_size", pop_size, 4, MAX_POPULATION)
+    n_generations = check_count("n_generations", n_generations, 1, 10**6)
+    seed = check_seed("seed", seed, generator=False)
+    objective = UnifiedObjective(layout, check_mapping("params", params), None, road, bounds)
     bar = Progress(progress, f"NSGA-II {objective.layout.name}")
-    n_generations = int(n_generations)
 
     class _Report(Callback):
         def notify(self, algorithm):

@@ -7,7 +7,8 @@ objects for further styling. They work headless (Agg) and in a notebook.
 
 import numpy as np
 
-from .errors import ParameterError, check_flag
+from .errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_flag,
+                     check_finite, check_mapping, check_number, check_positive)
 from .frequency import GAIN_UNITS, frequency_response
 from .layouts import design_list
 from .quarter_car import OUTPUTS, parameter_unit
@@ -77,9 +78,7 @@ def gain_plot(designs, omega=None, *, hz=True, axes=None, responses=OUTPUTS, log
     hz = check_flag("hz", hz)
     logy = check_flag("logy", logy)
     designs = design_list(designs)
-    for r in responses:
-        if r not in OUTPUTS:
-            raise ParameterError("responses", r, f"must be among {OUTPUTS}")
+    responses = _responses(responses)
     fig, axes = _axes(axes, len(responses), (7, 2.6 * len(responses)), sharex=True)
     for label, layout, params in designs:
         fr = frequency_response(layout, params, omega, hz=hz)
@@ -134,6 +133,7 @@ def time_response_plot(sim, labels=None, *, responses=OUTPUTS, axes=None, **line
     if np.ndim(sim.zr) != 1:
         raise ParameterError("sim", f"{np.shape(sim.zr)[0]} replicates",
                              "draw a single replicate (n_replicates=None)")
+    responses = _responses(responses)
     fig, axes = _axes(axes, len(responses), (7, 2.4 * len(responses)), sharex=True)
     for lab in labels:
         for ax, name in zip(axes, responses):
@@ -234,11 +234,21 @@ def sweep_plot(result, name, *, kind="contour", mark=None, ax=None, levels=20):
     import matplotlib.pyplot as plt
     if len(result.dims) != 2:
         raise ParameterError("result", result.dims, "sweep_plot needs a sweep over two axes")
-    if name not in result.data:
-        raise ParameterError("name", name, f"must be one of {sorted(result.data)}")
-    if kind not in ("contour", "surface"):
-        raise ParameterError("kind", kind, "must be 'contour' or 'surface'")
+    check_choice("name", name, tuple(sorted(result.data)))
+    check_choice("kind", kind, ("contour", "surface"))
     xname, yname = result.dims
+    if mark is not None:
+        mark = check_mapping("mark", mark)
+        for key in (xname, yname):
+            if key not in mark:
+                raise ParameterError("mark", mark, f"needs the point's {xname} and {yname}")
+            mark[key] = check_number(f"mark[{key!r}]", mark[key])
+    if isinstance(levels, (list, tuple, np.ndarray)):
+        levels = np.sort(np.atleast_1d(check_finite("levels", levels)))
+        if levels.size < 2:
+            raise ParameterError("levels", levels, "needs at least 2 contour levels")
+    else:
+        levels = check_count("levels", levels, 1, 1000)
     X, Y = np.meshgrid(result.coords[xname], result.coords[yname], indexing="ij")
     Z = np.asarray(result.data[name])
     units = {"b": "kg", **UNITS}
@@ -268,6 +278,16 @@ def sweep_plot(result, name, *, kind="contour", mark=None, ax=None, levels=20):
     ax.set_ylabel(_axis_label(yname))
     ax.set_title(f"{result.layout}: {label}", fontsize="medium")
     return fig, ax
+
+
+def _responses(responses):
+    """The outputs to plot: a non-empty sequence of names from OUTPUTS."""
+    if isinstance(responses, str) or not isinstance(responses, (list, tuple)) or not responses:
+        raise ParameterTypeError("responses", responses, f"must be a non-empty list of names "
+                                 f"from {', '.join(OUTPUTS)}")
+    for r in responses:
+        check_choice("responses", r, OUTPUTS)
+    return list(responses)
 
 
 def _axis_label(name):
@@ -375,7 +395,8 @@ def weighting_plot(designs, weighting="Wk", omega=None, *, axes=None):
     """
     import matplotlib.pyplot as plt
     from .comfort import weighting_filter
-    f = np.geomspace(0.1, 100.0, 800) if omega is None else np.asarray(omega, dtype=float)
+    f = np.geomspace(0.1, 100.0, 800) if omega is None else \
+        np.atleast_1d(check_positive("omega", omega, "Hz"))
     if axes is None:
         fig, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     else:

@@ -35,7 +35,7 @@ import numpy as np
 import scipy.linalg
 
 from . import _poly
-from .errors import ParameterError, ParameterTypeError, check_positive
+from .errors import ParameterError, ParameterTypeError, check_mapping, check_positive
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .network import Inerter, Network, Spring
 from .paper_data import PASSIVE_DAMPING, TABLE1
@@ -309,9 +309,17 @@ class QuarterCar:
         if not isinstance(self.strut, Network):
             raise ParameterTypeError("strut", self.strut, "must be a Network (springs, dampers, "
                                      "inerters combined with series/parallel)")
-        items = dict(self.defaults).items() if self.defaults else ()
+        items = check_mapping("defaults", self.defaults, pairs=True).items()
         object.__setattr__(self, "defaults", tuple(sorted(items)))
-        ecc = (self.eccentric,) if isinstance(self.eccentric, str) else tuple(self.eccentric or ())
+        ecc = self.eccentric
+        if ecc is None or (isinstance(ecc, (tuple, list)) and not len(ecc)):
+            ecc = ()
+        elif isinstance(ecc, str):
+            ecc = (ecc,)
+        elif not isinstance(ecc, (tuple, list)) or not all(isinstance(x, str) for x in ecc):
+            raise ParameterTypeError("eccentric", ecc, "must name the strut's eccentric "
+                                     "inerters: a name or a tuple of names")
+        ecc = tuple(ecc)
         inerters = {el.symbol for el in self.strut.elements() if isinstance(el, Inerter)}
         others = {el.symbol for el in self.strut.elements() if not isinstance(el, Inerter)}
         for name in ecc:
@@ -401,7 +409,7 @@ class QuarterCar:
             fast = self.resolve_floats(params)
             if fast is not None:
                 return fast
-        params = dict(params or {})
+        params = check_mapping("params", params)
         allowed = self.parameter_names
         for key in params:
             if key not in allowed:

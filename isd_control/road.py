@@ -23,7 +23,7 @@ import numpy as np
 import scipy.signal
 
 from .errors import (ParameterError, ParameterTypeError, check_choice, check_nonnegative,
-                     check_positive)
+                    check_number, check_positive)
 from .paper_data import EQ10_NOISE_FACTOR, ROAD_CUTOFF
 
 __all__ = ["RoadModel", "ISO8608_CLASSES", "ROAD_GAINS"]
@@ -160,8 +160,8 @@ class RoadModel:
         >>> t.shape, zr.shape
         ((1001,), (1001,))
         """
-        duration = float(check_positive("duration", duration, "s"))
-        dt = float(check_positive("dt", dt, "s"))
+        duration = check_number("duration", duration, low=0.0, unit="s")
+        dt = check_number("dt", dt, low=0.0, unit="s")
         a = self.pole
         if a == 0:
             raise ParameterError("cutoff", self.cutoff,

@@ -27,7 +27,7 @@ from ._io import nearest_existing
 from ._progress import Progress
 from .comfort import check_weighting
 from .errors import (MAX_IN_MEMORY_BYTES, ParameterError, check_choice, check_count, check_finite,
-                     check_path)
+                    check_mapping, check_path)
 from .h2 import h2_rms
 from .layouts import as_car
 from .halfcar import HALF_CAR_OUTPUTS, HalfCar
@@ -221,7 +221,7 @@ def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=Non
         check_choice("weighting", weighting, (None, "iso"))
     else:
         check_weighting(weighting)
-    spec = _spec(car, dict(base_params or {}), axes, road, chunk_size)
+    spec = _spec(car, check_mapping("base_params", base_params), axes, road, chunk_size)
     spec["weighting"] = weighting
     shape = tuple(len(spec["coords"][n]) for n in spec["names"])
     total = int(np.prod(shape))

@@ -21,14 +21,34 @@ import scipy.linalg
 
 from .comfort import check_weighting
 from .errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_finite,
-                     check_memory, check_positive, check_seed)
+                    check_memory, check_number, check_seed)
 from .h2 import RMSResult
 from .layouts import as_car, design_list
 from .quarter_car import OUTPUTS
 from .road import RoadModel
 
 __all__ = ["Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS",
-           "stream_outputs", "STREAM_CHUNK", "STREAM_OVERLAP"]
+           "stream_outputs", "STREAM_CHUNK", "STREAM_OVERLAP", "MAX_SAMPLES", "check_samples"]
+
+#: Most time steps x replicates one simulation or Monte Carlo run takes (about 10^10 steps
+#: of a quarter car take hours); beyond it a run is refused before it starts.
+MAX_SAMPLES = 10**10
+
+
+def check_samples(duration, dt, n_replicates):
+    """Refuse a run of more than :data:`MAX_SAMPLES` samples, naming ``duration``.
+
+    Examples
+    --------
+    >>> check_samples(200.0, 0.01, 20)
+    400020
+    """
+    n = (duration / dt + 1.0) * n_replicates
+    if not n <= MAX_SAMPLES:
+        raise ParameterError("duration", duration, f"with dt = {dt:g} s and {n_replicates} "
+                             f"replicates needs {n:.3g} samples, more than MAX_SAMPLES = "
+                             f"{MAX_SAMPLES:.0e}; shorten it, raise dt or run fewer replicates")
+    return int(n)
 
 _DEFAULT_ROAD = RoadModel()
 
@@ -80,8 +100,8 @@ def _sqrt_psd(Q):
 
 
 def _check_timing(duration, dt, A, designs):
-    duration = float(check_positive("duration", duration, "s"))
-    dt = float(check_positive("dt", dt, "s"))
+    duration = check_number("duration", duration, low=0.0, unit="s")
+    dt = check_number("dt", dt, low=0.0, unit="s")
     lam = np.linalg.eigvals(A)
     if np.any(lam.real >= -1e-12 * np.maximum(np.abs(lam), 1.0)):
         raise ParameterError("params", [d[2] for d in designs], "the car is not asymptotically stable "
@@ -171,16 +191,21 @@ def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replic
     road = road if road is not None else _DEFAULT_ROAD
     if not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
+    if outputs is not None and (isinstance(outputs, str) or
+                                not isinstance(outputs, (list, tuple)) or not outputs):
+        raise ParameterTypeError("outputs", outputs, "must be a non-empty list of names from "
+                                 f"{', '.join(OUTPUTS)}")
     keep = list(OUTPUTS) if outputs is None else list(outputs)
     for name in keep:
         check_choice("outputs", name, OUTPUTS)
-    decimate = check_count("decimate", decimate, 1)
+    decimate = check_count("decimate", decimate, 1, 10**9)
     A, B, C = _joint_system(designs, road, check_weighting(weighting))
     duration, dt = _check_timing(duration, dt, A, designs)
     seed = check_seed("seed", seed)
     if n_replicates is not None:
         n_replicates = check_count("n_replicates", n_replicates, 1)
     reps = 1 if n_replicates is None else n_replicates
+    check_samples(duration, dt, reps)
     n_t = int(np.floor(duration / dt + 1e-9)) + 1
     # the rows to compute: the road, then the kept outputs of every design
     rows = [np.eye(1, A.shape[0])[0]] + [C[3 * d + OUTPUTS.index(name)]
@@ -523,6 +548,7 @@ def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, 
     A, B, C = _joint_system(designs, road, check_weighting(weighting))
     duration, dt = _check_timing(duration, dt, A, designs)
     seed = check_seed("seed", seed)
+    check_samples(duration, dt, n_replicates)
     n_t = int(np.floor(duration / dt + 1e-9)) + 1
     sums = np.zeros((n_replicates, len(OUTPUTS)))
 

@@ -10,6 +10,8 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 import isd_control as isd
 from isd_control.cli import main
 
+from fuzz_table import JUNK, TABLE
+
 NAMED = (isd.ParameterError, isd.ParameterTypeError)
 
 junk_scalars = st.one_of(
@@ -86,6 +88,11 @@ tokens = st.sampled_from([
     "--axis", "c=0:4000:3", "c=1,2", "e=0:0.1:x", "--speed", "-5", "20", "--road-class", "Z", "D",
     "--gain", "paper_eq10", "--method", "control", "--stall", "0", "2", "--seed", "-1",
     "--pop", "3", "--no-progress", "=", "--", "",
+    # every other subcommand but the two that write reports (tests/test_cli.py, test_faults.py)
+    "halfcar", "mc", "comfort", "loads", "front_c=900", "rear_b=0", "ms=nan", "--weighting",
+    "Wk", "Wd", "iso", "none", "--duration", "30", "1e300", "--dt", "0.02", "nan",
+    "--replicates", "2", "1e11", "--objective", "body_acceleration", "eq11", "v=20,20",
+    "--exact", "exact", "inf", "\u2225", "k\n",
 ])
 
 
@@ -104,3 +111,84 @@ def test_the_command_line_never_shows_a_traceback(argv):
     assert "Traceback" not in err.getvalue()
     if code == 2:
         assert len(err.getvalue().strip().splitlines()) <= 1 or "usage:" in err.getvalue()
+
+
+# -- every public function's keywords (tests/fuzz_table.py) ----------------------------
+#: Runs whose cost grows with a valid value (a duration, a count of replicates).
+COSTLY = ("monte_carlo_rms", "simulate")
+
+
+def _keyword_case(name):
+    call, keywords, slow = TABLE[name]
+    # the long runs take the junk values only: a random valid number (n_replicates=90000,
+    # n_samples=2**23) is a legitimately long run, not a finding
+    junk = st.sampled_from(JUNK)
+    return st.tuples(st.sampled_from(keywords),
+                     junk if slow or name in COSTLY else st.one_of(junk, junk_scalars, values))
+
+
+def _is_named_or_a_value(name, keyword, value):
+    import warnings
+    call = TABLE[name][0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")             # warnings are outcomes too
+        try:
+            call(**{keyword: value})
+        except NAMED as err:
+            assert f"parameter {err.name!r} = " in str(err)
+            return
+    # a value: nothing to check beyond no exception (each function's tests check values)
+
+
+FAST = [n for n, (_, _, slow) in TABLE.items() if not slow]
+SLOW = [n for n, (_, _, slow) in TABLE.items() if slow]
+
+
+def _fuzz(name, n):
+    # derandomized: the same cases on every run (CI never turns red by chance); the search
+    # was run with random seeds when the table was written
+    @settings(max_examples=n, deadline=None, suppress_health_check=list(HealthCheck),
+              database=None, derandomize=True)
+    @given(case=_keyword_case(name))
+    def run(case):
+        _is_named_or_a_value(name, *case)
+    run()
+
+
+@pytest.mark.parametrize("name", FAST)
+def test_every_keyword_is_a_named_error_or_a_value(name):
+    _fuzz(name, 25)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SLOW)
+def test_every_keyword_of_the_long_runs_is_a_named_error_or_a_value(name):
+    _fuzz(name, 12)
+
+
+def test_the_keyword_table_covers_the_public_api():
+    # every public function or class of the toolbox with keywords is in the table, or is
+    # named here with the reason it is not fuzzed there
+    import inspect
+    elsewhere = {
+        # paths, clients and the reports they write: tests/test_faults.py, test_sweep.py
+        "write_atlas_report", "atlas_report",
+        # structural inputs (networks, cars, results) fuzzed through their builders
+        "Network", "Series", "Parallel", "series", "parallel", "HalfCar", "as_car",
+        "get_layout", "register_layout", "unregister_layout", "network_layout", "compact_name",
+        "car_polynomials", "geometry_keys", "h2_variance_polynomial", "h2_variance_statespace",
+        "road_response", "time_response_plot", "pareto_plot", "atlas_plot", "atlas_summary",
+        "load_spectrum_plot", "weighting_coefficients", "StrutLoads", "Variable", "Peak",
+        "PeakPair",
+    }
+    missing = []
+    for name in isd.__all__:
+        obj = getattr(isd, name)
+        if not callable(obj) or (isinstance(obj, type) and issubclass(obj, BaseException)):
+            continue
+        if isinstance(obj, type) and getattr(obj, "__dataclass_fields__", None) and \
+                name not in TABLE and name not in elsewhere and name[0].isupper():
+            continue                                   # result records, built by the API
+        if name not in TABLE and name not in elsewhere:
+            missing.append(name)
+    assert not missing, missing

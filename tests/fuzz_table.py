@@ -1,0 +1,121 @@
+"""The public functions' keywords and cheap valid calls, for the keyword fuzz (tests/test_fuzz.py).
+
+Each entry: a name, a function ``call(**kw)`` making a cheap valid call with the keyword
+arguments given on top, and the keywords to fuzz. Paths (``store``, ``out``) and Dask
+``client`` are left to their own tests (tests/test_faults.py, tests/test_sweep.py).
+"""
+
+import numpy as np
+
+import isd_control as isd
+
+HALF = isd.HalfCar("passive", "passive")
+OBJECTIVE = isd.UnifiedObjective("series")
+
+
+def _sweep_result():
+    return isd.sweep("passive", c=[1000.0, 2000.0], k=[2e4, 3e4])
+
+
+def _plot(fn):
+    def call(**kw):
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        try:
+            return fn(**kw)
+        finally:
+            plt.close("all")
+    return call
+
+
+#: name -> (call, keywords, slow)
+TABLE = {
+    "h2_rms": (lambda **kw: isd.h2_rms("series", **kw),
+               ["params", "road", "method", "lyap_method", "weighting"], False),
+    "half_car_h2": (lambda **kw: isd.half_car_h2(HALF, **kw),
+                    ["params", "road", "method", "points", "weighting"], False),
+    "half_car_frequency_response": (lambda **kw: isd.half_car_frequency_response(HALF, **kw),
+                                    ["params", "omega", "hz", "v"], False),
+    "half_car_monte_carlo": (lambda **kw: isd.half_car_monte_carlo(
+        HALF, **{"duration": 20.0, "n_replicates": 2, **kw}),
+        ["params", "road", "duration", "steps_per_delay", "seed", "n_replicates"], True),
+    "frequency_response": (lambda **kw: isd.frequency_response("series", **kw),
+                           ["params", "omega", "hz", "weighting"], False),
+    "frequency_peaks": (lambda **kw: isd.frequency_peaks("series", **kw),
+                        ["params", "f_min", "f_max", "n_grid", "weighting"], False),
+    "natural_frequencies": (lambda **kw: isd.natural_frequencies("series", **kw), ["params"],
+                            False),
+    "strut_loads": (lambda **kw: isd.strut_loads("series", **kw), ["params", "road"], False),
+    "element_spectra": (lambda **kw: isd.element_spectra("series", **kw),
+                        ["params", "road", "frequency"], False),
+    "exceedance_rate": (lambda **kw: isd.strut_loads("series")["b"].exceedance_rate(
+        **{"speed": 10.0, **kw}), ["speed"], False),
+    "comfort_reaction": (lambda **kw: isd.comfort_reaction(**{"a_w": 0.5, **kw}), ["a_w"], False),
+    "vibration_dose": (lambda **kw: isd.vibration_dose(**{"a_w": 0.5, "duration": 60.0, **kw}),
+                       ["a_w", "duration"], False),
+    "record_comfort": (lambda **kw: isd.record_comfort(**{"a_w": np.sin(np.arange(400.0)),
+                                                          "dt": 0.01, **kw}),
+                       ["a_w", "dt", "window"], False),
+    "weighting_filter": (lambda **kw: isd.weighting_filter(**{"name": "Wk", **kw}), ["name"],
+                         False),
+    "inertance": (lambda **kw: isd.inertance(**{"e": 0.01, "p": 0.01, **kw}),
+                  ["e", "p", "m", "r"], False),
+    "EccentricInerter": (lambda **kw: isd.EccentricInerter(**{"e": 0.01, "p": 0.01, **kw}),
+                         ["e", "p", "m", "r"], False),
+    "RoadModel": (lambda **kw: isd.RoadModel(**kw), ["gq", "v", "n0", "cutoff", "gain"], False),
+    "simulate": (lambda **kw: isd.simulate(["passive"], **{"duration": 5.0, **kw}),
+                 ["road", "duration", "dt", "seed", "n_replicates", "outputs", "decimate",
+                  "weighting"], False),
+    "monte_carlo_rms": (lambda **kw: isd.monte_carlo_rms(
+        "passive", **{"duration": 20.0, "n_replicates": 2, **kw}),
+        ["params", "road", "duration", "dt", "seed", "n_replicates", "weighting"], False),
+    "sweep": (lambda **kw: isd.sweep("passive", **{"c": [1000.0, 2000.0], **kw}),
+              ["base_params", "road", "chunk_size", "progress", "weighting", "c"], False),
+    "optimize": (lambda **kw: isd.optimize("series", **{"stall_generations": 2,
+                                                        "max_generations": 3,
+                                                        "certify_result": False, **kw}),
+                 ["params", "bounds", "road", "pop_size", "stall_generations", "max_generations",
+                  "tol", "seed", "certify_result", "progress", "variables", "objective",
+                  "algorithm", "weighting", "limits"], True),
+    "certify": (lambda **kw: isd.certify(OBJECTIVE, **{"n_starts": 2, "n_samples": 64, **kw}),
+                ["n_starts", "n_samples", "seed"], True),
+    "pareto_front": (lambda **kw: isd.pareto_front("series", **{"pop_size": 8,
+                                                                "n_generations": 2, **kw}),
+                     ["params", "bounds", "road", "pop_size", "n_generations", "seed",
+                      "progress"], True),
+    "atlas": (lambda **kw: isd.atlas(1, **kw), ["objective", "bounds", "max_inerters", "params",
+                                                "road", "seed", "progress", "weighting",
+                                                "limits"], True),
+    "enumerate_networks": (lambda **kw: isd.enumerate_networks(**{"n": 2, **kw}),
+                           ["n", "max_inerters"], False),
+    "Goal": (lambda **kw: isd.Goal(**kw), ["kind", "weights", "index", "outputs"], False),
+    "UnifiedObjective": (lambda **kw: isd.UnifiedObjective("series", **kw),
+                         ["params", "road", "bounds", "variables", "goal", "weighting",
+                          "limits"], False),
+    "DesignSpace": (lambda **kw: isd.DesignSpace(**{"layout": "series", "variables": {
+        "c": (100.0, 4000.0)}, **kw}), ["variables", "params"], False),
+    "equivalent_geometries": (lambda **kw: isd.equivalent_geometries(**{"b": 500.0, **kw}),
+                              ["b", "bounds", "n", "m", "r"], False),
+    "QuarterCar": (lambda **kw: isd.QuarterCar(isd.get_layout("series").strut, **kw),
+                   ["defaults", "name", "description", "eccentric"], False),
+    "design_list": (lambda **kw: isd.design_list(**{"designs": ["passive"], **kw}), ["designs"],
+                    False),
+    "Spring": (lambda **kw: isd.Spring(**kw), ["k"], False),
+    "Damper": (lambda **kw: isd.Damper(**kw), ["c"], False),
+    "Inerter": (lambda **kw: isd.Inerter(**kw), ["b"], False),
+    "gain_plot": (_plot(lambda **kw: isd.gain_plot(["passive"], **kw)),
+                  ["omega", "hz", "responses", "logy"], True),
+    "network_plot": (_plot(lambda **kw: isd.network_plot(isd.get_layout("series").strut, **kw)),
+                     ["title", "terminals"], True),
+    "weighting_plot": (_plot(lambda **kw: isd.weighting_plot(["passive"], **kw)),
+                       ["weighting", "omega"], True),
+    "sweep_plot": (_plot(lambda **kw: isd.sweep_plot(_sweep_result(), **{
+        "name": "body_acceleration", **kw})), ["name", "kind", "mark", "levels"], True),
+}
+
+#: Values no keyword should take silently, and some that many take: each outcome must be a
+#: named error or a valid result.
+JUNK = [float("nan"), float("inf"), -float("inf"), -1.0, 0.0, 1e300, -1, 0, 1, 10**30, True,
+        False, np.bool_(True), None, "", "no", "abc", 1 + 1j, [1.0, 2.0], [], [[1.0], [2.0, 3.0]],
+        np.array([1.0, 2.0]), np.array([]), {}, {"x": 1}, (1.0,), object(), b"x"]
