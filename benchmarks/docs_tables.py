@@ -24,6 +24,7 @@ SECTIONS = {
     "optimization": "python benchmarks/optimization.py",
     "atlas": "python benchmarks/atlas.py --full",
     "sweeps": "python benchmarks/sweeps.py",
+    "store": "python benchmarks/store.py",
     "halfcar": "python benchmarks/halfcar.py",
 }
 
