@@ -146,6 +146,7 @@ class ChunkStore:
         self.path = os.fspath(path)
         self.fingerprint, self.names = fingerprint, list(names)
         self._depth, self._token, self._writer_fd, self._lock_fd = 0, None, None, None
+        self._pid = os.getpid()
         if os.path.lexists(self.path) and not os.path.isdir(self.path):
             raise ParameterError("store", self.path, "is an existing file; give a folder")
         try:
@@ -236,6 +237,16 @@ class ChunkStore:
                 f"{free.f_bavail * free.f_frsize} free); free some and run again: the "
                 "finished chunks are kept") from None
 
+    def _after_fork(self):
+        """In a forked child, the inherited descriptors share the parent's locks (a flock
+        belongs to the open file, not the process): drop them, and open its own."""
+        if os.getpid() != self._pid:
+            for fd in (self._lock_fd, self._writer_fd):
+                if fd is not None:
+                    os.close(fd)               # (the parent's locks stay: it has its own)
+            self._lock_fd = self._writer_fd = self._token = None
+            self._depth, self._pid = 0, os.getpid()
+
     # -- locking and housekeeping --------------------------------------------
     @contextlib.contextmanager
     def lock(self):
@@ -247,6 +258,7 @@ class ChunkStore:
             finally:
                 self._depth -= 1
             return
+        self._after_fork()
         if self._lock_fd is None:               # opened once, kept until close()
             path = self._file(_LOCK)
             try:

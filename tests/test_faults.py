@@ -443,3 +443,24 @@ def test_a_link_or_read_only_target_is_refused_without_debris(tmp_path, case):
         if not out.is_symlink():
             os.chmod(out, 0o755)
     assert sorted(os.listdir(tmp_path)) == listing
+
+
+def test_a_forked_child_takes_the_lock_and_claims_of_its_own(tmp_path):
+    # a flock belongs to the open file: a child sharing the parent's descriptor would think
+    # it holds the parent's lock, and the parent's claims would look like its own
+    st = ChunkStore(tmp_path / "s", "0" * 64, {"unit": True}, ["x"])
+    assert st.claim(0)
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:                                   # the child: report, then exit at once
+        try:
+            os.close(r)
+            ok = (not st.claim(0)) and st.claim(1)     # the parent's claim is another's
+            os.write(w, b"1" if ok else b"0")
+        finally:
+            os._exit(0)
+    os.close(w)
+    assert os.read(r, 1) == b"1"
+    os.waitpid(pid, 0)
+    os.close(r)
+    assert st.claim(1)                             # the child is gone: its claim is stale
