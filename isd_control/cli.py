@@ -389,10 +389,10 @@ def _cmd_sweep(args):
     n_b = len([b for b in car.eccentric if b not in params and b not in names])
     check_sweep_size(tuple(s[1] for s in specs), 3 + n_b, args.store)   # before allocating
     out_file = None
-    if args.out:
+    if args.out is not None:                # (an empty --out is refused, not ignored)
         _check_output_folder(args.out, "out")
         out_file = os.path.join(args.out, "sweep.npz")
-    if args.store:
+    if args.store is not None:
         _check_output_folder(args.store, "store")
     axes = {name: make() for name, _, make in specs}
     res = sweep(car, params, _road(args), progress=not args.no_progress, store=args.store,

@@ -35,7 +35,8 @@ from .quarter_car import OUTPUTS
 from .road import ISO8608_CLASSES, RoadModel
 from .store import ChunkStore, StoreWarning
 
-__all__ = ["SweepResult", "sweep", "check_sweep_size", "ROAD_AXES", "MAX_IN_MEMORY_BYTES"]
+__all__ = ["SweepResult", "sweep", "check_sweep_size", "ROAD_AXES", "MAX_IN_MEMORY_BYTES",
+           "WAIT_NOTICE"]
 
 #: Axes that change the road rather than the car.
 ROAD_AXES = ("v", "gq", "road_class")

@@ -356,6 +356,9 @@ def test_a_repeated_road_axis_value_is_two_equal_points(run, tmp_path):
      r"option --out = 'a\nb': must not contain control characters"),
     (["sweep", "series", "--axis", "e=0:0.1:3", "--store", "s\tt"], "option --store = "),
     (["reproduce", "--out", "r\nr"], "option --out = 'r\\nr'"),
+    # an empty --out or --store was ignored: the sweep ran and wrote nothing
+    (["sweep", "series", "--axis", "e=0:0.1:3", "--out", ""], "option --out = ''"),
+    (["sweep", "series", "--axis", "e=0:0.1:3", "--store", ""], "option --store = ''"),
 ])
 def test_mistakes_are_one_line_naming_the_option_before_any_work(run, monkeypatch, argv, message):
     import isd_control.sweeps as sweeps_mod
