@@ -63,7 +63,10 @@ def test_notebook_executes(name, tmp_path):
     env_backend = os.environ.get("MPLBACKEND")
     os.environ["MPLBACKEND"] = "Agg"
     try:
-        NotebookClient(nb, timeout=600, kernel_name="python3",
+        # the slowest notebook runs in ~9 s. Twice in four CI runs (2026-12-15) the Bode explorer
+        # (ipywidgets) passed only after ~605 s: a kernel message lost and waited for until this
+        # timeout, then passed over; a short timeout bounds such a stall (cause not found yet)
+        NotebookClient(nb, timeout=120, kernel_name="python3",
                        resources={"metadata": {"path": str(tmp_path)}}).execute()
     finally:
         if env_backend is None:
