@@ -63,7 +63,7 @@ def test_notebook_executes(name, tmp_path):
     env_backend = os.environ.get("MPLBACKEND")
     os.environ["MPLBACKEND"] = "Agg"
     try:
-        # the slowest notebook runs in ~9 s. Twice in four CI runs (2026-12-15) the Bode explorer
+        # the slowest notebook runs in ~9 s. Three times in five CI runs (2026-12-15) the Bode explorer
         # (ipywidgets) passed only after ~605 s: a kernel message lost and waited for until this
         # timeout, then passed over; a short timeout bounds such a stall (cause not found yet)
         NotebookClient(nb, timeout=120, kernel_name="python3",
