@@ -8,6 +8,7 @@ import scipy.integrate
 
 import isd_control as isd
 from isd_control import RoadModel
+from isd_control.errors import AccuracyWarning
 
 PAPER_DESIGNS = {   # paper Tables 2-3; passive c = 1000 N s/m is inferred (not in the paper)
     "passive": {"c": 1000.0},
@@ -80,7 +81,9 @@ def test_h2_equals_frequency_integral(layout):
     r = isd.h2_rms(layout)
     for i, name in enumerate(isd.OUTPUTS):
         var = _integrate_psd(lambda w: complex(sys(1j * w)[i, 0]))
-        assert r.as_dict()[name] ** 2 == pytest.approx(var, rel=1e-6)
+        # the pieces are integrated to 1e-12 relative (the tail, a tiny share, to 1e-10):
+        # 1e-9 leaves room for their sum; measured <= 1.4e-15 (it allowed 1e-6, issue 27)
+        assert r.as_dict()[name] ** 2 == pytest.approx(var, rel=1e-9)
 
 
 def test_passive_closed_form_white_velocity_input():
@@ -139,7 +142,11 @@ def test_control_path_with_both_lyapunov_solvers(layout, lyap_method):
     if lyap_method == "slycot":
         pytest.importorskip("slycot")
     ref = isd.h2_rms(layout, method="fast").as_array()
-    got = isd.h2_rms(layout, method="control", lyap_method=lyap_method).as_array()
+    with warnings.catch_warnings():
+        # the control path falls back to the exact value with an AccuracyWarning when its
+        # Lyapunov value is off: that fallback must not pass for the control path (issue 27)
+        warnings.simplefilter("error", AccuracyWarning)
+        got = isd.h2_rms(layout, method="control", lyap_method=lyap_method).as_array()
     np.testing.assert_allclose(got, ref, rtol=1e-10)
 
 
@@ -169,8 +176,10 @@ def test_broadcasting_shapes_and_values():
     assert r.body_acceleration.shape == (4, 3)
     for i in range(4):
         for j in range(3):
-            one = isd.h2_rms("series", {"e": float(e[i, 0]), "p": float(p[0, j]), "c": 1317.0},
-                             method="control")
+            with warnings.catch_warnings():
+                warnings.simplefilter("error", AccuracyWarning)   # no silent exact fallback
+                one = isd.h2_rms("series", {"e": float(e[i, 0]), "p": float(p[0, j]),
+                                            "c": 1317.0}, method="control")
             np.testing.assert_allclose(r.as_array()[i, j], one.as_array(), rtol=1e-10)
 
 

@@ -200,9 +200,10 @@ KILLED = r"""
 import sys
 import numpy as np
 import isd_control as isd
-isd.sweep("series", {"c": 1317.0}, e=np.linspace(0.0, 0.1, 200), p=np.linspace(0.005, 0.03, 150),
+isd.sweep("series", {"c": 1317.0}, e=np.linspace(0.0, 0.1, 400), p=np.linspace(0.005, 0.03, 300),
           chunk_size=100, store=sys.argv[1])
 """
+KILLED_CHUNKS = 400 * 300 // 100           # ~2.5 s of work here: the kill lands well inside it
 
 
 @pytest.mark.slow
@@ -217,8 +218,12 @@ def test_kill_at_a_random_point_then_resume(tmp_path, seed):
         time.sleep(0.01)
     time.sleep(rng.uniform(0.0, 0.5))
     proc.send_signal(signal.SIGKILL)
-    proc.wait()
-    e, p = np.linspace(0.0, 0.1, 200), np.linspace(0.005, 0.03, 150)
+    # it was killed mid-sweep, else the test proves nothing (issue 27: it passed when the child
+    # finished first): the signal's status, and fewer chunks than the sweep has, no results
+    assert proc.wait() == -signal.SIGKILL
+    assert len(glob.glob(os.path.join(store, "chunk_*.npy"))) < KILLED_CHUNKS
+    assert not os.path.exists(os.path.join(store, "results.json"))
+    e, p = np.linspace(0.0, 0.1, 400), np.linspace(0.005, 0.03, 300)
     res = isd.sweep("series", {"c": 1317.0}, e=e, p=p, chunk_size=100, store=str(store))
     ref = isd.sweep("series", {"c": 1317.0}, e=e, p=p, chunk_size=100)
     assert_exact(res, ref)
