@@ -9,9 +9,8 @@ import pytest
 
 import isd_control as isd
 from isd_control import UnifiedObjective
-from isd_control.atlas import SAME_J, optimize_structure
+from isd_control.atlas import optimize_structure
 from isd_control.cli import main
-from isd_control.h2 import CONTROL_TOL
 from isd_control.structures import Structure
 
 
@@ -36,17 +35,22 @@ def test_paper_layouts_agree_with_the_paper_optimizer(atlas3):
 
 @pytest.mark.slow
 def test_every_optimum_is_reevaluated(atlas3):
+    # independent routes (issue 27: the old test re-checked control_error <= CONTROL_TOL, true by
+    # the code, and re-ran the package's own Goal): the reported RMS values against the 60-digit
+    # route at the reported parameters, and J against the paper's eq. (11) written out here
+    passive = isd.h2_rms("passive", method="exact").as_array()
     for e in atlas3.entries:
         if np.isfinite(e.objective):
             assert e.reference in ("control", "exact")
-            assert e.control_error <= CONTROL_TOL, e.name
-            # J is the goal applied to the reported RMS values (nothing stale)
-            ref = isd.h2_rms("passive").as_array()
-            ratios = np.array(list(e.rms.values())) / ref
-            assert e.objective == pytest.approx(float(isd.Goal().value(ratios)), rel=1e-13)
-            # and those RMS values are h2_rms at the reported parameters
-            np.testing.assert_array_equal(
-                list(e.rms.values()), isd.h2_rms(e.structure.car(), e.params).as_array())
+            rms = np.array(list(e.rms.values()))
+            exact = isd.h2_rms(e.structure.car(), e.params, method="exact").as_array()
+            np.testing.assert_allclose(rms, exact, rtol=1e-9)         # the float routes' bound
+            ratios = rms / passive
+            # eq. (11): the sum of the three ratios, plus the punishment 100 where any ratio
+            # exceeds 1 (beyond float64's decision, 1e-9)
+            punished = bool(np.any(ratios > 1 + 1e-9))
+            assert e.feasible == (not punished), e.name
+            assert e.objective == pytest.approx(ratios.sum() + 100.0 * punished, rel=1e-9)
         else:
             assert "lossless" in e.reduction and "c" not in e.structure.kinds.values()
 
@@ -77,12 +81,21 @@ def test_groups_share_one_optimum(atlas3):
     groups = {}
     for e in atlas3.entries:
         groups.setdefault(e.group, []).append(e)
+    # a group is one optimum realized by different networks: each member's car has the
+    # leader's closed-loop gains (an independent route: the car's own frequency response, not
+    # the grouping rule's J, RMS and strut admittance; 0.1-100 Hz, wider than its 0.5-50 Hz)
+    f = np.geomspace(0.1, 100.0, 60)
+    assert any(len(m) > 1 for m in groups.values())              # (not vacuous)
     for members in groups.values():
-        J = [m.objective for m in members]
         if len(members) > 1:
-            assert max(J) - min(J) <= SAME_J * min(J) * len(members)
             leader = atlas3[members[0].group_leader]
             assert leader.n_elements == min(m.n_elements for m in members)
+            ref = isd.frequency_response(leader.structure.car(), leader.params, f, hz=True)
+            for m in members:
+                got = isd.frequency_response(m.structure.car(), m.params, f, hz=True)
+                for name in isd.OUTPUTS:
+                    np.testing.assert_allclose(got.gain[name], ref.gain[name], rtol=1e-2,
+                                               err_msg=f"{m.name} vs {leader.name}")
     # the series layout leads a group holding the structures that reduce to it
     assert atlas3["k ∥ (c1 — (c2 ∥ b))"].effective == "k ∥ (b — c)"
 
