@@ -361,7 +361,7 @@ class QuarterCar:
     @functools.cached_property
     def parameter_names(self):
         """tuple of str: every key :meth:`resolve` accepts."""
-        names = list(CAR_KEYS) + [s for s in self.strut.symbols if s not in CAR_KEYS]
+        names = list(CAR_KEYS) + list(self.strut.symbols)   # (disjoint: __post_init__)
         for keys in self.geometry.values():
             names += list(keys)
         return tuple(names)
@@ -433,8 +433,6 @@ class QuarterCar:
         for key in CAR_KEYS:
             values[key] = check_positive(key, merged[key], _UNITS[key])
         for sym in self.strut.symbols:
-            if sym in CAR_KEYS:
-                continue
             if sym in geometry and sym not in merged:
                 e, p, m, r = geometry[sym]
                 missing = [k for k in (e, p) if k not in merged]
@@ -507,7 +505,7 @@ class QuarterCar:
         springs = {el.symbol for el in self.strut.elements()
                    if el.symbol is not None and isinstance(el, Spring)}
         plan = []
-        for key in CAR_KEYS + tuple(s for s in self.strut.symbols if s not in CAR_KEYS):
+        for key in CAR_KEYS + tuple(self.strut.symbols):
             strict = key in CAR_KEYS or key in springs
             if key in given:
                 plan.append((key, 1 if strict else 2, None))
