@@ -56,6 +56,31 @@ def test_defaults_are_the_paper_designs():
         np.testing.assert_array_equal(a, b)
 
 
+#: Regression pins (issue 27): the paper's designs (Tables 2-3) on the default road, RMS of
+#: (body acceleration [m/s^2], working space [m], tire load [N]) by the 60-digit route
+#: (``method="exact"``) at this package's version 0.3.0, rounded to 16 digits. They are not
+#: an independent check (those are the frequency integral and the closed forms below); they
+#: catch any change of the model or the road that the paper's 3 % cannot see.
+PINNED = {
+    "passive": (1.321747225476330, 0.01315322512298135, 915.3057222772690),
+    "series": (1.306739770846853, 0.01198849624100352, 843.5718809354046),
+    "parallel": (3.061038445117423, 0.009422590598927279, 1462.143000081983),
+}
+
+
+@pytest.mark.parametrize("layout", sorted(PINNED))
+def test_paper_designs_pinned_to_1e12(layout):
+    exact = isd.h2_rms(layout, PAPER_DESIGNS[layout], method="exact").as_array()
+    # 16 digits written: 1e-14 covers the rounding of the pin; the 60-digit route is exact
+    np.testing.assert_allclose(exact, PINNED[layout], rtol=1e-14, atol=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", AccuracyWarning)
+        fast = isd.h2_rms(layout, PAPER_DESIGNS[layout]).as_array()
+    # the fast path rounds ~1e-16 per operation over a ~60-operation recursion; its check
+    # (ERROR_TOL) vouches for 1e-11; measured 3e-16 here, so 1e-12 has ample room
+    np.testing.assert_allclose(fast, PINNED[layout], rtol=1e-12, atol=0)
+
+
 def test_paper_eq10_gain_contradicts_table4():
     # The printed eq. (10) gain is ten times too large: RMS values ~10x Table 4.
     r = isd.h2_rms("passive", road=RoadModel(gain="paper_eq10"))
