@@ -79,11 +79,21 @@ def test_far_from_the_defaults_the_fast_path_stays_exact(name, decades, tol):
     scalar = np.array([isd.h2_rms(car, {k: float(v[i]) for k, v in P.items()}).as_array()
                        for i in range(60)])
     assert rel_err(scalar, ref) < tol
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", AccuracyWarning)
-        ctrl = np.array([isd.h2_rms(car, {k: float(v[i]) for k, v in P.items()},
-                                    method="control").as_array() for i in range(60)])
-    assert rel_err(ctrl, ref) < 1e-8         # CONTROL_TOL, by construction
+    # far out, control.lyap may disagree with the checked value: then the exact value comes
+    # back with an AccuracyWarning. Ignoring those warnings made this a test that could not
+    # fail (issue 27 audit): the values control.lyap gave must be within CONTROL_TOL of the
+    # 60-digit route, and most designs must have been its own (measured: 0-40 of 60 fall back)
+    ctrl, fell = [], []
+    for i in range(60):
+        with warnings.catch_warnings(record=True) as seen:
+            warnings.simplefilter("always")
+            ctrl.append(isd.h2_rms(car, {k: float(v[i]) for k, v in P.items()},
+                                   method="control").as_array())
+        fell.append(any(issubclass(w.category, AccuracyWarning) for w in seen))
+    ctrl, fell = np.array(ctrl), np.array(fell)
+    assert (~fell).sum() >= 15, f"control.lyap's value was accepted for {(~fell).sum()} of 60"
+    assert rel_err(ctrl[~fell], ref[~fell]) < 1e-8       # measured <= 4.4e-9
+    assert rel_err(ctrl[fell], ref[fell]) < 1e-11 if fell.any() else True
 
 
 @pytest.mark.parametrize("p, float64_says_stable", [
