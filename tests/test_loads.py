@@ -255,10 +255,12 @@ def test_element_rms_against_a_frequency_integral():
     for (a, f), key in zip(internal, ("k", "b", "c")):
         for poly, q in ((a, "velocity"), (f, "force")):
             g = lambda w, poly=poly: abs(ev(poly, 1j * w) / ev(den, 1j * w)) ** 2   # noqa: E731
-            edges = [0.0, 1.0, 10.0, 60.0, 300.0, 3000.0, 3e4]
+            edges = [0.0, 1.0, 10.0, 60.0, 300.0, 3000.0, 3e4, np.inf]
             var = sum(quad(g, lo, hi, limit=400, epsrel=1e-11)[0]
                       for lo, hi in zip(edges, edges[1:])) / np.pi
-            assert np.sqrt(var) == pytest.approx(getattr(loads[key], q), rel=1e-6)
+            # pieces to 1e-11, the tail beyond 3e4 rad/s included (without it the integral
+            # fell 5e-10 short and the test allowed 1e-6, issue 27 audit): 1e-9 on the RMS
+            assert np.sqrt(var) == pytest.approx(getattr(loads[key], q), rel=1e-9)
 
 
 def test_limits_pick_the_point_on_the_equal_b_curve():
