@@ -23,9 +23,11 @@ from .road import ISO8608_CLASSES, ROAD_GAINS, RoadModel
 from .quarter_car import (CAR_KEYS, DEFAULT_VEHICLE, INERTER_KEYS, OUTPUT_UNITS, OUTPUTS,
                           PASSIVE_DAMPING, QuarterCar, car_polynomials, geometry_keys)
 from .layouts import LAYOUTS, as_car, design_list, get_layout, register_layout, unregister_layout
-from .halfcar import (HALF_CAR_DEFAULTS, HALF_CAR_OUTPUTS, HalfCar, HalfCarMonteCarlo,
-                      HalfCarRMS, half_car_frequency_response, half_car_h2, half_car_monte_carlo)
-from .h2 import RMSResult, h2_rms, h2_variance_polynomial, h2_variance_statespace
+from .halfcar import HALF_CAR_DEFAULTS, HALF_CAR_OUTPUTS, HalfCar, HalfCarRMS
+from .delayed import (HalfCarMonteCarlo, half_car_frequency_response, half_car_h2,
+                      half_car_monte_carlo)
+from .quarter_car import RMSResult
+from .h2 import h2_rms, h2_variance_polynomial, h2_variance_statespace
 from .loads import ElementLoad, ElementSpectra, InerterLoad, StrutLoads, element_spectra, strut_loads
 from .comfort import (COMFORT_BANDS, WEIGHTINGS, RecordComfort, VibrationDose, comfort_reaction,
                       record_comfort, vibration_dose, weighting_coefficients, weighting_filter)

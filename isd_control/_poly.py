@@ -18,7 +18,7 @@ import numpy as np
 
 __all__ = ["Z", "is_zero", "polyadd", "polymul", "polyscale", "shift", "trailing_zeros",
            "drop_trailing", "trim", "to_array", "common_root_factor",
-           "exact_divide", "pad_front", "power_of_two_root"]
+           "exact_divide", "pad_front", "power_of_two_root", "array_add", "array_mul"]
 
 #: The structural zero coefficient.
 Z = 0
@@ -181,3 +181,34 @@ def power_of_two_root(r, n):
     r = np.asarray(r)
     k = (2 * np.frexp(r)[1] - 1 + n) // (2 * n)
     return np.ldexp(np.ones_like(r), k)
+
+
+# -- float coefficient arrays (the assembled vehicles of isd_control.vehicle) ---------------
+
+def array_add(p, q):
+    """Sum of two coefficient arrays (highest power first), aligned at the constant term.
+
+    Examples
+    --------
+    >>> array_add(np.array([1.0, 2.0, 3.0]), np.array([10.0]))
+    array([ 1.,  2., 13.])
+    """
+    if len(p) < len(q):
+        p, q = q, p
+    out = p.copy()
+    out[len(p) - len(q):] += q
+    return out
+
+
+def array_mul(*ps):
+    """Product of coefficient arrays (``[1.0]`` for none), by :func:`numpy.convolve` in order.
+
+    Examples
+    --------
+    >>> array_mul(np.array([1.0, 1.0]), np.array([1.0, -1.0]))
+    array([ 1.,  0., -1.])
+    """
+    out = np.array([1.0])
+    for p in ps:
+        out = np.convolve(out, p)
+    return out

@@ -19,7 +19,7 @@ import numpy as np
 
 from .errors import ParameterError, ParameterTypeError, check_mapping
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
-from .layouts import as_car
+from .layouts import as_vehicle
 
 __all__ = ["Variable", "DesignSpace", "LOG_SPAN"]
 
@@ -113,12 +113,12 @@ class DesignSpace:
     """
 
     def __init__(self, layout, variables, params=None):
-        car = layout if hasattr(layout, "tied_names") else as_car(layout)    # a HalfCar as is
+        car = as_vehicle(layout)
         if not hasattr(variables, "items") or not variables:
             raise ParameterTypeError("variables", variables,
                                      "must be a non-empty mapping of parameter names to ranges")
         fixed = check_mapping("params", params)
-        allowed = getattr(car, "variable_names", car.parameter_names)
+        allowed = car.variable_names
         out = []
         for name, spec in variables.items():
             if name not in allowed:

@@ -19,7 +19,8 @@ from ._progress import Progress
 from .certificate import certify
 from .errors import (ParameterError, check_choice, check_count, check_flag, check_mapping,
                     check_number, check_seed)
-from .h2 import RMSResult, h2_rms
+from .h2 import h2_rms
+from .quarter_car import RMSResult
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS
 from .objective import UnifiedObjective, equivalent_geometries, pymoo_problem
 from .paper_data import GA_POPULATION, GA_STALL_GENERATIONS, PAPER_BOUNDS
@@ -197,7 +198,7 @@ class BestHistory(Callback):
 def _geometry_curve(objective, x):
     """The (e, p) curve of equal b for a layout with one eccentric inerter, else None."""
     car, space = objective.layout, objective.space
-    if len(car.eccentric) != 1 or not hasattr(car, "strut"):      # one inerter, a quarter car
+    if len(car.eccentric) != 1 or len(car.struts) != 1:      # one inerter, one strut
         return None
     b = car.eccentric[0]
     e, p, m, r = car.geometry[b]

@@ -17,18 +17,16 @@ An unstable or marginally stable configuration (for example c = 0) or an
 output with direct feedthrough has unbounded variance: ``inf``, never NaN.
 """
 
-from dataclasses import dataclass
 import functools
 import math
 
 import numpy as np
 
 from . import _poly
-from .halfcar import HalfCar, half_car_h2
 from .comfort import check_weighting
 from .errors import ParameterError, ParameterTypeError, check_choice, check_flag
-from .layouts import as_car
-from .quarter_car import OUTPUT_UNITS, OUTPUTS
+from .layouts import as_vehicle
+from .quarter_car import OUTPUTS, RMSResult
 from .road import RoadModel
 from ._compiled import workspace
 
@@ -45,68 +43,6 @@ _DEFAULT_ROAD = RoadModel()
 _METHODS = ("fast", "control", "exact")
 #: Working precision of ``method="exact"`` [decimal digits].
 EXACT_DIGITS = 60
-
-
-@dataclass(frozen=True)
-class RMSResult:
-    """RMS responses of a quarter car under a random road.
-
-    Attributes
-    ----------
-    body_acceleration : float or ndarray
-        RMS of the sprung-mass acceleration [m/s²].
-    suspension_working_space : float or ndarray
-        RMS of z_s - z_u [m].
-    dynamic_tire_load : float or ndarray
-        RMS of kt (z_u - z_r) [N].
-    layout : str
-        Name of the layout evaluated.
-    method : str
-        ``"fast"``, ``"control"`` or ``"exact"``.
-    weighting : str or None
-        The ISO 2631-1 weighting carried by `body_acceleration` (``"Wk"``, ...), or None.
-
-    Examples
-    --------
-    >>> import isd_control as isd
-    >>> r = isd.h2_rms("passive")
-    >>> round(r.as_dict()["dynamic_tire_load"], 1), r.as_array().shape
-    (915.3, (3,))
-    """
-
-    body_acceleration: object
-    suspension_working_space: object
-    dynamic_tire_load: object
-    layout: str = ""
-    method: str = ""
-    weighting: object = None
-
-    @classmethod
-    def _of_floats(cls, ba, sws, dtl, layout, weighting):
-        """The fast method's result of one design, without the dataclass' per-field setattr
-        (the lean route's constructor: the same object, a third of the cost)."""
-        r = object.__new__(cls)
-        r.__dict__.update(body_acceleration=ba, suspension_working_space=sws,
-                          dynamic_tire_load=dtl, layout=layout, method="fast",
-                          weighting=weighting)
-        return r
-
-    def as_dict(self):
-        """The three RMS values keyed by :data:`isd_control.OUTPUTS`."""
-        return {name: getattr(self, name) for name in OUTPUTS}
-
-    def as_array(self):
-        """The three RMS values stacked on a last axis of size 3."""
-        return np.stack([np.asarray(getattr(self, n), dtype=float) for n in OUTPUTS], axis=-1)
-
-    def __repr__(self):
-        parts = []
-        for name in OUTPUTS:
-            v = getattr(self, name)
-            txt = f"{v:.6g}" if np.ndim(v) == 0 else f"array{np.shape(v)}"
-            parts.append(f"{name}={txt} {OUTPUT_UNITS[name]}")
-        w = f", body acceleration weighted {self.weighting}" if self.weighting else ""
-        return f"RMSResult({self.layout!r}: " + ", ".join(parts) + w + ")"
 
 
 def h2_variance_statespace(A, B, C, D=None, *, lyap_method=None):
@@ -948,15 +884,15 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
     >>> isd.h2_rms("passive", {"c": [500.0, 1000.0, 0.0]}).dynamic_tire_load.round(1)
     array([1220.4,  915.3,    inf])
     """
-    if isinstance(layout, HalfCar):
+    car = as_vehicle(layout)
+    if len(car.road_inputs) > 1:
+        # one road, delayed at the later wheels: the exact Lyapunov + e^{Aτ} route
+        from .delayed import delayed_h2
         if lyap_method is not None:
-            raise ParameterError("lyap_method", lyap_method, "the half car has fast (scipy) and "
-                                 "control (control.lyap) methods only")
-        if weighting not in (None, "iso"):
-            raise ParameterError("weighting", weighting, "for the half car: None or 'iso' (Wk "
-                                 "for the vertical accelerations, We for pitch)")
-        return half_car_h2(layout, params, road, method=method, weighting=weighting)
-    car = as_car(layout)
+            raise ParameterError("lyap_method", lyap_method, f"the {car.kind} has fast (scipy) "
+                                 "and control (control.lyap) methods only")
+        car.check_weighting(weighting)
+        return delayed_h2(car, params, road, method=method, weighting=weighting)
     if type(method) is not str or method not in _METHODS:
         check_choice("method", method, _METHODS)
     if lyap_method is not None:
@@ -972,14 +908,14 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
         got = lean(params, road.pole, road.noise_gain) if lean is not None else None
         if got is not None and got[1] >= _LEAN_SAFE:
             var = got[0]
-            return RMSResult._of_floats(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]),
+            return RMSResult.of_floats(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]),
                                         car.name, w)
     values = car.resolve_floats(params) if params is None or type(params) is dict else None
     if values is None:
         values = car.resolve(params)
     if method == "fast" and all(type(v) is float for v in values.values()):
         var = _one_design(car, values, road, w)
-        return RMSResult._of_floats(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]),
+        return RMSResult.of_floats(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]),
                                     car.name, w)
     shape = np.broadcast_shapes(*(np.shape(v) for v in values.values()))
     size = int(np.prod(shape))

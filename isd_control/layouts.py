@@ -19,8 +19,9 @@ from .errors import ParameterError, ParameterTypeError, check_flag, check_mappin
 from .network import Damper, Inerter, Network, Spring, parallel, series
 from .paper_data import PAPER_DESIGNS
 from .quarter_car import QuarterCar
+from .vehicle import Vehicle
 
-__all__ = ["LAYOUTS", "register_layout", "unregister_layout", "get_layout", "as_car",
+__all__ = ["LAYOUTS", "register_layout", "unregister_layout", "get_layout", "as_car", "as_vehicle",
            "design_list"]
 
 LAYOUTS = {}
@@ -148,6 +149,28 @@ def as_car(layout):
     if isinstance(layout, str):
         return get_layout(layout)
     raise ParameterTypeError("layout", layout, "must be a layout name, a Network or a QuarterCar")
+
+
+def as_vehicle(layout):
+    """Any vehicle as is (:class:`isd_control.vehicle.Vehicle`: a quarter car, a half car);
+    a layout name or a strut network as its :class:`QuarterCar` (:func:`as_car`).
+
+    Parameters
+    ----------
+    layout : str, Network or Vehicle
+
+    Returns
+    -------
+    Vehicle
+
+    Examples
+    --------
+    >>> as_vehicle("series").kind, as_vehicle("series").road_inputs
+    ('quarter car', ('road',))
+    """
+    if isinstance(layout, Vehicle):
+        return layout
+    return as_car(layout)
 
 
 def design_list(designs):

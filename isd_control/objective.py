@@ -20,12 +20,11 @@ import numbers
 import numpy as np
 
 from .design import DesignSpace
-from .halfcar import HALF_CAR_GOAL_OUTPUTS, HalfCar, HalfCarRMS
 from .errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_mapping,
                     check_nonnegative, check_number)
-from .h2 import RMSResult, h2_rms
+from .h2 import h2_rms
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance  # noqa: F401 (doctest)
-from .layouts import as_car
+from .layouts import as_vehicle
 from .paper_data import PAPER_BOUNDS, PUNISHMENT
 from .quarter_car import OUTPUTS, PASSIVE_DAMPING
 
@@ -345,19 +344,18 @@ class UnifiedObjective:
     limits: object = None
 
     def __post_init__(self):
-        half = isinstance(self.layout, HalfCar)
-        car = self.layout if half else as_car(self.layout)
+        car = as_vehicle(self.layout)
         object.__setattr__(self, "layout", car)
         params = check_mapping("params", self.params)
-        if half and self.weighting not in (None, "iso"):
-            raise ParameterError("weighting", self.weighting, "for the half car: None or 'iso' "
-                                 "(Wk for the vertical accelerations, We for pitch)")
-        if half and self.limits:
+        single = len(car.struts) == 1
+        car.check_weighting(self.weighting)
+        if not single and self.limits:
             raise ParameterError("limits", self.limits, "load limits are for the quarter car's "
-                                 "strut (strut_loads); the half car has none yet")
-        if half and self.variables is None:
-            raise ParameterError("variables", None, "the half car needs variables= (for example "
-                                 "{'front_c': (0, 4000), 'rear_c': (0, 4000)}, or 'c' for both)")
+                                 f"strut (strut_loads); the {car.kind} has none yet")
+        if not single and self.variables is None:
+            raise ParameterError("variables", None, f"the {car.kind} needs variables= (for "
+                                 "example {'front_c': (0, 4000), 'rear_c': (0, 4000)}, or 'c' "
+                                 "for both)")
         if self.variables is None:
             if "c" not in car.strut.symbols or "b" not in car.eccentric:
                 raise ParameterError("layout", car.name,
@@ -382,18 +380,14 @@ class UnifiedObjective:
         object.__setattr__(self, "bounds", space.bounds)
         object.__setattr__(self, "goal", Goal.parse(self.goal, self.outputs))
         if self.passive is None:
-            if half:
-                # the passive half car: passive struts on both axles, the same body and springs
-                keep = set(HalfCar("passive", "passive").parameter_names) - {"front_c", "rear_c"}
-                vehicle = {k: v for k, v in car.expand(params).items() if k in keep}
-                ref = h2_rms(HalfCar("passive", "passive"), vehicle, self.road,
-                             weighting="iso" if self.weighting else None)
-            else:
-                ref = passive_reference(params, self.road, self.weighting)
-        elif isinstance(self.passive, (RMSResult, HalfCarRMS)):
+            # the passive counterpart: the same body, tires and springs, passive struts
+            passive, vehicle = car.passive_counterpart(params)
+            ref = h2_rms(passive, vehicle, self.road, weighting=self.weighting)
+        elif isinstance(self.passive, car.result_type):
             ref = self.passive
         else:
-            raise ParameterTypeError("passive", self.passive, "must be an RMSResult")
+            raise ParameterTypeError("passive", self.passive,
+                                     f"must be an {car.result_type.__name__}")
         arr = self._select(ref)
         if not np.all(np.isfinite(arr) & (arr > 0)):
             raise ParameterError("passive", arr, "reference RMS values must be finite and > 0")
@@ -498,25 +492,20 @@ class UnifiedObjective:
         else:
             raise ParameterError("X", None, "give designs X or params")
         rms = h2_rms(self.layout, {**self.params, **design}, self.road,
-                     weighting=self._weighting)
+                     weighting=self.weighting)
         return self._select(rms) / self._select(self.passive)
 
     @property
     def outputs(self):
-        """tuple of str: the outputs the ratios stand for (the half car's six, or the three)."""
-        return HALF_CAR_GOAL_OUTPUTS if isinstance(self.layout, HalfCar) else OUTPUTS
-
-    @property
-    def _weighting(self):
-        if isinstance(self.layout, HalfCar):
-            return "iso" if self.weighting else None
-        return self.weighting
+        """tuple of str: the outputs the ratios stand for (the vehicle's goal outputs: the half
+        car's six, or the three)."""
+        return self.layout.goal_outputs
 
     def _select(self, rms):
-        if isinstance(rms, HalfCarRMS):
-            return np.stack([np.asarray(getattr(rms, k), dtype=float) for k in
-                             HALF_CAR_GOAL_OUTPUTS], axis=-1)
-        return rms.as_array()
+        if self.layout.goal_outputs == self.layout.outputs:
+            return rms.as_array()
+        return np.stack([np.asarray(getattr(rms, k), dtype=float) for k in
+                         self.layout.goal_outputs], axis=-1)
 
     @staticmethod
     def combine(ratios):

@@ -35,13 +35,15 @@ import numpy as np
 import scipy.linalg
 
 from . import _poly
+from .comfort import WEIGHTINGS, check_weighting
 from .errors import ParameterError, ParameterTypeError, check_mapping, check_positive
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .network import Inerter, Network, Spring
 from .paper_data import PASSIVE_DAMPING, TABLE1
 from .road import RoadModel
+from .vehicle import Vehicle
 
-__all__ = ["QuarterCar", "car_polynomials", "simo_statespace", "OUTPUTS", "OUTPUT_UNITS",
+__all__ = ["RMSResult", "QuarterCar", "car_polynomials", "simo_statespace", "OUTPUTS", "OUTPUT_UNITS",
            "DEFAULT_VEHICLE", "PASSIVE_DAMPING", "INERTER_KEYS", "CAR_KEYS", "geometry_keys",
            "VALUE_RANGE", "PARAMETER_UNITS", "parameter_unit"]
 
@@ -221,6 +223,68 @@ def _with_road(P, nums, road):
     return _cancel_s(P, [_poly.polyscale(n, q) for n in nums])
 
 
+@dataclass(frozen=True)
+class RMSResult:
+    """RMS responses of a quarter car under a random road.
+
+    Attributes
+    ----------
+    body_acceleration : float or ndarray
+        RMS of the sprung-mass acceleration [m/s²].
+    suspension_working_space : float or ndarray
+        RMS of z_s - z_u [m].
+    dynamic_tire_load : float or ndarray
+        RMS of kt (z_u - z_r) [N].
+    layout : str
+        Name of the layout evaluated.
+    method : str
+        ``"fast"``, ``"control"`` or ``"exact"``.
+    weighting : str or None
+        The ISO 2631-1 weighting carried by `body_acceleration` (``"Wk"``, ...), or None.
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> r = isd.h2_rms("passive")
+    >>> round(r.as_dict()["dynamic_tire_load"], 1), r.as_array().shape
+    (915.3, (3,))
+    """
+
+    body_acceleration: object
+    suspension_working_space: object
+    dynamic_tire_load: object
+    layout: str = ""
+    method: str = ""
+    weighting: object = None
+
+    @classmethod
+    def of_floats(cls, ba, sws, dtl, layout, weighting):
+        """The fast method's result of one design, without the dataclass' per-field setattr
+        (the lean route's constructor: the same object, a third of the cost)."""
+        r = object.__new__(cls)
+        r.__dict__.update(body_acceleration=ba, suspension_working_space=sws,
+                          dynamic_tire_load=dtl, layout=layout, method="fast",
+                          weighting=weighting)
+        return r
+
+    def as_dict(self):
+        """The three RMS values keyed by :data:`isd_control.OUTPUTS`."""
+        return {name: getattr(self, name) for name in OUTPUTS}
+
+    def as_array(self):
+        """The three RMS values stacked on a last axis of size 3."""
+        return np.stack([np.asarray(getattr(self, n), dtype=float) for n in OUTPUTS], axis=-1)
+
+    def __repr__(self):
+        parts = []
+        for name in OUTPUTS:
+            v = getattr(self, name)
+            txt = f"{v:.6g}" if np.ndim(v) == 0 else f"array{np.shape(v)}"
+            parts.append(f"{name}={txt} {OUTPUT_UNITS[name]}")
+        w = f", body acceleration weighted {self.weighting}" if self.weighting else ""
+        return f"RMSResult({self.layout!r}: " + ", ".join(parts) + w + ")"
+
+
 def simo_statespace(den, nums):
     """Minimal-form realization (A, B, C, D) of one input to several outputs.
 
@@ -265,8 +329,9 @@ def simo_statespace(den, nums):
 
 
 @dataclass(frozen=True)
-class QuarterCar:
-    """Quarter-car model with any strut network between the two masses.
+class QuarterCar(Vehicle):
+    """Quarter-car model with any strut network between the two masses (a
+    :class:`isd_control.vehicle.Vehicle` with one road input).
 
     Parameters
     ----------
@@ -304,6 +369,13 @@ class QuarterCar:
     name: str = "custom"
     description: str = ""
     eccentric: tuple = ()
+
+    kind = "quarter car"
+    outputs = OUTPUTS
+    output_units = OUTPUT_UNITS
+    goal_outputs = OUTPUTS
+    weightings = (None,) + tuple(WEIGHTINGS)
+    road_inputs = ("road",)
 
     def __post_init__(self):
         if not isinstance(self.strut, Network):
@@ -346,6 +418,50 @@ class QuarterCar:
         derive from them and are rebuilt on use, so a car that has been used pickles too
         (multiprocessing, Dask)."""
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+    # -- the vehicle protocol -----------------------------------------------
+    @property
+    def result_type(self):
+        """type: :class:`RMSResult`."""
+        return RMSResult
+
+    @property
+    def struts(self):
+        """tuple of (str, QuarterCar): its one strut, unprefixed."""
+        return (("", self),)
+
+    @property
+    def model_key(self):
+        """str: the strut network's repr."""
+        return repr(self.strut)
+
+    @property
+    def variable_names(self):
+        """tuple of str: every name an optimization may vary (:attr:`parameter_names`)."""
+        return self.parameter_names
+
+    def expand(self, params):
+        """The parameters as a dict (a quarter car has no tied names)."""
+        return dict(check_mapping("params", params))
+
+    def passive_counterpart(self, params):
+        """The passive layout on this car's vehicle (``ms, mu, k, kt`` from `params`, the rest
+        ignored) with the passive damping c = 1000 N s/m (inferred)."""
+        vehicle = {k: v for k, v in check_mapping("params", params).items()
+                   if k in ("ms", "mu", "k", "kt")}
+        return "passive", {"c": PASSIVE_DAMPING, **vehicle}
+
+    def check_weighting(self, weighting):
+        """`weighting` if None or one of :data:`isd_control.WEIGHTINGS`, else a named error."""
+        return check_weighting(weighting)
+
+    def reported_inertances(self, given):
+        """The eccentric inerters whose inertance is not in `given` (computed from a geometry)."""
+        return [b for b in self.eccentric if b not in given]
+
+    def road_delays(self, resolved, v):
+        """(0.0,): one road input, undelayed."""
+        return (0.0,)
 
     # -- parameters ---------------------------------------------------------
     @property

@@ -25,13 +25,10 @@ import numpy as np
 
 from ._io import nearest_existing
 from ._progress import Progress
-from .comfort import check_weighting
-from .errors import (MAX_IN_MEMORY_BYTES, ParameterError, check_choice, check_count, check_finite,
+from .errors import (MAX_IN_MEMORY_BYTES, ParameterError, check_count, check_finite,
                     check_mapping, check_path)
 from .h2 import h2_rms
-from .layouts import as_car
-from .halfcar import HALF_CAR_OUTPUTS, HalfCar
-from .quarter_car import OUTPUTS
+from .layouts import as_vehicle
 from .road import ISO8608_CLASSES, RoadModel
 from .store import ChunkStore, StoreWarning
 
@@ -114,11 +111,10 @@ def _spec(car, base, axes, road, chunk_size):
         raise ParameterError("gq", axes["gq"], "give gq or road_class as an axis, not both")
     chunk_size = check_count("chunk_size", chunk_size, 1)
     # validate the base parameters and every axis value (each axis on its own)
-    check = {"scalar": False} if isinstance(car, HalfCar) else {}
-    car.resolve(base, **check)
+    car.resolve(base, scalar=False)
     for k, v in coords.items():
         if k not in ROAD_AXES:
-            car.resolve({**base, k: v}, **check)
+            car.resolve({**base, k: v}, scalar=False)
         elif k != "road_class":
             RoadModel(**{"gq" if k == "gq" else "v": float(np.min(v))})
     return {"names": names, "coords": coords, "base": dict(base), "road": road,
@@ -134,7 +130,7 @@ def _evaluate_chunk(spec, start, stop):
     road_keys = [n for n in names if n in ROAD_AXES]
     params = {**spec["base"], **{n: point[n] for n in names if n not in ROAD_AXES}}
     extra = _reported_inertances(car, spec["base"], names)
-    outputs = _outputs(car)
+    outputs = car.outputs
     out = np.empty((stop - start, len(outputs) + len(extra)))
     base_road = spec["road"]
     if road_keys:
@@ -166,16 +162,10 @@ def _evaluate_chunk(spec, start, stop):
     return out
 
 
-def _outputs(car):
-    """The quantities h2_rms gives for this car (the half car's eight, or the three)."""
-    return HALF_CAR_OUTPUTS if isinstance(car, HalfCar) else OUTPUTS
-
-
 def _reported_inertances(car, base, names):
-    """Eccentric inertances computed from swept or fixed geometry (not given directly)."""
-    if isinstance(car, HalfCar):
-        return []                 # the half car's inertances stay with its struts' parameters
-    return [b for b in car.eccentric if b not in base and b not in names]
+    """Eccentric inertances computed from swept or fixed geometry (not given directly; the
+    half car's stay with its struts' parameters)."""
+    return car.reported_inertances(set(base) | set(names))
 
 
 def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=None, store=None,
@@ -214,14 +204,11 @@ def sweep(layout, base_params=None, road=None, *, chunk_size=1 << 16, client=Non
     >>> res.dims, res.shape, sorted(res.data)
     (('e', 'p'), (5, 3), ['b', 'body_acceleration', 'dynamic_tire_load', 'suspension_working_space'])
     """
-    car = layout if isinstance(layout, HalfCar) else as_car(layout)
+    car = as_vehicle(layout)
     if not axes:
         raise ParameterError("axes", None, "give at least one axis, e.g. e=np.linspace(0, 0.1, 11)")
     road = road if road is not None else RoadModel()
-    if isinstance(car, HalfCar):
-        check_choice("weighting", weighting, (None, "iso"))
-    else:
-        check_weighting(weighting)
+    car.check_weighting(weighting)
     spec = _spec(car, check_mapping("base_params", base_params), axes, road, chunk_size)
     spec["weighting"] = weighting
     shape = tuple(len(spec["coords"][n]) for n in spec["names"])
@@ -367,15 +354,14 @@ def _assemble(spec, shape, bounds, results, st):
 
 
 def _quantities(spec):
-    return list(_outputs(spec["car"])) + _reported_inertances(spec["car"], spec["base"],
+    return list(spec["car"].outputs) + _reported_inertances(spec["car"], spec["base"],
                                                                spec["names"])
 
 
 def _description(spec, names):
     """Everything that changes a sweep's values (keep complete as options are added)."""
     car, road = spec["car"], spec["road"]
-    strut = repr(car) if isinstance(car, HalfCar) else repr(car.strut)
-    return {"strut": strut, "defaults": [list(d) for d in car.defaults],
+    return {"strut": car.model_key, "defaults": [list(d) for d in car.defaults],
             "eccentric": list(car.eccentric), "axes": spec["names"],
             "coords": {k: v.tolist() for k, v in spec["coords"].items()},
             "base": {k: np.asarray(v).tolist() for k, v in spec["base"].items()},

@@ -22,9 +22,8 @@ import scipy.linalg
 from .comfort import check_weighting
 from .errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_finite,
                     check_memory, check_number, check_seed)
-from .h2 import RMSResult
 from .layouts import as_car, design_list
-from .quarter_car import OUTPUTS
+from .quarter_car import OUTPUTS, RMSResult
 from .road import RoadModel
 
 __all__ = ["Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS",

@@ -137,3 +137,26 @@ def test_the_punishment_is_not_a_bare_literal():
                         assert not (isinstance(other, ast.Call) and
                                     getattr(other.func, "attr", "") == "any"), \
                             f"{name} line {node.lineno}: punishment as a bare 100"
+
+
+#: The modules that define vehicles and may ask what type a vehicle is (issue 27: every other
+#: module goes through the protocol of isd_control.vehicle).
+VEHICLE_MODULES = {"vehicle.py", "quarter_car.py", "halfcar.py", "layouts.py", "delayed.py"}
+VEHICLE_TYPES = {"Vehicle", "QuarterCar", "HalfCar", "RMSResult", "HalfCarRMS"}
+
+
+@pytest.mark.parametrize("path", SOURCES, ids=[os.path.relpath(p, PKG) for p in SOURCES])
+def test_no_vehicle_type_check_outside_the_vehicle_modules(path):
+    if os.path.basename(path) in VEHICLE_MODULES:
+        return
+    tree = ast.parse(open(path).read())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call) and getattr(node.func, "id", "") in ("isinstance", "type") \
+                and len(node.args) == 2:
+            names = {n.id if isinstance(n, ast.Name) else getattr(n, "attr", "")
+                     for n in ast.walk(node.args[1])}
+            assert not names & VEHICLE_TYPES, f"line {node.lineno}: isinstance of a vehicle"
+        if isinstance(node, ast.Call) and getattr(node.func, "id", "") == "hasattr" \
+                and isinstance(node.args[1], ast.Constant) \
+                and node.args[1].value in ("tied_names", "strut", "front", "rear"):
+            raise AssertionError(f"line {node.lineno}: a vehicle told apart by hasattr")

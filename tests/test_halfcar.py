@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import isd_control as isd
-from isd_control.halfcar import (HALF_CAR_DEFAULTS, HALF_CAR_OUTPUTS, HalfCar, half_car_h2,
-                                 half_car_polynomials)
+from isd_control import HALF_CAR_DEFAULTS, HALF_CAR_OUTPUTS, HalfCar, half_car_h2
+from isd_control.halfcar import half_car_polynomials
 
 
 @pytest.mark.parametrize("front, rear", [("passive", "passive"), ("series", "series"),
@@ -97,7 +97,7 @@ def test_control_method_and_points():
 def test_monte_carlo_with_the_exact_delay(monkeypatch):
     # the rear input is the front one a wheelbase later on the same realization: z-scores of
     # every output against the exact H2, and the same estimate whatever the chunk size
-    from isd_control.halfcar import half_car_monte_carlo
+    from isd_control import half_car_monte_carlo
     import isd_control.timedomain as td
     car = HalfCar("series", "passive")
     ref = half_car_h2(car)
