@@ -28,6 +28,9 @@ import threading
 import numpy as np
 
 from . import _poly
+from ._cache import cache_of
+from .inerter import inertance
+from .quarter_car import VALUE_RANGE, Step
 
 __all__ = ["compile_car", "compile_lean", "compile_batch", "workspace"]
 
@@ -256,10 +259,9 @@ def compile_lean(plan, names, f, inertance, value_range):
 
     Parameters
     ----------
-    plan : tuple
-        The plan of :meth:`QuarterCar.resolve_floats` for these keys: per resolved value
-        (key, how, arg), how = 0 a checked default, 1 a given value in `value_range`,
-        2 a given strut value, 3 an eccentric inertance from its geometry's sources.
+    plan : tuple of PlanStep
+        :meth:`QuarterCar.float_plan` for these keys (the steps are
+        :class:`isd_control.quarter_car.Step`).
     names, f
         The evaluator of :func:`compile_car`.
     inertance : callable
@@ -277,12 +279,12 @@ def compile_lean(plan, names, f, inertance, value_range):
     lo, hi = value_range
     keys, lines = [], []
     for key, how, arg in plan:
-        if how == 0:
+        if how is Step.DEFAULT:
             if arg == 0.0:                     # a zero default: never the lean route
                 lines.append("    return None")
             lines.append(f"    v_{key} = {arg!r}")
             continue
-        if how == 3:
+        if how is Step.INERTANCE:
             refs = []
             for given, x in arg:
                 if given:
@@ -571,3 +573,86 @@ def workspace(rows, n):
         w = np.empty((max(rows, old[0]), max(n, old[1])))
         _LOCAL.work = w
     return w[:rows, :n]
+
+
+def evaluator(car, arrays=None, *, weighting=None, bumped=False):
+    """The car's model compiled to straight-line code, traced once per form and kept beside
+    the car (:func:`isd_control._cache.cache_of`).
+
+    Parameters
+    ----------
+    car : QuarterCar
+    arrays : iterable of str, optional
+        None: the evaluator of one design in plain floats (:func:`compile_car`). Else the
+        names of the values that vary over a batch: the batch evaluator
+        (:func:`compile_batch`) for that pattern.
+    weighting : {None, "Wk", "Wd", "We"}
+        As in :meth:`QuarterCar.polynomials`.
+    bumped : bool
+        Take one factor per live coefficient as a last argument (the rounding check).
+
+    Returns
+    -------
+    (names, f)
+        Value names in argument order, and the evaluator: ``f(*[values[k] for k in names],
+        road.pole, road.noise_gain)`` gives (variances, margin) bit for bit as the general
+        route, or None outside the common case.
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> names, f = evaluator(isd.get_layout("series"))
+    >>> names
+    ('ms', 'mu', 'kt', 'k', 'b', 'c')
+    """
+    key = (None if arrays is None else frozenset(arrays), weighting, bool(bumped))
+    cache = cache_of(car).setdefault("compiled", {})
+    hit = cache.get(key)
+    if hit is None:
+        if arrays is None:
+            hit = compile_car(car, weighting, bumped)
+        else:
+            hit = compile_batch(car, key[0], weighting, bumped)
+        cache[key] = hit
+    return hit
+
+
+def lean_evaluator(car, keys=(), weighting=None):
+    """One design from a dict of plain floats with these keys, prepared once and cached.
+
+    Parameters
+    ----------
+    car : QuarterCar
+    keys : tuple of str
+        The keys of the parameter dict, in its order.
+    weighting : {None, "Wk", "Wd", "We"}
+
+    Returns
+    -------
+    callable or None
+        ``g(params, road.pole, road.noise_gain)`` -> the evaluator's (variances, margin)
+        for values :meth:`QuarterCar.resolve_floats` accepts and no strut value zero, else
+        None (:func:`compile_lean`); None where these keys need the general route (an
+        unknown key, an inertance and its geometry).
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> g = lean_evaluator(isd.get_layout("series"), ("c",))
+    >>> var, margin = g({"c": 1317.0}, 0.111 * 20, 1.0)
+    >>> margin > 0.01, g({"c": 1317}, 0.111 * 20, 1.0)    # an int: the general route
+    (True, None)
+    """
+    key = (keys, weighting)
+    cache = cache_of(car).setdefault("lean", {})
+    hit = cache.get(key, False)
+    if hit is False:
+        plan = car.float_plan(keys)
+        if plan is False:
+            hit = None
+        else:
+            names, f = evaluator(car, weighting=weighting)
+            hit = compile_lean(plan, names, f, inertance, VALUE_RANGE)
+        if len(cache) < 256:
+            cache[key] = hit
+    return hit

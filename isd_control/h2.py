@@ -28,7 +28,7 @@ from .errors import ParameterError, ParameterTypeError, check_choice, check_flag
 from .layouts import as_vehicle
 from .quarter_car import OUTPUTS, RMSResult
 from .road import RoadModel
-from ._compiled import workspace
+from ._compiled import evaluator, lean_evaluator, workspace
 
 __all__ = ["RMSResult", "h2_rms", "h2_variance_statespace", "h2_variance_polynomial",
            "variance_from_polynomials", "variances_checked", "variance_exact",
@@ -722,7 +722,7 @@ def _lean_scalar(car, values, road, weighting=None):
     float64 vouches for them (else None: the general route decides)."""
     if not road.pole > 0.0:
         return None
-    names, f = car.scalar_evaluator if weighting is None else car.compiled(weighting=weighting)
+    names, f = evaluator(car, weighting=weighting)
     args = [values[k] for k in names]
     if 0.0 in args:                       # a zero element changes the structure
         return None
@@ -733,7 +733,7 @@ def _lean_scalar(car, values, road, weighting=None):
     if not margin >= MARGIN_TOL:           # sign of a pivot not decided in float64
         return None
     if margin < 1.0 / COND_SAFE:           # cancelling pivots: the rounding check, compiled
-        bumped = car.compiled(weighting=weighting, bumped=True)[1]
+        bumped = evaluator(car, weighting=weighting, bumped=True)[1]
         for fb in _bump_factors(f.n_coefficients):
             alt = bumped(*args, road.pole, road.noise_gain, fb)
             if alt is None:
@@ -790,7 +790,7 @@ def _compiled_chunk(car, fixed, varying, road, weighting):
     for v in varying.values():
         if not v.all():                        # a zero element changes the structure
             return None
-    names, f = car.compiled(varying, weighting=weighting)
+    names, f = evaluator(car, varying, weighting=weighting)
     n = len(next(iter(varying.values())))
     out, margin = np.empty((len(OUTPUTS), n)), np.empty(n)
     args = [varying[k] if k in varying else fixed[k] for k in names]
@@ -810,7 +810,7 @@ def _recheck_compiled(car, fixed, varying, idx, out, road, weighting):
         parts = [_recheck_compiled(car, fixed, varying, idx[i:i + block], out, road, weighting)
                  for i in range(0, idx.size, block)]
         return None if any(p is None for p in parts) else np.concatenate(parts)
-    names, f = car.compiled(varying, weighting=weighting, bumped=True)
+    names, f = evaluator(car, varying, weighting=weighting, bumped=True)
     m = idx.size
     args = [np.tile(varying[k][idx], n_pat) if k in varying else fixed[k] for k in names]
     fb = np.repeat(np.array(_bump_factors(f.n_coefficients)).T, m, axis=1)   # (coeffs, n_pat m)
@@ -904,7 +904,7 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
     w = check_weighting(weighting)
     if method == "fast" and road.pole > 0.0 and (params is None or type(params) is dict):
         # one design of plain floats, the common case: checks and model in one prepared call
-        lean = car.lean_evaluator(tuple(params) if params else (), w)
+        lean = lean_evaluator(car, tuple(params) if params else (), w)
         got = lean(params, road.pole, road.noise_gain) if lean is not None else None
         if got is not None and got[1] >= _LEAN_SAFE:
             var = got[0]

@@ -25,16 +25,17 @@ cancelled, and the single-input realization over the common denominator is
 then minimal.
 """
 
-import dataclasses
 from dataclasses import dataclass
-import functools
+import enum
 import math
 from types import MappingProxyType
+from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg
 
 from . import _poly
+from ._cache import beside, cache_of
 from .comfort import WEIGHTINGS, check_weighting
 from .errors import ParameterError, ParameterTypeError, check_mapping, check_positive
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
@@ -45,7 +46,7 @@ from .vehicle import Vehicle
 
 __all__ = ["RMSResult", "QuarterCar", "car_polynomials", "simo_statespace", "OUTPUTS", "OUTPUT_UNITS",
            "DEFAULT_VEHICLE", "PASSIVE_DAMPING", "INERTER_KEYS", "CAR_KEYS", "geometry_keys",
-           "VALUE_RANGE", "PARAMETER_UNITS", "parameter_unit"]
+           "VALUE_RANGE", "PARAMETER_UNITS", "parameter_unit", "Step", "PlanStep"]
 
 #: Names of the three responses, in the order of every array axis of size 3.
 OUTPUTS = ("body_acceleration", "suspension_working_space", "dynamic_tire_load")
@@ -328,6 +329,27 @@ def simo_statespace(den, nums):
     return A, B, C, D
 
 
+class Step(enum.Enum):
+    """How :meth:`QuarterCar.resolve_floats` completes one value (a step of its plan)."""
+
+    #: A default, checked once when the plan is made (``arg``: the value).
+    DEFAULT = "default"
+    #: A given car or spring value: nonzero, in :data:`VALUE_RANGE`.
+    STRICT = "strict"
+    #: A given strut value: >= 0, in :data:`VALUE_RANGE` if nonzero.
+    STRUT = "strut"
+    #: An eccentric inertance by eq. (2) (``arg``: per geometry key, (given, key or value)).
+    INERTANCE = "inertance"
+
+
+class PlanStep(NamedTuple):
+    """One step of a float plan: the resolved value `key`, how it is made, its argument."""
+
+    key: str
+    how: Step
+    arg: object
+
+
 @dataclass(frozen=True)
 class QuarterCar(Vehicle):
     """Quarter-car model with any strut network between the two masses (a
@@ -413,12 +435,6 @@ class QuarterCar(Vehicle):
                                      f"car parameter ({', '.join(CAR_KEYS)}){also}; rename it")
         object.__setattr__(self, "eccentric", ecc)
 
-    def __getstate__(self):
-        """The fields only: the caches (compiled evaluators, prepared plans, read-only views)
-        derive from them and are rebuilt on use, so a car that has been used pickles too
-        (multiprocessing, Dask)."""
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
-
     # -- the vehicle protocol -----------------------------------------------
     @property
     def result_type(self):
@@ -469,12 +485,12 @@ class QuarterCar(Vehicle):
         """bool: whether the layout declares an eccentric inerter (see `eccentric`)."""
         return bool(self.eccentric)
 
-    @functools.cached_property
+    @beside
     def geometry(self):
         """dict: eccentric inerter name -> names of its (e, p, m, r) parameters."""
         return MappingProxyType({b: geometry_keys(b, len(self.eccentric)) for b in self.eccentric})
 
-    @functools.cached_property
+    @beside
     def parameter_names(self):
         """tuple of str: every key :meth:`resolve` accepts."""
         names = list(CAR_KEYS) + list(self.strut.symbols)   # (disjoint: __post_init__)
@@ -482,7 +498,7 @@ class QuarterCar(Vehicle):
             names += list(keys)
         return tuple(names)
 
-    @functools.cached_property
+    @beside
     def _base_values(self):
         """The defaults every call starts from (the vehicle, passive damping, the layout's)."""
         return {**DEFAULT_VEHICLE, "c": PASSIVE_DAMPING, **dict(self.defaults)}
@@ -588,13 +604,21 @@ class QuarterCar(Vehicle):
                                              "use h2_rms or frequency_response for batches)")
         return values
 
-    @functools.cached_property
-    def _float_plans(self):
-        return {}
+    def float_plan(self, keys):
+        """How :meth:`resolve_floats` completes a dict with these keys (made once per key
+        tuple and kept beside the car, a bounded cache).
 
-    def _float_plan(self, keys):
-        """The plan of :meth:`_plan_floats` for these keys, made once (a bounded cache)."""
-        plans = self._float_plans
+        Parameters
+        ----------
+        keys : tuple of str
+
+        Returns
+        -------
+        tuple of PlanStep or False
+            One step per resolved value, in order; False where the general route
+            (:meth:`resolve`) must decide.
+        """
+        plans = cache_of(self).setdefault("float plans", {})
         plan = plans.get(keys)
         if plan is None:
             plan = self._plan_floats(keys)
@@ -603,10 +627,7 @@ class QuarterCar(Vehicle):
         return plan
 
     def _plan_floats(self, keys):
-        """How :meth:`resolve_floats` completes a mapping with these keys: per resolved value,
-        a default checked once (0), a given value to check (1: car or spring, range; 2: other
-        strut value, >= 0 and range if nonzero) or an eccentric inertance (3, from the
-        geometry's sources). False where the general route must decide."""
+        """The steps of :meth:`float_plan` (see :class:`Step`)."""
         allowed = set(self.parameter_names)
         if any(k not in allowed for k in keys):
             return False
@@ -624,7 +645,7 @@ class QuarterCar(Vehicle):
         for key in CAR_KEYS + tuple(self.strut.symbols):
             strict = key in CAR_KEYS or key in springs
             if key in given:
-                plan.append((key, 1 if strict else 2, None))
+                plan.append(PlanStep(key, Step.STRICT if strict else Step.STRUT, None))
             elif key in self.geometry and key not in merged:
                 sources = []
                 for k, default in zip(self.geometry[key], (None, None, FLYWHEEL_MASS,
@@ -637,10 +658,10 @@ class QuarterCar(Vehicle):
                         return False               # e or p missing: the general route names it
                 if any(not g and type(v) is not float for g, v in sources):
                     return False
-                plan.append((key, 3, tuple(sources)))
+                plan.append(PlanStep(key, Step.INERTANCE, tuple(sources)))
             elif key in merged and type(merged[key]) is float and _float_in_range(merged[key],
                                                                                   strict):
-                plan.append((key, 0, merged[key]))
+                plan.append(PlanStep(key, Step.DEFAULT, merged[key]))
             else:
                 return False
         return tuple(plan)
@@ -674,15 +695,15 @@ class QuarterCar(Vehicle):
         for v in params.values():
             if type(v) is not float:
                 return None
-        plan = self._float_plan(tuple(params))
+        plan = self.float_plan(tuple(params))
         if plan is False:
             return None
         values = {}
         for key, how, arg in plan:
-            if how == 0:
+            if how is Step.DEFAULT:
                 values[key] = arg
                 continue
-            if how == 3:
+            if how is Step.INERTANCE:
                 ev, pv, mv, rv = [params[x] if g else x for g, x in arg]
                 if not (0.0 <= ev < math.inf and 0.0 < pv < math.inf and 0.0 < mv < math.inf
                         and 0.0 < rv < math.inf):
@@ -692,105 +713,10 @@ class QuarterCar(Vehicle):
                     return None
             else:
                 v = params[key]
-                if not _float_in_range(v, how == 1):
+                if not _float_in_range(v, how is Step.STRICT):
                     return None
             values[key] = v
         return values
-
-    @functools.cached_property
-    def scalar_evaluator(self):
-        """(names, f): the model of one design compiled to straight-line float code.
-
-        Traced once from :meth:`polynomials` and cached on the car; ``f(*[values[k] for
-        k in names], road.pole, road.noise_gain)`` returns (variances, margin) bit for bit
-        as the general route, or None outside the common case. Valid only where no strut
-        value is zero and the road has a low-cut pole (see :mod:`isd_control._compiled`).
-        The same as ``compiled()``.
-
-        Examples
-        --------
-        >>> import isd_control as isd
-        >>> names, f = isd.get_layout("series").scalar_evaluator
-        >>> names
-        ('ms', 'mu', 'kt', 'k', 'b', 'c')
-        """
-        return self.compiled()
-
-    @functools.cached_property
-    def _compiled_cache(self):
-        return {}
-
-    def lean_evaluator(self, keys=(), weighting=None):
-        """One design from a dict of plain floats with these keys, prepared once and cached.
-
-        Parameters
-        ----------
-        keys : tuple of str
-            The keys of the parameter dict, in its order.
-        weighting : {None, "Wk", "Wd", "We"}
-            As in :meth:`polynomials`.
-
-        Returns
-        -------
-        callable or None
-            ``g(params, road.pole, road.noise_gain)`` -> the evaluator's (variances, margin)
-            for values :meth:`resolve_floats` accepts and no strut value zero, else
-            None (:func:`isd_control._compiled.compile_lean`); None where these keys need the
-            general route (an unknown key, an inertance and its geometry).
-
-        Examples
-        --------
-        >>> import isd_control as isd
-        >>> g = isd.get_layout("series").lean_evaluator(("c",))
-        >>> var, margin = g({"c": 1317.0}, 0.111 * 20, 1.0)
-        >>> margin > 0.01, g({"c": 1317}, 0.111 * 20, 1.0)    # an int: the general route
-        (True, None)
-        """
-        key = ("lean", keys, weighting)
-        cache = self._compiled_cache
-        hit = cache.get(key, False)
-        if hit is False:
-            plan = self._float_plan(keys)
-            if plan is False:
-                hit = None
-            else:
-                from ._compiled import compile_lean
-                names, f = self.compiled(weighting=weighting)
-                hit = compile_lean(plan, names, f, inertance, VALUE_RANGE)
-            if len(cache) < 256:
-                cache[key] = hit
-        return hit
-
-    def compiled(self, arrays=None, *, weighting=None, bumped=False):
-        """The model compiled to straight-line code, traced once per form and cached.
-
-        Parameters
-        ----------
-        arrays : iterable of str, optional
-            None: the evaluator of one design in plain floats
-            (:func:`isd_control._compiled.compile_car`). Else the names of the values that
-            vary over a batch: the batch evaluator
-            (:func:`isd_control._compiled.compile_batch`) for that pattern.
-        weighting : {None, "Wk", "Wd", "We"}
-            As in :meth:`polynomials`.
-        bumped : bool
-            Take one factor per live coefficient as a last argument (the rounding check).
-
-        Returns
-        -------
-        (names, f)
-            Value names in argument order, and the evaluator.
-        """
-        key = (None if arrays is None else frozenset(arrays), weighting, bool(bumped))
-        hit = self._compiled_cache.get(key)
-        if hit is None:
-            from ._compiled import compile_batch, compile_car
-            if arrays is None:
-                hit = compile_car(self, weighting, bumped)
-            else:
-                hit = compile_batch(self, key[0], weighting, bumped)
-            self._compiled_cache[key] = hit
-        return hit
 
     # -- model --------------------------------------------------------------
     def polynomials(self, values, road=None, *, input="noise", exact=False, weighting=None):

@@ -244,8 +244,9 @@ def test_resolve_of_plain_floats_is_the_general_route():
 
 @pytest.mark.bitwise
 def test_a_used_car_pickles_without_its_caches():
-    # compiled evaluators, prepared plans and read-only views are caches on the car, rebuilt
-    # on use: a car pickles (multiprocessing, Dask) after any use, with the same results
+    # compiled evaluators, prepared plans and derived names are kept beside the car
+    # (isd_control._cache), not in it: after any use its __dict__ holds its fields only, and it
+    # pickles (multiprocessing, Dask) with the same results
     import pickle
     from isd_control import Damper, Inerter, Spring, parallel, series
     car = isd.QuarterCar(parallel(Spring(), series(Inerter(), Damper())), {"b": 300.0},
@@ -255,6 +256,10 @@ def test_a_used_car_pickles_without_its_caches():
     before = [isd.h2_rms(car, p).as_array(), isd.h2_rms(car, batch).as_array(),
               isd.h2_rms(car, p, weighting="Wk").as_array()]
     isd.frequency_response(car, p)
+    import dataclasses
+    assert set(vars(car)) == {f.name for f in dataclasses.fields(car)}
+    assert not hasattr(isd.QuarterCar, "__getstate__") or \
+        isd.QuarterCar.__getstate__ is object.__getstate__
     copy = pickle.loads(pickle.dumps(car))
     assert copy == car and copy.geometry == car.geometry
     after = [isd.h2_rms(copy, p).as_array(), isd.h2_rms(copy, batch).as_array(),
