@@ -31,11 +31,10 @@ from . import _poly
 from ._cache import cache_of
 from .inerter import inertance
 from .quarter_car import VALUE_RANGE, Step
+from .recursion import PIVOT_RTOL, recursion
 
 __all__ = ["compile_car", "compile_lean", "compile_batch", "workspace"]
 
-#: Routh pivots below this fraction of their scale count as zero (as in h2).
-_PIVOT_RTOL = 1e-13
 
 
 class _Unsupported(Exception):
@@ -363,7 +362,7 @@ def compile_batch(car, arrays, weighting=None, bumped=False):
     unpack = [f"    {', '.join(f'fb{i}' for i in range(n_fb))}, = fb_"] if n_fb else []
     rows = [f"    {', '.join(f'w{i}' for i in range(n_rows))}, = work_"] if n_rows else []
     src = f"def _evaluate({header}):\n" + "\n".join(unpack + rows + src) + "\n"
-    scope = {"np": np, "inf": math.inf, "_PIVOT_RTOL": _PIVOT_RTOL,
+    scope = {"np": np, "inf": math.inf, "_PIVOT_RTOL": PIVOT_RTOL,
              "_pow2root": _poly.power_of_two_root}
     exec(compile(src, f"<isd_control batch evaluator of {car.name}>", "exec"), scope)
     f = scope["_evaluate"]
@@ -372,8 +371,8 @@ def compile_batch(car, arrays, weighting=None, bumped=False):
 
 
 def _recursion(tape, den, nums):
-    """Åström's recursion on traced values, operation for operation that of the general
-    routes (h2's array and float recursions, which agree on every common-case design).
+    """Åström's recursion on traced values: :func:`isd_control.recursion.recursion` itself,
+    its pivots and frequency scale recorded as guards and operations (:class:`TraceOps`).
 
     Returns the variance values (one per numerator) and the margin, or guards that make
     the evaluator hand over (see :func:`compile_batch`).
@@ -392,73 +391,45 @@ def _recursion(tape, den, nums):
     if _poly.is_zero(a[0]):
         raise _Unsupported("the traced denominator has no leading coefficient")
     tape.guard("nonzero", a[0])                 # a parameter product underflowing to zero
-    for b in bs:                                # feedthrough: the general route gives inf
-        if not _poly.is_zero(b[0]):
-            tape.guard("zero", b[0])
-    bs = [b[1:] for b in bs]
-    n = len(a) - 1
-    if n == 0:
+    return recursion(TraceOps(tape), a, bs)
+
+
+class TraceOps:
+    """:func:`isd_control.recursion.recursion` on traced values: what the float route
+    decides at a pivot becomes a guard (the compiled evaluator hands the design to the
+    general route where it fails)."""
+
+    def __init__(self, tape):
+        self.tape = tape
+
+    def feed(self, b0):
+        if not _poly.is_zero(b0):               # feedthrough: the general route gives inf
+            self.tape.guard("zero", b0)
+        return False
+
+    def no_dynamics(self, feed):
         raise _Unsupported("the traced car has no dynamics")
 
-    def mul(x, y):
-        return 0 if _poly.is_zero(x) or _poly.is_zero(y) else x * y
+    def frequency_scale(self, a_last, a0inv, n):
+        if _poly.is_zero(a_last):
+            return 1.0
+        r = abs(a_last * a0inv)
+        self.tape.guard("positive", r)          # zero or inf: the general route decides
+        self.tape.guard("finite", r)
+        return self.tape.op("power_of_two_root", r, n)
 
-    a0inv = 1.0 / a[0]
-    if _poly.is_zero(a[-1]):
-        ws = 1.0
-    else:
-        r = abs(a[-1] * a0inv)
-        tape.guard("positive", r)               # zero or inf: the general route decides
-        tape.guard("finite", r)
-        ws = tape.op("power_of_two_root", r, n)
-    inv = 1.0 / ws
-    fac = [a0inv]
-    for i in range(n):
-        fac.append(fac[-1] * inv)
-    a = [1.0] + [mul(x, f) for x, f in zip(a[1:], fac[1:])]
-    bs = [[mul(y, f) for y, f in zip(b, fac[1:])] for b in bs]
-    scale = [1.0] + [0 if _poly.is_zero(x) else abs(x) for x in a[1:]]
-    margin = math.inf
-    totals = [0] * len(bs)
-    for k in range(n, 0, -1):
-        a1, s1 = a[1], scale[1]
+    def start(self):
+        return [math.inf]
+
+    def pivot(self, state, a0, a1, s1):
         if _poly.is_zero(a1):
             raise _Unsupported("a structurally zero Routh pivot")   # never stable
-        tape.guard("greater", a1, _PIVOT_RTOL * s1)
-        ratio = a1 / s1
-        margin = tape.op("minimum", margin, ratio)
-        alpha = a[0] / a1
-        half_inv_alpha = 0.5 / alpha
-        betas = [0 if _poly.is_zero(b[0]) else b[0] / a1 for b in bs]
-        for i, beta in enumerate(betas):
-            if not _poly.is_zero(beta):
-                term = beta * (beta * half_inv_alpha)
-                totals[i] = term if _poly.is_zero(totals[i]) else totals[i] + term
-        if k == 1:
-            break
-        abs_alpha = abs(alpha)
-        new_a, new_s = [], []
-        for i in range(k):
-            if i % 2 and i + 2 <= k and not _poly.is_zero(a[i + 2]):
-                new_a.append(a[i + 1] - alpha * a[i + 2] if not _poly.is_zero(a[i + 1])
-                             else -(alpha * a[i + 2]))
-                new_s.append(scale[i + 1] + abs_alpha * scale[i + 2]
-                             if not _poly.is_zero(scale[i + 1]) else abs_alpha * scale[i + 2])
-            else:
-                new_a.append(a[i + 1])
-                new_s.append(scale[i + 1])
-        new_bs = []
-        for b, beta in zip(bs, betas):
-            nb = []
-            for i in range(k - 1):
-                if i % 2 and not _poly.is_zero(beta) and not _poly.is_zero(a[i + 2]):
-                    nb.append(b[i + 1] - beta * a[i + 2] if not _poly.is_zero(b[i + 1])
-                              else -(beta * a[i + 2]))
-                else:
-                    nb.append(b[i + 1])
-            new_bs.append(nb)
-        a, scale, bs = new_a, new_s, new_bs
-    return [0.0 if _poly.is_zero(t) else t * ws for t in totals], margin
+        self.tape.guard("greater", a1, PIVOT_RTOL * s1)
+        state[0] = self.tape.op("minimum", state[0], a1 / s1)
+        return a1, a0 / a1
+
+    def finish(self, state, totals, ws, feed):
+        return [0.0 if _poly.is_zero(t) else t * ws for t in totals], state[0]
 
 
 def _bref(x, names):

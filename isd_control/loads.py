@@ -24,7 +24,8 @@ import math
 import numpy as np
 
 from .errors import ParameterTypeError, check_mapping, check_nonnegative, check_positive
-from .h2 import variance_exact_polynomials, variances_checked
+from .exact import variance_exact_polynomials
+from .recursion import variances_checked
 from .inerter import FLYWHEEL_MASS
 from .layouts import as_car
 from .network import Damper, Inerter, Spring
