@@ -19,6 +19,7 @@ import warnings
 import control
 
 import isd_control as isd
+from isd_control.numerics.recursion import variances_checked
 
 __all__ = ["tf_algebra_rms", "lyapunov_rms", "loop_monte_carlo", "general_route_rms"]
 
@@ -56,7 +57,7 @@ def general_route_rms(layout, params, road=None):
     n = max(int(np.size(v)) for v in values.values())
     flat = {k: np.broadcast_to(v, (n,)) for k, v in values.items()}
     den, nums = car.polynomials(flat, road)
-    var, suspect = isd.h2.variances_checked(den, nums)
+    var, suspect = variances_checked(den, nums)
     var = np.stack([np.broadcast_to(v, (n,)) for v in var], axis=-1).copy()
     for j in np.flatnonzero(np.broadcast_to(suspect, (n,))):
         one = {k: float(v[j]) for k, v in flat.items()}
@@ -107,7 +108,7 @@ def half_car_integral_rms(car, params=None, road=None):
     """
     import numpy as np
     from scipy.integrate import quad
-    from isd_control.halfcar import HALF_CAR_OUTPUTS, half_car_polynomials
+    from isd_control.models.halfcar import HALF_CAR_OUTPUTS, half_car_polynomials
     road = road if road is not None else isd.RoadModel()
     body, front, rear = car.resolve(params)
     tau = (body["lf"] + body["lr"]) / road.v

@@ -183,7 +183,7 @@ def power_of_two_root(r, n):
     return np.ldexp(np.ones_like(r), k)
 
 
-# -- float coefficient arrays (the assembled vehicles of isd_control.vehicle) ---------------
+# -- float coefficient arrays (the assembled vehicles of isd_control.models.vehicle) ---------------
 
 def array_add(p, q):
     """Sum of two coefficient arrays (highest power first), aligned at the constant term.

@@ -24,7 +24,7 @@ import numpy as np
 from ._io import nearest_existing
 from ._version import __version__
 from .errors import ParameterError, ParameterTypeError, check_path
-from .road import ISO8608_CLASSES, ROAD_GAINS, RoadModel
+from .models.road import ISO8608_CLASSES, ROAD_GAINS, RoadModel
 
 __all__ = ["main", "build_parser", "to_json"]
 
@@ -207,8 +207,8 @@ def _add_progress(p):
 
 
 def _cmd_rms(args):
-    from .h2 import h2_rms
-    from .quarter_car import OUTPUT_UNITS
+    from .numerics.h2 import h2_rms
+    from .models.quarter_car import OUTPUT_UNITS
     r = h2_rms(args.layout, _parse_set(args.set), _road(args), method=args.method,
                weighting=args.weighting)
     d = _labelled(r.as_dict(), args.weighting)
@@ -250,8 +250,8 @@ def _coord(x):
 
 
 def _cmd_halfcar(args):
-    from .h2 import h2_rms
-    from .halfcar import HALF_CAR_UNITS, HalfCar
+    from .numerics.h2 import h2_rms
+    from .models.halfcar import HALF_CAR_UNITS, HalfCar
     car = HalfCar(args.front, args.rear)
     weighting = {"none": None, "iso": "iso"}[args.weighting]
     r = h2_rms(car, _parse_set(args.set), _road(args), method=args.method, weighting=weighting)
@@ -268,9 +268,9 @@ def _cmd_halfcar(args):
 
 
 def _cmd_mc(args):
-    from .h2 import h2_rms
-    from .quarter_car import OUTPUT_UNITS
-    from .timedomain import monte_carlo_rms
+    from .numerics.h2 import h2_rms
+    from .models.quarter_car import OUTPUT_UNITS
+    from .numerics.timedomain import monte_carlo_rms
     params, road = _parse_set(args.set), _road(args)
     mc = monte_carlo_rms(args.layout, params, road, duration=args.duration, dt=args.dt,
                          seed=args.seed, n_replicates=args.replicates, weighting=args.weighting)
@@ -295,8 +295,8 @@ def _cmd_mc(args):
 
 
 def _cmd_comfort(args):
-    from .comfort import comfort_reaction, vibration_dose
-    from .h2 import h2_rms
+    from .models.comfort import comfort_reaction, vibration_dose
+    from .numerics.h2 import h2_rms
     a_w = h2_rms(args.layout, _parse_set(args.set), _road(args),
                  weighting=args.weighting).body_acceleration
     dose = vibration_dose(a_w, args.duration)
@@ -316,7 +316,7 @@ def _cmd_comfort(args):
 
 
 def _cmd_loads(args):
-    from .loads import strut_loads
+    from .numerics.loads import strut_loads
     loads = strut_loads(args.layout, _parse_set(args.set), _road(args))
     d = {str(k): v for k, v in loads.as_dict().items()}
     if args.json:
@@ -333,7 +333,7 @@ def _cmd_loads(args):
 
 
 def _cmd_peaks(args):
-    from .frequency import GAIN_UNITS, frequency_peaks
+    from .numerics.frequency import GAIN_UNITS, frequency_peaks
     pk = frequency_peaks(args.layout, _parse_set(args.set), weighting=args.weighting)
     out = _labelled({k: {w: {"frequency_hz": getattr(v, w).frequency_hz,
                              "gain": getattr(v, w).gain}
@@ -349,7 +349,7 @@ def _cmd_peaks(args):
 
 
 def _cmd_optimize(args):
-    from .ga import optimize
+    from .optimization.ga import optimize
     res = optimize(args.layout, params=_parse_set(args.set), road=_road(args), pop_size=args.pop,
                    stall_generations=args.stall, seed=args.seed, progress=not args.no_progress,
                    objective=args.objective, weighting=args.weighting)
@@ -371,8 +371,8 @@ def _cmd_optimize(args):
 
 
 def _cmd_sweep(args):
-    from .sweeps import check_sweep_size, sweep
-    from .layouts import as_car
+    from .app.sweeps import check_sweep_size, sweep
+    from .models.layouts import as_car
     specs = [_axis_spec(a) for a in args.axis]
     if not specs:
         raise ParameterError("--axis", None, "give at least one --axis NAME=START:STOP:NUM")
@@ -437,7 +437,7 @@ def _cmd_reproduce(args):
 
 
 def _cmd_atlas(args):
-    from .atlas_report import atlas_report
+    from .app.atlas_report import atlas_report
     result, out = atlas_report(args.out, args.max_elements, max_inerters=args.max_inerters,
                                objective=args.objective, seed=args.seed,
                                weighting=args.weighting,
@@ -456,7 +456,7 @@ def _cmd_atlas(args):
 
 
 def _objective(text):
-    from .objective import Goal
+    from .optimization.objective import Goal
     try:
         Goal.parse(text)
     except (ParameterError, ParameterTypeError) as err:

@@ -77,7 +77,7 @@ PUNISHMENT = 100.0
 ROAD_CUTOFF = 0.111
 
 #: The printed eq. (10): dz_r/dt = -0.111 [v z_r + 40 sqrt(Gq v) w]; the factor 40 of the
-#: noise term (ten times too large, see :mod:`isd_control.road`).
+#: noise term (ten times too large, see :mod:`isd_control.models.road`).
 EQ10_NOISE_FACTOR = 40.0
 
 #: The paper's GA: population 40, stop after 200 generations without improvement.

@@ -104,7 +104,7 @@ def test_far_from_the_defaults_the_fast_path_stays_exact(name, decades, tol):
     ({"ms": 1.03, "mu": 4471.0, "kt": 7.1e6, "k": 2.0e6, "c": 41.0, "b": 8.8e4}, True),
 ])
 def test_nearly_marginal_designs_are_decided_by_the_exact_route(p, float64_says_stable):
-    from isd_control.h2 import MARGIN_TOL, variance_from_polynomials
+    from isd_control.numerics.recursion import MARGIN_TOL, variance_from_polynomials
     car = isd.get_layout("series")
     den, nums = car.polynomials(car.resolve(p), isd.RoadModel())
     raw = np.array(variance_from_polynomials(den, nums))       # the bare float64 recursion
@@ -214,13 +214,14 @@ STIFF = isd.QuarterCar(
     {"k1": 1e7, "k2": 3e4, "b": 50.0}, name="stiff")
 
 
-@pytest.mark.skipif(isd.h2.WIDE_FLOAT is None, reason="numpy has no float wider than float64 here")
+@pytest.mark.skipif(isd.numerics.pipeline.WIDE_FLOAT is None, reason="numpy has no float wider than float64 here")
 @pytest.mark.parametrize("name", ["series", "user", "stiff"])
 def test_designs_float64_cannot_vouch_for_are_vouched_in_the_wider_float_or_exactly(name):
     # far from the defaults (10^+-3 per parameter) many designs are suspect in float64; the
     # wider float vouches for part of them with the same checks at its precision, the exact
     # route takes the rest: every value agrees with the 60-digit reference
-    from isd_control.h2 import ERROR_TOL, _wide_recheck, variances_checked
+    from isd_control.numerics.pipeline import wide_recheck as _wide_recheck
+    from isd_control.numerics.recursion import ERROR_TOL, variances_checked
     car = STIFF if name == "stiff" else CARS[name]
     P = designs(car, 3, 300, seed=5)
     v = car.resolve(P)
@@ -249,7 +250,7 @@ P_UNDAMPED = {"ms": 9.61530183986963, "mu": 728.6817455825916, "kt": 85379067.05
 
 
 def test_a_design_float64_calls_unstable_is_decided_by_the_exact_route():
-    from isd_control.h2 import _core
+    from isd_control.numerics.recursion import core as _core
     den, nums = UNDAMPED.polynomials(UNDAMPED.resolve(P_UNDAMPED), isd.RoadModel())
     _, stable, margin = _core(den, nums)
     assert not stable and margin < -1e-4                 # the precondition: float64 says unstable

@@ -13,8 +13,10 @@ import isd_control.paper as paper
 PKG = os.path.dirname(os.path.abspath(isd.__file__))
 SOURCES = sorted(os.path.join(d, f) for d, _, files in os.walk(PKG) for f in files
                  if f.endswith(".py"))
-GENERAL = sorted(os.path.splitext(f)[0] for f in os.listdir(PKG)
-                 if f.endswith(".py") and f != "__init__.py")
+#: Every module of the general toolbox (all but the paper's wing), as dotted names under it.
+GENERAL = sorted(os.path.splitext(os.path.relpath(p, PKG))[0].replace(os.sep, ".")
+                 for p in SOURCES if not os.path.relpath(p, PKG).startswith("paper")
+                 and os.path.basename(p) != "__init__.py")
 
 
 def test_top_level_namespace_is_the_general_toolbox():
@@ -119,7 +121,8 @@ def test_each_paper_value_is_written_once(path):
 
 def test_the_punishment_is_not_a_bare_literal():
     # eq. (11)'s 100 is read from paper_data wherever J is formed or judged
-    for name in ("objective.py", "ga.py", os.path.join("paper", "tables.py"),
+    for name in (os.path.join("optimization", "objective.py"), os.path.join("optimization", "ga.py"),
+                 os.path.join("paper", "tables.py"),
                  os.path.join("paper", "report.py")):
         tree = ast.parse(open(os.path.join(PKG, name)).read())
         docs = _docstring_nodes(tree)
@@ -140,7 +143,7 @@ def test_the_punishment_is_not_a_bare_literal():
 
 
 #: The modules that define vehicles and may ask what type a vehicle is (issue 27: every other
-#: module goes through the protocol of isd_control.vehicle).
+#: module goes through the protocol of isd_control.models.vehicle).
 VEHICLE_MODULES = {"vehicle.py", "quarter_car.py", "halfcar.py", "layouts.py", "delayed.py"}
 VEHICLE_TYPES = {"Vehicle", "QuarterCar", "HalfCar", "RMSResult", "HalfCarRMS"}
 
@@ -160,3 +163,116 @@ def test_no_vehicle_type_check_outside_the_vehicle_modules(path):
                 and isinstance(node.args[1], ast.Constant) \
                 and node.args[1].value in ("tied_names", "strut", "front", "rear"):
             raise AssertionError(f"line {node.lineno}: a vehicle told apart by hasattr")
+
+
+# -- layers (issue 27) ---------------------------------------------------------------------
+
+#: The layers, lowest first: a module imports only from its own layer or those below.
+#: The foundation is the package's top-level helpers; the command line sits above everything
+#: (it runs the paper's reproduction on request).
+LAYERS = ("foundation", "models", "numerics", "optimization", "app", "paper", "cli")
+
+
+def _layer(module):
+    """The layer of a module given as a dotted name under isd_control."""
+    parts = module.split(".")
+    if parts[0] in LAYERS:
+        return LAYERS.index(parts[0])
+    if parts[0] in ("cli", "__main__"):
+        return LAYERS.index("cli")
+    return LAYERS.index("foundation")
+
+
+def _imports(path, text=None):
+    """(line, imported module as a dotted name under isd_control) for every import of the
+    package in a source file (or `text` as if it were that file), at module level or inside
+    functions alike."""
+    rel = os.path.splitext(os.path.relpath(path, PKG))[0].split(os.sep)
+    package = rel[:-1]
+    out = []
+    for node in ast.walk(ast.parse(open(path).read() if text is None else text)):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package[:len(package) - (node.level - 1)]
+                if node.module:
+                    out.append((node.lineno, ".".join(base + node.module.split("."))))
+                else:
+                    out += [(node.lineno, ".".join(base + [a.name])) for a in node.names]
+            elif (node.module or "").startswith("isd_control"):
+                mod = node.module.split(".")[1:]
+                if mod:
+                    out.append((node.lineno, ".".join(mod)))
+                else:
+                    out += [(node.lineno, a.name) for a in node.names]
+        elif isinstance(node, ast.Import):
+            out += [(node.lineno, ".".join(a.name.split(".")[1:])) for a in node.names
+                    if a.name.startswith("isd_control.")]
+    return out
+
+
+def _module_name(path):
+    return os.path.splitext(os.path.relpath(path, PKG))[0].replace(os.sep, ".")
+
+
+def _upward(path, text=None):
+    me = _module_name(path)
+    return [f"line {line}: {me} ({LAYERS[_layer(me)]}) imports {t} ({LAYERS[_layer(t)]})"
+            for line, t in _imports(path, text) if _layer(t) > _layer(me)]
+
+
+@pytest.mark.parametrize("path", SOURCES, ids=[os.path.relpath(p, PKG) for p in SOURCES])
+def test_imports_only_go_down_the_layers(path):
+    if _module_name(path) == "__init__":
+        return                                   # the namespace re-exports every layer
+    assert not _upward(path)
+
+
+def _import_graph():
+    graph = {}
+    for path in SOURCES:
+        me = _module_name(path)
+        if not me.endswith("__init__"):
+            graph[me] = {t for _, t in _imports(path)}
+    modules = set(graph)
+    # a target that is a name inside a module (from . import x): its module
+    return {me: {t if t in modules else t.rsplit(".", 1)[0] for t in ts} & modules
+            for me, ts in graph.items()}
+
+
+def _circle(graph):
+    """One import circle of `graph` (module -> imported modules) as a list, or None."""
+    state = {}
+
+    def visit(node, stack):
+        state[node] = "open"
+        for nxt in sorted(graph.get(node, ())):
+            if state.get(nxt) == "open":
+                return stack[stack.index(nxt):] + [nxt]
+            if nxt not in state:
+                found = visit(nxt, stack + [nxt])
+                if found:
+                    return found
+        state[node] = "done"
+        return None
+
+    for node in sorted(graph):
+        if node not in state:
+            found = visit(node, [node])
+            if found:
+                return found
+    return None
+
+
+def test_the_package_has_no_import_circle():
+    graph = _import_graph()
+    assert len(graph) > 40                      # (the walk saw the package)
+    assert _circle(graph) is None, " -> ".join(_circle(graph))
+
+
+def test_the_layer_checks_can_fail():
+    # an upward import and a circle, made up, are caught
+    models = os.path.join(PKG, "models", "vehicle.py")
+    assert _upward(models, "def f():\n    from ..numerics.h2 import h2_rms\n")
+    assert not _upward(models, "from ..errors import ParameterError\nfrom . import network\n")
+    assert _circle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
+    assert _circle({"a": {"b"}, "b": {"c"}, "c": set()}) is None

@@ -9,9 +9,9 @@ import pytest
 
 import isd_control as isd
 from isd_control import UnifiedObjective
-from isd_control.atlas import optimize_structure
+from isd_control.optimization.atlas import optimize_structure
 from isd_control.cli import main
-from isd_control.structures import Structure
+from isd_control.models.structures import Structure
 
 
 @pytest.fixture(scope="module")

@@ -166,9 +166,9 @@ def test_user_mistakes_exit_2_with_one_line_and_no_traceback(run, args, name):
 
 
 def test_outputs_are_checked_before_computing(run, tmp_path, monkeypatch):
-    import isd_control.sweeps
+    import isd_control.app.sweeps
     calls = []
-    monkeypatch.setattr(isd_control.sweeps, "_evaluate_chunk",
+    monkeypatch.setattr(isd_control.app.sweeps, "_evaluate_chunk",
                         lambda *a: calls.append(a) or pytest.fail("computed before checking"))
     f = tmp_path / "a_file"
     f.write_text("x")
@@ -183,10 +183,10 @@ def test_outputs_are_checked_before_computing(run, tmp_path, monkeypatch):
 
 
 def test_an_internal_error_exits_1_with_a_hint_and_traceback_on_request(run, monkeypatch):
-    import isd_control.h2
+    import isd_control.numerics.h2
     def broken(*a, **k):
         raise RuntimeError("a bug")
-    monkeypatch.setattr(isd_control.h2, "h2_rms", broken)
+    monkeypatch.setattr(isd_control.numerics.h2, "h2_rms", broken)
     proc = run("rms", "passive")
     assert proc.returncode == 1
     assert proc.stderr.strip().splitlines() == [
@@ -361,7 +361,7 @@ def test_a_repeated_road_axis_value_is_two_equal_points(run, tmp_path):
     (["sweep", "series", "--axis", "e=0:0.1:3", "--store", ""], "option --store = ''"),
 ])
 def test_mistakes_are_one_line_naming_the_option_before_any_work(run, monkeypatch, argv, message):
-    import isd_control.sweeps as sweeps_mod
+    import isd_control.app.sweeps as sweeps_mod
 
     def never(*a, **k):
         raise AssertionError("computed before the check")

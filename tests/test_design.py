@@ -5,8 +5,8 @@ import pytest
 
 import isd_control as isd
 from isd_control import DesignSpace, Goal, UnifiedObjective
-from isd_control.certificate import CERTIFY_FATOL, pattern_search
-from isd_control.objective import FEASIBILITY_TOL
+from isd_control.optimization.certificate import CERTIFY_FATOL, pattern_search
+from isd_control.optimization.objective import FEASIBILITY_TOL
 
 B_RANGE = (87.7, 9475.0)          # the eccentric inerter's reach within the paper's bounds
 TUNED = isd.parallel(isd.Spring("k"), isd.series(isd.Inerter("b"),

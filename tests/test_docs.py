@@ -91,11 +91,13 @@ def test_every_public_name_has_a_doctest_example(name, obj):
 
 
 def _modules():
+    """Every public module of the package, the layers' subpackages walked (not the layers
+    themselves: a layer's __init__ only describes it)."""
     out = []
-    for pkg in (isd, paper):
-        for mod in pkgutil.iter_modules(pkg.__path__):
-            if not mod.name.startswith("_") and mod.name != "cli":
-                out.append(f"{pkg.__name__}.{mod.name}")
+    for mod in pkgutil.walk_packages(isd.__path__, "isd_control."):
+        leaf = mod.name.rsplit(".", 1)[1]
+        if not leaf.startswith("_") and leaf != "cli" and (not mod.ispkg or leaf == "paper"):
+            out.append(mod.name)
     return out
 
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import isd_control as isd
-from isd_control.h2 import variance_exact
+from isd_control.numerics.exact import variance_exact
 
 
 @pytest.mark.parametrize("call, name, cls", [

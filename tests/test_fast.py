@@ -48,8 +48,8 @@ def test_fast_scalar_equals_fast_batch_bit_for_bit():
 def test_chunked_batch_equals_unchunked(monkeypatch):
     params = _random_params("parallel", 3000, np.random.default_rng(9))
     whole = isd.h2_rms("parallel", params).as_array()
-    import isd_control.h2 as h2mod
-    monkeypatch.setattr(h2mod, "_CHUNK", 512)
+    import isd_control.numerics.pipeline as h2mod
+    monkeypatch.setattr(h2mod, "CHUNK", 512)
     np.testing.assert_array_equal(isd.h2_rms("parallel", params).as_array(), whole)
 
 
@@ -147,7 +147,7 @@ def test_the_lean_route_hands_over_where_it_does_not_apply(case):
 
 def _general(car, params, road=None, weighting=None):
     """Variances on the general array route (polynomials + recursion), every value an array."""
-    from isd_control.h2 import variances_checked
+    from isd_control.numerics.recursion import variances_checked
     v = car.resolve(params)
     n = max(np.size(x) for x in v.values())
     flat = {k: np.broadcast_to(x, (n,)) for k, x in v.items()}
@@ -160,7 +160,7 @@ def _general(car, params, road=None, weighting=None):
 @pytest.mark.parametrize("name", ["passive", "series", "parallel", "user"])
 def test_the_compiled_batch_equals_the_general_route_bit_for_bit(name, weighting):
     # the same operations in the same order, written into reused rows: equal, not close
-    from isd_control.h2 import _compiled_chunk
+    from isd_control.numerics.pipeline import compiled_chunk as _compiled_chunk
     car = USER if name == "user" else isd.get_layout(name)
     rng = np.random.default_rng(31)
     v0 = car.resolve()
@@ -182,7 +182,8 @@ def test_the_compiled_batch_equals_the_general_route_bit_for_bit(name, weighting
 
 @pytest.mark.bitwise
 def test_the_compiled_rounding_check_decides_as_the_general_one():
-    from isd_control.h2 import _compiled_chunk, _moved, _recheck_compiled
+    from isd_control.numerics.pipeline import compiled_chunk as _compiled_chunk, recheck_compiled as _recheck_compiled
+    from isd_control.numerics.recursion import moved as _moved
     car = isd.get_layout("series")
     rng = np.random.default_rng(4)
     n = 4000
@@ -226,7 +227,7 @@ def test_the_compiled_batch_hands_over_where_it_does_not_apply(case):
     ref = np.array([isd.h2_rms(car, {k: float(np.broadcast_to(x, (n,))[i])
                                      for k, x in params.items()}, road=road,
                                method="exact").as_array() for i in range(n)])
-    # a few designs go one by one; repeated past h2._SMALL they go as one chunk
+    # a few designs go one by one; repeated past pipeline.SMALL they go as one chunk
     for reps in (1, 20):
         tiled = {k: np.tile(x, reps) if np.ndim(x) else x for k, x in params.items()}
         got = isd.h2_rms(car, tiled, road=road).as_array()
@@ -285,8 +286,8 @@ def test_the_prepared_one_design_route_gives_what_the_general_route_gives():
 @pytest.mark.bitwise
 def test_the_stacked_rounding_check_in_blocks_decides_as_in_one(monkeypatch):
     # reruns longer than a chunk go in blocks (bounded workspace): the same decisions
-    from isd_control import h2
+    from isd_control.numerics import pipeline
     params = {"c": 10.0 ** np.random.default_rng(6).uniform(-1, 1.5, 3000)}
     whole = isd.h2_rms("series", params).as_array()
-    monkeypatch.setattr(h2, "_CHUNK", 256)             # blocks of 64 designs
+    monkeypatch.setattr(pipeline, "CHUNK", 256)        # blocks of 64 designs
     np.testing.assert_array_equal(isd.h2_rms("series", params).as_array(), whole)

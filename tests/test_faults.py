@@ -17,9 +17,9 @@ import numpy as np
 import pytest
 
 import isd_control as isd
-import isd_control.sweeps as sweeps_mod
-from isd_control._report import check_report_folder, write_report_folder
-from isd_control.store import ChunkStore, StoreWarning
+import isd_control.app.sweeps as sweeps_mod
+from isd_control.app._report import check_report_folder, write_report_folder
+from isd_control.app.store import ChunkStore, StoreWarning
 
 E = np.linspace(0.0, 0.1, 40)
 P = np.linspace(0.005, 0.03, 30)
@@ -189,7 +189,7 @@ def test_a_chunk_of_another_sweep_with_its_seal_does_not_pass(tmp_path, ref):
 # -- claims: pid reuse and live writers ------------------------------------------------
 HOLDER = r"""
 import sys, time
-from isd_control.store import ChunkStore
+from isd_control.app.store import ChunkStore
 st = ChunkStore(sys.argv[1], "0" * 64, {"unit": True}, ["x"])
 assert st.claim(2)
 print("claimed", flush=True)
@@ -323,7 +323,7 @@ def test_a_really_full_disk_during_assembly_then_resume(tmp_path, ref):
                        check=True)
         # the disk fills after the sweep's free-space check (another writer took the space):
         # the check is skipped in the child, so that the assembly itself meets ENOSPC
-        code = ("import sys, numpy as np, isd_control as isd, isd_control.sweeps as S\n"
+        code = ("import sys, numpy as np, isd_control as isd, isd_control.app.sweeps as S\n"
                 "S.check_sweep_size = lambda *a, **k: None\n"
                 "try:\n"
                 "    isd.sweep('series', {'c': 1317.0}, e=np.linspace(0.0, 0.1, 40),"

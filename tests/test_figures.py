@@ -7,7 +7,7 @@ import matplotlib
 import numpy as np
 import pytest
 
-from isd_control import _report
+from isd_control.app import _report
 
 matplotlib.use("Agg")
 
@@ -100,7 +100,7 @@ def test_every_figure_of_the_paper_report(saved, tmp_path):
 
 
 def test_every_figure_of_the_atlas_report(saved, tmp_path):
-    from isd_control.atlas_report import atlas_report
+    from isd_control.app.atlas_report import atlas_report
     result, _ = atlas_report(tmp_path / "atlas", 2)
     assert "ranking" in saved
     assert not [p for ps in saved.values() for p in ps], saved

@@ -5,7 +5,7 @@ import pytest
 
 import isd_control as isd
 from isd_control import HALF_CAR_DEFAULTS, HALF_CAR_OUTPUTS, HalfCar, half_car_h2
-from isd_control.halfcar import half_car_polynomials
+from isd_control.models.halfcar import half_car_polynomials
 
 
 @pytest.mark.parametrize("front, rear", [("passive", "passive"), ("series", "series"),
@@ -98,7 +98,7 @@ def test_monte_carlo_with_the_exact_delay(monkeypatch):
     # the rear input is the front one a wheelbase later on the same realization: z-scores of
     # every output against the exact H2, and the same estimate whatever the chunk size
     from isd_control import half_car_monte_carlo
-    import isd_control.timedomain as td
+    import isd_control.numerics.timedomain as td
     car = HalfCar("series", "passive")
     ref = half_car_h2(car)
     mc = half_car_monte_carlo(car, duration=120.0, seed=5, n_replicates=10)
@@ -178,7 +178,7 @@ def test_optimize_the_half_car_tied_and_together():
     # struts on both axles score exactly 6; tied series struts do better. Small searches
     # (a few seconds): the properties are of the half car's objective, not of the search's
     # depth, which the quarter-car tests cover.
-    from isd_control.halfcar import HALF_CAR_GOAL_OUTPUTS
+    from isd_control.models.halfcar import HALF_CAR_GOAL_OUTPUTS
     car = HalfCar("series", "series")
     lo, hi = isd.UnifiedObjective("series").b_range
     tied_vars = {"c": (0.0, 4000.0), "b": (lo, hi)}

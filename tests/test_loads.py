@@ -7,7 +7,7 @@ import pytest
 
 import isd_control as isd
 from isd_control import Damper, Inerter, Spring, parallel, series
-from isd_control.structures import enumerate_networks
+from isd_control.models.structures import enumerate_networks
 
 
 def _lyap_rms(A, B, C):
@@ -196,8 +196,8 @@ def test_batch_equals_one_by_one():
 def _simulate_internal(layout, params, duration, dt, reps, seed):
     """Exact simulation of every element's velocity and force (the same polynomials through
     a state space and the Van Loan recursion), records of shape (2 n_el, reps, n_t)."""
-    from isd_control.quarter_car import simo_statespace
-    from isd_control.timedomain import stream_outputs
+    from isd_control.models.quarter_car import simo_statespace
+    from isd_control.numerics.timedomain import stream_outputs
     from isd_control import _poly
     car = isd.as_car(layout)
     values = car.resolve(params, scalar=True)

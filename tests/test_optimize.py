@@ -6,7 +6,7 @@ import pytest
 import isd_control as isd
 import isd_control.paper as paper
 from isd_control import RoadModel, UnifiedObjective
-from isd_control.certificate import CERTIFY_FATOL
+from isd_control.optimization.certificate import CERTIFY_FATOL
 
 
 def test_objective_by_hand():

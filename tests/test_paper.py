@@ -234,7 +234,7 @@ def quick_study():
 
 def test_interrupted_report_leaves_the_previous_one_intact(tmp_path, monkeypatch, quick_study):
     out = tmp_path / "report"
-    from isd_control._report import write_report_folder
+    from isd_control.app._report import write_report_folder
 
     def previous(F):                                        # a previous report of ours
         F.write("report.md", b"previous report")

@@ -19,7 +19,8 @@ import numpy as np
 import pytest
 
 import isd_control as isd
-from isd_control import Damper, Inerter, Spring, _compiled, parallel, series
+from isd_control import Damper, Inerter, Spring, parallel, series
+from isd_control.numerics import _compiled
 
 ROOT = Path(__file__).resolve().parents[1]
 

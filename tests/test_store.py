@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 import isd_control as isd
-import isd_control.store as store_mod
-from isd_control.store import ChunkStore, StoreWarning
+import isd_control.app.store as store_mod
+from isd_control.app.store import ChunkStore, StoreWarning
 
 E = np.linspace(0.0, 0.1, 40)
 P = np.linspace(0.005, 0.03, 30)
@@ -40,7 +40,7 @@ WRITER = r"""
 import json, sys, time
 import numpy as np
 import isd_control as isd
-import isd_control.store as S
+import isd_control.app.store as S
 path, start, c, out = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
 count = [0]
 orig = S.ChunkStore.save

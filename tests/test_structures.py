@@ -7,7 +7,7 @@ import pytest
 
 import isd_control as isd
 from isd_control import Damper, Inerter, Spring, parallel, series
-from isd_control.structures import (OPEN, SHORT, Structure, compact_name, conducts_spring,
+from isd_control.models.structures import (OPEN, SHORT, Structure, compact_name, conducts_spring,
                                     enumerate_networks, from_network, reduce_tree)
 
 KIND = {"k": Spring("k"), "c": Damper("c"), "b": Inerter("b")}

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import isd_control as isd
-import isd_control.sweeps as sweep_mod
+import isd_control.app.sweeps as sweep_mod
 
 
 def test_sweep_values_equal_h2_rms_at_random_grid_points():

@@ -1,4 +1,4 @@
-"""The vehicle protocol and the general assembly routine (isd_control.vehicle)."""
+"""The vehicle protocol and the general assembly routine (isd_control.models.vehicle)."""
 
 import itertools
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import isd_control as isd
-from isd_control.structures import enumerate_networks
-from isd_control.vehicle import (Description, Output, Strut, Tire, Vehicle, assemble,
+from isd_control.models.structures import enumerate_networks
+from isd_control.models.vehicle import (Description, Output, Strut, Tire, Vehicle, assemble,
                                  cancel_common_s)
 
 
@@ -70,7 +70,7 @@ def _naive_det(M):
 def test_the_memoized_determinant_is_the_permutation_expansion(n):
     # small integer coefficients: every product and sum is exact in float64, so the two
     # expansions must agree exactly (whatever the order of their terms)
-    from isd_control.vehicle import _det
+    from isd_control.models.vehicle import _det
     rng = np.random.default_rng(n)
     M = [[rng.integers(-3, 4, size=rng.integers(1, 4)).astype(float) * (rng.random() < 0.8)
           for _ in range(n)] for _ in range(n)]

@@ -15,17 +15,17 @@ import os
 import numpy as np
 
 from .._progress import Progress
-from .._report import MANIFEST, check_report_folder, md_table, write_report_folder
+from ..app._report import MANIFEST, check_report_folder, md_table, write_report_folder
 from ..errors import check_flag
-from ..ga import optimize
-from ..comfort import comfort_reaction, vibration_dose
-from ..loads import element_spectra, strut_loads
-from ..h2 import h2_rms
-from ..objective import UnifiedObjective
-from ..pareto import pareto_front
-from ..quarter_car import OUTPUTS
-from ..road import RoadModel
-from ..timedomain import monte_carlo_rms
+from ..optimization.ga import optimize
+from ..models.comfort import comfort_reaction, vibration_dose
+from ..numerics.loads import element_spectra, strut_loads
+from ..numerics.h2 import h2_rms
+from ..optimization.objective import UnifiedObjective
+from ..optimization.pareto import pareto_front
+from ..models.quarter_car import OUTPUTS
+from ..models.road import RoadModel
+from ..numerics.timedomain import monte_carlo_rms
 from ..paper_data import (PAPER_BOUNDS, PAPER_DESIGNS, PAPER_INERTANCE, PAPER_TABLE4,
                           PASSIVE_DAMPING, PUNISHMENT)
 from .findings import section5_findings, section5_study
@@ -293,7 +293,7 @@ def _render(study, F, version):
             figs[f"figure_{start + k}"] = F.figure(f"figure_{start + k}_{layout}_{name}", fig)
     pareto_files = {}
     for layout, (front, points) in study.pareto.items():
-        from ..plotting import pareto_plot
+        from ..app.plotting import pareto_plot
         pareto_files[layout] = F.figure(f"pareto_{layout}", pareto_plot(front, points)[0])
 
     F.table("table4_rms", study.table4)
@@ -303,12 +303,12 @@ def _render(study, F, version):
     F.table("section5_findings", study.findings)
     if study.loads:
         F.table("device_loads", list(study.loads))
-        from ..plotting import load_spectrum_plot
+        from ..app.plotting import load_spectrum_plot
         figs["loads"] = F.figure("device_force_spectra",
                                  load_spectrum_plot(element_spectra("series"))[0])
     if study.comfort:
         F.table("comfort_iso2631", list(study.comfort))
-        from ..plotting import weighting_plot
+        from ..app.plotting import weighting_plot
         figs["comfort"] = F.figure("comfort_wk_gain", weighting_plot(
             [("passive", "passive"), ("series", "series"), ("parallel", "parallel")])[0])
 
@@ -392,7 +392,7 @@ def _comfort_section(study, figs):
     if not study.comfort:
         return []
     rows = {r["layout"]: r for r in study.comfort}
-    from ..frequency import frequency_response
+    from ..numerics.frequency import frequency_response
     f = np.geomspace(0.5, 10.0, 400)
     ratio = (frequency_response("series", omega=f, hz=True).gain["body_acceleration"]
              / frequency_response("passive", omega=f, hz=True).gain["body_acceleration"])

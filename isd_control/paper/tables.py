@@ -7,14 +7,14 @@ published values are in :mod:`isd_control.paper_data`.
 
 import numpy as np
 
-from ..frequency import frequency_peaks
-from ..ga import optimize
-from ..h2 import h2_rms
-from ..inerter import inertance
-from ..objective import UnifiedObjective
+from ..numerics.frequency import frequency_peaks
+from ..optimization.ga import optimize
+from ..numerics.h2 import h2_rms
+from ..models.inerter import inertance
+from ..optimization.objective import UnifiedObjective
 from ..paper_data import (GA_STALL_GENERATIONS, PAPER_DESIGNS, PAPER_INERTANCE, PAPER_TABLE4,
                           PAPER_TABLE5, PASSIVE_DAMPING, PUNISHMENT, TABLE1)
-from ..quarter_car import OUTPUT_UNITS, OUTPUTS
+from ..models.quarter_car import OUTPUT_UNITS, OUTPUTS
 
 __all__ = ["design_inertance", "design_objective", "design_vector", "peak_deficits",
            "table5_comparison", "format_table5", "table4_comparison", "format_table4",

@@ -1,0 +1,242 @@
+"""``isd-control atlas``: the structure atlas computed, then written as a report folder.
+
+:func:`atlas_summary` turns an :class:`isd_control.optimization.atlas.Atlas` into the report's
+findings as data (which structures beat the paper's series layout, by how much in J
+and in each RMS value, and which structure really makes each optimum);
+:func:`write_atlas_report` renders the atlas into a folder (``report.md``,
+``atlas.csv``/``.json``, ``beats_series.csv``/``.json``, the ranking chart, the
+schematics of the best networks, ``manifest.json``), built beside the target and
+swapped in whole (as ``reproduce``).
+"""
+
+import os
+
+import numpy as np
+
+from ._report import check_report_folder, md_table, write_report_folder
+from ..models.quarter_car import OUTPUTS
+
+__all__ = ["atlas_summary", "write_atlas_report", "atlas_report"]
+
+_SHORT = {"body_acceleration": "BA", "suspension_working_space": "SWS",
+          "dynamic_tire_load": "DTL"}
+
+
+def atlas_summary(result):
+    """The findings of an atlas, as data.
+
+    Parameters
+    ----------
+    result : Atlas
+
+    Returns
+    -------
+    dict
+        ``series``: the series layout's entry (None below 2 elements); ``beats_series``: rows (dicts) of every
+        feasible structure with a lower J, with ``dJ``, the change of each RMS value
+        in percent, and the ``effective`` structure (its reduction or group leader);
+        ``distinct``: the distinct effective structures among them, best first, each with
+        its own optimum and the elements it has beyond the series layout's b and c;
+        ``agreement``: the paper layouts in the atlas against the paper-layout
+        optimizer; ``control_error``: the largest relative difference to the
+        reference route over all finite optima.
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> s = atlas_summary(isd.atlas(2))
+    >>> s["series"].name, len(s["agreement"])
+    ('k ∥ (b — c)', 2)
+    """
+    paper = result.paper_layouts
+    series = paper.get("series")
+    names = {e.name for e in result.entries}
+
+    def row_of(e, effective):
+        row = {"name": e.name, "effective": effective, "n_elements": e.n_elements,
+               "J": e.objective, "dJ": e.objective - series.objective,
+               "dJ_percent": 100 * (e.objective / series.objective - 1)}
+        for k in OUTPUTS:
+            row[f"d{_SHORT[k]}_percent"] = 100 * (e.rms[k] / series.rms[k] - 1)
+        row["params"] = "; ".join(f"{k} = {v:.5g}" for k, v in e.params.items())
+        kinds = list(e.structure.kinds.values())
+        extra = {"k": kinds.count("k"), "c": kinds.count("c") - 1, "b": kinds.count("b") - 1}
+        words = {"k": "spring", "c": "damper", "b": "inerter"}
+        row["beyond_series"] = ", ".join(
+            f"{'+' if n > 0 else ''}{n} {words[k]}{'s' if abs(n) > 1 else ''}"
+            for k, n in extra.items() if n) or "same elements, other arrangement"
+        return row
+
+    rows = [row_of(e, e.effective)
+            for e in (result.better_than(series.name) if series is not None else [])]
+    distinct = []
+    for r in rows:
+        if r["effective"] not in [d["effective"] for d in distinct]:
+            own = r["effective"]
+            # the effective structure's own optimum, where the atlas holds it
+            distinct.append(row_of(result[own], own) if own in names else r)
+    agreement = []
+    for lay in ("series", "parallel"):
+        if lay not in paper:
+            continue
+        e, ref = paper[lay], result.paper_route[lay]
+        agreement.append({"layout": lay, "structure": e.name, "atlas_J": e.objective,
+                          "paper_route_J": ref["J"], "difference": e.objective - ref["J"],
+                          "atlas_feasible": e.feasible, "paper_route_feasible": ref["feasible"]})
+    errors = [e.control_error for e in result.entries if np.isfinite(e.objective)]
+    return {"series": series, "beats_series": rows, "distinct": distinct,
+            "agreement": agreement, "control_error": max(errors) if errors else 0.0}
+
+
+def _networks_figure(result, names):
+    import matplotlib.pyplot as plt
+    from .schematic import network_plot
+    fig, axes = plt.subplots(1, len(names), figsize=(2.3 * len(names), 4.2), squeeze=False)
+    for ax, name in zip(axes[0], names):
+        e = result[name]
+        network_plot(e.structure.strut, ax, title=f"{name}\nJ = {e.objective:.4f}")
+    fig.tight_layout()
+    return fig
+
+
+def _render(result, F, version, top):
+    from .plotting import atlas_plot
+    s = result.settings
+    summ = atlas_summary(result)
+    series = summ["series"]
+    F.figure("ranking", atlas_plot(result, top=top)[0])
+    best = [d["effective"] for d in summ["distinct"]][:top - 1]
+    if not best:
+        best = [e.name for e in result.entries if e.feasible][:1]
+    shown = best + ([series.name] if series is not None and series.name not in best else [])
+    F.figure("networks", _networks_figure(result, shown or [result.entries[0].name]))
+    table = [e.as_row() for e in result.entries]
+    F.table("atlas", table)
+    if summ["beats_series"]:
+        F.table("beats_series", summ["beats_series"])
+    if summ["agreement"]:
+        F.table("agreement", summ["agreement"])
+    md = [f"# Structure atlas: every strut k ∥ X with X of 1 to {s['max_elements']} elements",
+          "", f"isd_control {version}. Objective: {s['objective']}"
+          + (f", body acceleration ISO 2631-1 weighted {s['weighting']} (at the strut, no seat "
+             f"model)" if s.get("weighting") else "") + ". "
+          + f"{s['structures']} structures (at most {s['max_inerters']} inerter(s)), seed "
+          f"{s['seed']}, {s['wall_time_s']:.1f} s on {s['workers']} worker(s).",
+          "", "Bounds: " + ", ".join(f"{k} in [{lo:g}, {hi:g}]" for k, (lo, hi) in
+                                     s["bounds"].items()) + " (SI units; b from the eccentric "
+          "inerter's e and p by eq. 2). Each structure is optimized by differential "
+          "evolution and certified by a batched multi-start local search; J and the RMS "
+          "values are those of the better of the two; `gap` is global minus certified.", ""]
+    md += ["## The answer", ""]
+    if series is None:
+        md += ["The paper's layouts have two elements besides k: this atlas (1 element) "
+               "does not hold them; run it with at least 2 elements to compare.", ""]
+    elif summ["beats_series"]:
+        b = summ["distinct"][0]
+        md += [f"{len(summ['beats_series'])} structure(s) beat the paper's series layout "
+               f"`{series.name}` (J = {series.objective:.5f}) within the same device bounds; "
+               f"they come down to {len(summ['distinct'])} distinct structure(s). The best, "
+               f"`{b['effective']}`, reaches J = {b['J']:.5f} ({b['dJ_percent']:+.2f} %): "
+               f"body acceleration {b['dBA_percent']:+.2f} %, working space "
+               f"{b['dSWS_percent']:+.2f} %, tire load {b['dDTL_percent']:+.2f} % against the "
+               f"series layout's optimum.", ""]
+        md += [md_table(summ["distinct"], ["effective", "n_elements", "J", "dJ_percent",
+                                           "dBA_percent", "dSWS_percent", "dDTL_percent",
+                                           "beyond_series", "params"],
+                        {"J": ".5f", "dJ_percent": "+.2f", "dBA_percent": "+.2f",
+                         "dSWS_percent": "+.2f", "dDTL_percent": "+.2f"}), ""]
+        md += ["Which elements make the difference: each row is the *effective* structure of "
+               "its optimum. A structure whose optimum sets a damper or inerter to 0 (an open "
+               "circuit, exact) or pushes a spring to its upper bound (nearly rigid, claimed "
+               "only where the smaller structure does as well) reduces to the smaller one; "
+               "structures with coinciding optima (J, RMS values and strut admittance) are "
+               "grouped under their smallest member. All of them: `beats_series.csv`.", ""]
+    else:
+        md += [f"No structure beats the paper's series layout `{series.name}` "
+               f"(J = {series.objective:.5f}) within these bounds.", ""]
+    md += ["A large `gap` means the global search missed a feasible set that the "
+           "certificate found: for `k ∥ c` it is the single damping c = 1000 N s/m, where "
+           "every ratio is 1.", ""] if any(e.gap > 1 for e in result.entries) else []
+    md += ["## Both routes agree", "",
+           "The paper's layouts in the atlas against the paper-layout optimizer (its own "
+           "variables e, c, p; certified):", "",
+           md_table(summ["agreement"], ["layout", "structure", "atlas_J", "paper_route_J",
+                                        "difference", "atlas_feasible",
+                                        "paper_route_feasible"],
+                    {"atlas_J": ".10g", "paper_route_J": ".10g", "difference": ".2e"}), "",
+           f"Every finite optimum was re-evaluated through python-control (`method=\"control\"`, "
+           f"or the 60-digit exact route where python-control cannot solve the design): largest "
+           f"relative difference {summ['control_error']:.1e} (the reliability work documents "
+           f"1e-8 for the control route).", ""]
+    md += ["## Ranking", "", "![ranking](ranking.png)", "", "![networks](networks.png)", "",
+           md_table(table, ["name", "J", "feasible", "ratio_body_acceleration",
+                            "ratio_suspension_working_space", "ratio_dynamic_tire_load",
+                            "params", "gap", "reduces_to", "group_leader"],
+                    {"J": ".5f", "ratio_body_acceleration": ".4f",
+                     "ratio_suspension_working_space": ".4f", "ratio_dynamic_tire_load": ".4f",
+                     "gap": ".1e"}), ""]
+    md += ["Structures without a damper are lossless (the tire is undamped too): every RMS "
+           "value is unbounded, J = inf, for any parameters.", ""]
+    names = sorted(F.files) + ["report.md", "manifest.json"]
+    md += ["## Files", ""] + [f"* `{f}`" for f in names] + [""]
+    F.write("report.md", "\n".join(md).encode())
+    F.manifest({"generator": "isd_control atlas", "version": version,
+                "settings": {k: v for k, v in s.items() if k not in ("wall_time_s", "workers")}})
+
+
+def write_atlas_report(result, out, *, top=8):
+    """Render an atlas into the folder `out`, replacing it whole.
+
+    Parameters
+    ----------
+    result : Atlas
+    out : str or path
+        Report folder: created, or replaced if it holds a previous report.
+    top : int
+        Structures drawn in the ranking chart and the schematics.
+
+    Returns
+    -------
+    str
+        Path of ``report.md``.
+
+    Examples
+    --------
+    >>> import isd_control as isd, tempfile, os
+    >>> path = write_atlas_report(isd.atlas(1), os.path.join(tempfile.mkdtemp(), "atlas"))
+    >>> os.path.basename(path)
+    'report.md'
+    """
+    from .._version import __version__
+    out = write_report_folder(out, lambda F: _render(result, F, __version__, int(top)))
+    return os.path.join(out, "report.md")
+
+
+def atlas_report(out, max_elements=4, **kwargs):
+    """Compute the atlas (:func:`isd_control.optimization.atlas`) and write its report into `out`.
+
+    The folder is checked before any computing.
+
+    Parameters
+    ----------
+    out : str or path
+    max_elements : int
+    **kwargs
+        Passed to :func:`isd_control.optimization.atlas`.
+
+    Returns
+    -------
+    Atlas, str
+        The atlas and the path of ``report.md``.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> result, path = atlas_report(os.path.join(tempfile.mkdtemp(), "atlas"), max_elements=1)
+    >>> result.settings["structures"], os.path.basename(path)
+    (2, 'report.md')
+    """
+    from ..optimization.atlas import atlas
+    check_report_folder(out)
+    result = atlas(max_elements, **kwargs)
+    return result, write_atlas_report(result, out)

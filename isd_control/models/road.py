@@ -1,0 +1,190 @@
+"""Random road input: first-order filtered white noise matched to ISO 8608.
+
+The road displacement z_r obeys
+
+    dz_r/dt = -a z_r + q w(t),    a = 0.111 v,
+
+with w unit-intensity white noise (E[w(t) w(t+τ)] = δ(τ)). Its one-sided
+temporal PSD is 2 q² / ((2π f)² + a²); for f ≫ a/2π it equals the ISO 8608
+displacement spectrum Gq(n0) (n/n0)⁻² seen at speed v (n = f/v, n0 = 0.1
+cycle/m) when
+
+    q = π n0 √(2 Gq(n0) v)  ≈ 0.444 √(Gq v).
+
+The paper's printed eq. (10) has the gain 0.111 · 40 √(Gq v) = 4.44 √(Gq v),
+ten times larger: it contradicts both ISO 8608 and the paper's own Table 4,
+which the ISO gain reproduces. It stays available as ``gain="paper_eq10"``.
+"""
+
+from dataclasses import dataclass
+import functools
+
+import numpy as np
+import scipy.signal
+
+from ..errors import (ParameterError, ParameterTypeError, check_choice, check_nonnegative,
+                    check_number, check_positive)
+from ..paper_data import EQ10_NOISE_FACTOR, ROAD_CUTOFF
+
+__all__ = ["RoadModel", "ISO8608_CLASSES", "ROAD_GAINS"]
+
+#: ISO 8608 road classes: geometric-mean Gq(n0) [m³/cycle] at n0 = 0.1 cycle/m.
+ISO8608_CLASSES = {"A": 16e-6, "B": 64e-6, "C": 256e-6, "D": 1024e-6, "E": 4096e-6,
+                   "F": 16384e-6, "G": 65536e-6, "H": 262144e-6}
+
+#: Names of the noise-gain conventions.
+ROAD_GAINS = ("iso8608", "paper_eq10")
+
+
+@dataclass(frozen=True)
+class RoadModel:
+    """Shaping-filter random road of the paper, with the ISO 8608 noise gain.
+
+    Parameters
+    ----------
+    gq : float
+        Roughness Gq(n0) [m³/cycle] (class C geometric mean: 256e-6).
+    v : float
+        Vehicle speed [m/s].
+    n0 : float
+        Reference spatial frequency [cycle/m].
+    cutoff : float
+        Low-cut coefficient [1/m]: the filter pole is a = cutoff · v [rad/s]
+        (paper: 0.111). ``0`` gives a white-noise *velocity* input, the
+        classic idealization (z_r itself then has unbounded variance).
+    gain : {"iso8608", "paper_eq10"}
+        Noise gain q: ``"iso8608"`` is π n0 √(2 Gq v), consistent with ISO
+        8608 and with the paper's tables; ``"paper_eq10"`` is the printed
+        0.111 · 40 √(Gq v), ten times larger and inconsistent with the
+        paper's own results.
+
+    Examples
+    --------
+    >>> road = RoadModel()             # class C at 20 m/s
+    >>> round(road.pole, 3), round(road.noise_gain, 6)
+    (2.22, 0.031791)
+    >>> RoadModel.iso8608("D", v=30).gq
+    0.001024
+    """
+
+    gq: float = ISO8608_CLASSES["C"]
+    v: float = 20.0
+    n0: float = 0.1
+    cutoff: float = ROAD_CUTOFF
+    gain: str = "iso8608"
+
+    def __post_init__(self):
+        for name, check, unit in (("gq", check_positive, "m^3/cycle"), ("v", check_positive, "m/s"),
+                                  ("n0", check_positive, "cycle/m"),
+                                  ("cutoff", check_nonnegative, "1/m")):
+            value = getattr(self, name)
+            checked = check(name, value, unit)
+            if np.ndim(checked) != 0:
+                raise ParameterTypeError(name, value, "must be a single number (sweep roads "
+                                         "with sweep(..., v=[...]) instead)")
+            object.__setattr__(self, name, float(checked))
+        check_choice("gain", self.gain, ROAD_GAINS)
+
+    @classmethod
+    def iso8608(cls, road_class="C", v=20.0, **kwargs):
+        """Road of an ISO 8608 class (A-H, geometric-mean roughness) at speed v [m/s].
+
+        Examples
+        --------
+        >>> RoadModel.iso8608("A").gq
+        1.6e-05
+        """
+        key = str(road_class).upper()
+        if key not in ISO8608_CLASSES:
+            raise ParameterError("road_class", road_class,
+                                 f"must be one of {', '.join(ISO8608_CLASSES)}")
+        return cls(gq=ISO8608_CLASSES[key], v=v, **kwargs)
+
+    @functools.cached_property
+    def pole(self):
+        """float: filter pole a = cutoff · v [rad/s]."""
+        return self.cutoff * self.v
+
+    @functools.cached_property
+    def noise_gain(self):
+        """float: q [m/s per unit white noise], see the class docstring."""
+        if self.gain == "paper_eq10":
+            return float(ROAD_CUTOFF * EQ10_NOISE_FACTOR * np.sqrt(self.gq * self.v))
+        return float(np.pi * self.n0 * np.sqrt(2.0 * self.gq * self.v))
+
+    @property
+    def variance(self):
+        """float: stationary Var(z_r) = q²/(2a) [m²] (inf for cutoff = 0)."""
+        a = self.pole
+        return float("inf") if a == 0 else self.noise_gain**2 / (2.0 * a)
+
+    def transfer_function(self):
+        """Shaping filter q/(s + a) from unit white noise to z_r [m], as control.TransferFunction.
+
+        Examples
+        --------
+        >>> RoadModel().transfer_function().poles()
+        array([-2.22+0.j])
+        """
+        import control
+        return control.tf([self.noise_gain], [1.0, self.pole])
+
+    def sample(self, duration, dt, *, seed=None, n_roads=None):
+        """A realization of the road, exact in distribution at the sample times.
+
+        The filter is discretized exactly: z[k+1] = φ z[k] + σ ε[k] with
+        φ = exp(-a dt), σ² = q² (1 - φ²) / (2a) and ε standard normal, started
+        from the stationary distribution; no Euler step on white noise.
+
+        Parameters
+        ----------
+        duration : float
+            Length of the record [s].
+        dt : float
+            Sample interval [s].
+        seed : int or numpy.random.Generator, optional
+            Passed to :func:`numpy.random.default_rng`.
+        n_roads : int, optional
+            Number of independent realizations (a leading axis).
+
+        Returns
+        -------
+        t : ndarray
+            Sample times [s], starting at 0.
+        zr : ndarray
+            Road displacement [m], shape ``t.shape`` or ``(n_roads,) + t.shape``.
+
+        Examples
+        --------
+        >>> t, zr = RoadModel().sample(10.0, 0.01, seed=1)
+        >>> t.shape, zr.shape
+        ((1001,), (1001,))
+        """
+        duration = check_number("duration", duration, low=0.0, unit="s")
+        dt = check_number("dt", dt, low=0.0, unit="s")
+        a = self.pole
+        if a == 0:
+            raise ParameterError("cutoff", self.cutoff,
+                                 "must be > 0 to sample a stationary road")
+        n = int(np.floor(duration / dt + 1e-9)) + 1
+        if n < 2:
+            raise ParameterError("duration", duration, f"must be at least one step dt = {dt}")
+        rng = np.random.default_rng(seed)
+        shape = (n,) if n_roads is None else (int(n_roads), n)
+        eps = rng.standard_normal(shape)
+        phi = np.exp(-a * dt)
+        sigma = self.noise_gain * np.sqrt(-np.expm1(-2.0 * a * dt) / (2.0 * a))
+        x = sigma * eps
+        x[..., 0] = np.sqrt(self.variance) * eps[..., 0]
+        z = scipy.signal.lfilter([1.0], [1.0, -phi], x, axis=-1)
+        return np.arange(n) * dt, z
+
+    def psd(self, f):
+        """One-sided PSD of the model road [m²/Hz] at temporal frequency f [Hz]."""
+        w = 2.0 * np.pi * np.asarray(f, dtype=float)
+        return 2.0 * self.noise_gain**2 / (w**2 + self.pole**2)
+
+    def iso_psd(self, f):
+        """ISO 8608 one-sided displacement PSD Gq(n0)(n/n0)⁻² seen at speed v [m²/Hz], f [Hz]."""
+        n = np.asarray(f, dtype=float) / self.v
+        return self.gq * (n / self.n0) ** -2 / self.v

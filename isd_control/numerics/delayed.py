@@ -1,0 +1,367 @@
+"""Vehicles whose road inputs are one road delayed: exact H2, gains and Monte Carlo.
+
+A vehicle with several road inputs (:attr:`isd_control.models.vehicle.Vehicle.road_inputs`; the
+half car's rear wheel follows the front on the same track, z_rr(t) = z_rf(t - τ)) is
+driven by one shaping-filter road q/(s + a) of unit white noise w, each input j delayed by
+τ_j. An output is y = Σ_j g_j * w(t - τ_j); realized on one state matrix A driven by e1
+(the controllable form of every numerator over the one denominator), its stationary
+variance is exactly
+
+    Var y = Σ_j c_j X c_jᵀ + 2 Σ_{j<l} c_j e^{A(τ_l - τ_j)} X c_lᵀ,   A X + X Aᵀ + e1 e1ᵀ = 0,
+
+one Lyapunov solution and one matrix exponential per pair of delays: no rational
+approximation of the delay. The white-velocity road (``cutoff=0``, a = 0) is not
+stationary: refused.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..models.comfort import weighting_coefficients
+from ..errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_flag,
+                     check_mapping, check_number, check_positive, check_seed)
+from ..models.quarter_car import simo_statespace
+from ..models.road import RoadModel
+from .timedomain import check_samples, stream_outputs
+from ..models.vehicle import Vehicle
+
+__all__ = ["delayed_h2", "delayed_variances", "half_car_h2", "half_car_frequency_response",
+           "half_car_monte_carlo", "HalfCarMonteCarlo"]
+
+
+def delayed_variances(den, nums, delays, lyap):
+    """Var of Σ_j g_j w(t - τ_j) per output, by one Lyapunov solution and e^{A(τ_l - τ_j)}.
+
+    Parameters
+    ----------
+    den : ndarray
+        The common denominator (highest power first).
+    nums : list of list of ndarray
+        Per road input, each output's numerator.
+    delays : sequence of float
+        τ_j [s], nondecreasing.
+    lyap : callable
+        ``lyap(A, Q)`` -> X with A X + X Aᵀ + Q = 0.
+
+    Returns
+    -------
+    ndarray
+        One variance per output; ``inf`` where unstable.
+    """
+    import scipy.linalg
+    n = len(den)
+    k = len(nums[0])
+    rows = [np.concatenate([np.zeros(max(0, n - len(x))), x]) for part in nums for x in part]
+    A, B, C, D = simo_statespace(den, rows)
+    if np.any(D != 0):
+        raise ParameterError("road", None, "an output is not strictly proper: its variance "
+                             "under white noise is unbounded")
+    if not np.all(np.linalg.eigvals(A).real < 0):
+        return np.full(k, np.inf)
+    X = lyap(A, B @ B.T)
+    Cs = [C[j * k:(j + 1) * k] for j in range(len(nums))]
+    var = np.einsum("ij,jk,ik->i", Cs[0], X, Cs[0])
+    for j in range(1, len(Cs)):
+        var = var + np.einsum("ij,jk,ik->i", Cs[j], X, Cs[j])
+    for j in range(len(Cs)):
+        for m in range(j + 1, len(Cs)):
+            E = scipy.linalg.expm(A * (delays[m] - delays[j]))
+            var = var + 2 * np.einsum("ij,jk,ik->i", Cs[j], E @ X, Cs[m])
+    return np.maximum(var, 0.0)
+
+
+def _lyap_scipy(A, Q):
+    import scipy.linalg
+    return scipy.linalg.solve_continuous_lyapunov(A, -Q)
+
+
+def _lyap_control(A, Q):
+    import control
+    return control.lyap(A, Q)
+
+
+def _weighted(den, nums, name):
+    wn, wd = weighting_coefficients(name)
+    return np.convolve(den, wd), [np.convolve(n, wn) for n in nums]
+
+
+def _check_vehicle(car):
+    if not isinstance(car, Vehicle) or len(car.road_inputs) < 2:
+        raise ParameterTypeError("car", car, "must be a vehicle with delayed road inputs "
+                                 "(a HalfCar)")
+
+
+def _stationary_road(road):
+    road = road if road is not None else RoadModel()
+    if not isinstance(road, RoadModel):
+        raise ParameterTypeError("road", road, "must be a RoadModel")
+    if not road.pole > 0:
+        raise ParameterError("road", road, "the half car needs a stationary road (cutoff > 0): "
+                             "the white-velocity road has no stationary variance with a delay")
+    return road
+
+
+def delayed_h2(car, params=None, road=None, *, method="fast", points=None, weighting=None):
+    """RMS responses of any vehicle whose road inputs are one road delayed, exactly: the
+    route of :func:`half_car_h2` (the same parameters) for every such
+    :class:`~isd_control.models.vehicle.Vehicle`; :func:`isd_control.h2_rms` sends them here.
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> r = delayed_h2(isd.HalfCar("series", "series"))
+    >>> round(r.delay, 4)
+    0.13
+    """
+    _check_vehicle(car)
+    check_choice("method", method, ("fast", "control"))
+    road = _stationary_road(road)
+    points = check_mapping("points", points)
+    for label, x in points.items():
+        if isinstance(x, bool) or not np.isfinite(float(x)):
+            raise ParameterError(f"points[{label!r}]", x, "is a distance in m ahead of the "
+                                 "centre of mass")
+    if weighting is not None:
+        check_choice("weighting", weighting, car.weightings)
+    params = check_mapping("params", params)
+    outputs = car.outputs
+    if any(np.ndim(v) for v in params.values()):
+        # a batch: every design on the exact route, one by one
+        try:
+            shape = np.broadcast_shapes(*(np.shape(v) for v in params.values()))
+        except ValueError:
+            raise ParameterError("params", {k: np.shape(v) for k, v in params.items()},
+                                 "arrays do not broadcast together") from None
+        flat = {k: np.broadcast_to(np.asarray(v, dtype=float), shape).reshape(-1)
+                for k, v in params.items()}
+        size = int(np.prod(shape))
+        rows = [delayed_h2(car, {k: float(v[i]) for k, v in flat.items()}, road, method=method,
+                           points=points, weighting=weighting) for i in range(size)]
+        arr = np.array([r.as_array() for r in rows]).reshape(shape + (len(outputs),))
+        pts = {lab: np.array([r.points[lab] for r in rows]).reshape(shape) for lab in points or {}}
+        return car.result_type(*[arr[..., i] for i in range(len(outputs))], points=pts,
+                               delay=rows[0].delay, method=method, weighting=weighting)
+    resolved = car.resolve(params)
+    delays = car.road_delays(resolved, road.v)
+    den, nums = car.model(resolved, road, points=points)
+    lyap = _lyap_scipy if method == "fast" else _lyap_control
+    names = list(outputs) + [f"point {p}" for p in points]
+    if weighting is None:
+        var = delayed_variances(den, nums, delays, lyap)
+    else:
+        # one realization per weighting: its poles join only the outputs it weighs
+        var = np.empty(len(names))
+        groups = {}
+        for i, name in enumerate(names):
+            groups.setdefault(car.weighting_of(name), []).append(i)
+        for w, idx in groups.items():
+            parts = [[part[i] for i in idx] for part in nums]
+            if w is not None:
+                weighted = [_weighted(den, part, w) for part in parts]
+                d, parts = weighted[0][0], [x[1] for x in weighted]
+            else:
+                d = den
+            var[idx] = delayed_variances(d, parts, delays, lyap)
+    rms = np.sqrt(var)
+    k = len(outputs)
+    return car.result_type(*[float(x) for x in rms[:k]],
+                           points={lab: float(v) for lab, v in zip(points, rms[k:])},
+                           delay=float(delays[-1]), method=method, weighting=weighting)
+
+
+def half_car_h2(car, params=None, road=None, *, method="fast", points=None, weighting=None):
+    """RMS responses of a half car, the rear road delayed by the wheelbase, exactly.
+
+    Parameters
+    ----------
+    car : Vehicle
+        With several :attr:`~isd_control.models.vehicle.Vehicle.road_inputs` (a
+        :class:`isd_control.HalfCar`).
+    params : mapping, optional
+        Scalars, or arrays (every design on this route, one by one).
+    road : RoadModel, optional
+        Default ISO 8608 class C at 20 m/s; needs ``cutoff > 0`` (a stationary road).
+    method : {"fast", "control"}
+        The Lyapunov solution by scipy (fast) or by python-control (``control.lyap``,
+        slycot); the delay is exact in both (a matrix exponential).
+    points : mapping, optional
+        Label -> x [m] ahead of the centre of mass: RMS vertical acceleration of those
+        body points (a seat, say) in the result's ``points``.
+    weighting : {None, "iso"}
+        ``"iso"``: the accelerations ISO 2631-1 weighted, exactly (the filter appended),
+        each output by :meth:`~isd_control.HalfCar.weighting_of` (Wk vertical, We pitch);
+        working spaces and tire loads unchanged.
+
+    Returns
+    -------
+    car.result_type
+        A :class:`isd_control.HalfCarRMS` for the half car.
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> r = half_car_h2(isd.HalfCar("series", "series"), points={"driver": 0.3})
+    >>> round(r.delay, 4), sorted(r.points)
+    (0.13, ['driver'])
+    """
+    _check_vehicle(car)
+    return delayed_h2(car, params, road, method=method, points=points, weighting=weighting)
+
+
+def half_car_frequency_response(car, params=None, omega=None, *, hz=False, v=20.0):
+    """Gains of the half car's outputs per unit front-road displacement, the rear road the same
+    profile a wheelbase later (the delay exact: e^{-jωτ}).
+
+    Parameters
+    ----------
+    car : HalfCar
+    params : mapping, optional
+    omega : array_like, optional
+        Frequencies [rad/s] (or [Hz] with ``hz``); default 0.1-30 Hz.
+    hz : bool
+    v : float
+        Speed [m/s] (sets τ).
+
+    Returns
+    -------
+    omega : ndarray
+        [rad/s].
+    gains : dict
+        Output -> |H(jω)| per unit road displacement.
+    tau : float
+        [s].
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> w, g, tau = half_car_frequency_response(isd.HalfCar("passive", "passive"), omega=[2.0],
+    ...                                         hz=True)
+    >>> sorted(g)[:2], round(tau, 3)
+    (['front_body_acceleration', 'front_dynamic_tire_load'], 0.13)
+    """
+    _check_vehicle(car)
+    hz = check_flag("hz", hz)
+    resolved = car.resolve(params)
+    delays = car.road_delays(resolved, check_number("v", v, low=0.0, unit="m/s"))
+    w = np.geomspace(2 * np.pi * 0.1, 2 * np.pi * 30.0, 600) if omega is None else \
+        np.atleast_1d(check_positive("omega", omega, "Hz" if hz else "rad/s")) * \
+        (2 * np.pi if hz else 1.0)
+    den, nums = car.model(resolved)
+    s = 1j * w
+    d = np.polyval(den, s)
+    factors = [None if tau == 0 else np.exp(-s * tau) for tau in delays]
+    gains = {}
+    for k, name in enumerate(car.outputs):
+        total = None
+        for part, f in zip(nums, factors):
+            term = np.polyval(part[k], s) if f is None else np.polyval(part[k], s) * f
+            total = term if total is None else total + term
+        gains[name] = np.abs(total / d)
+    return w, gains, delays[-1]
+
+
+@dataclass(frozen=True)
+class HalfCarMonteCarlo:
+    """Monte Carlo RMS estimates of the half car, with standard errors.
+
+    Attributes
+    ----------
+    rms : HalfCarRMS
+        The estimates.
+    standard_error : dict
+        Output -> standard error (same units), from the spread of the replicates.
+    duration, dt : float
+        [s]; dt divides the delay τ exactly.
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> mc = half_car_monte_carlo(isd.HalfCar("passive", "passive"), duration=20.0, seed=1,
+    ...                           n_replicates=4)
+    >>> sorted(mc.standard_error)[:1]
+    ['front_body_acceleration']
+    """
+
+    rms: object
+    standard_error: dict
+    duration: float
+    dt: float
+
+    def z_scores(self, reference):
+        """(estimate - reference) / standard error per output, against a :class:`HalfCarRMS`."""
+        return {k: (getattr(self.rms, k) - getattr(reference, k)) / self.standard_error[k]
+                for k in self.standard_error}
+
+
+def half_car_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_per_delay=130,
+                         seed=None, n_replicates=20):
+    """Exact random-road simulation of the half car, the rear road the front one delayed.
+
+    The model of :func:`half_car_h2` realized once, driven by the front road's noise; the
+    rear wheel sees the same realization τ later, so every output is y(t) = C_f x(t) +
+    C_r x(t - τ), sampled at dt = τ / `steps_per_delay` (exact at the samples: the Van Loan
+    recursion of :func:`isd_control.numerics.timedomain.stream_outputs`).
+
+    Parameters
+    ----------
+    car : HalfCar
+    params : mapping, optional
+    road : RoadModel, optional
+    duration : float
+        Per replicate [s].
+    steps_per_delay : int
+        Samples per delay τ.
+    seed : int, optional
+    n_replicates : int
+
+    Returns
+    -------
+    HalfCarMonteCarlo
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> mc = half_car_monte_carlo(isd.HalfCar("series", "series"), duration=30.0, seed=2,
+    ...                           n_replicates=5)
+    >>> round(mc.dt * 130, 6) == round(mc.rms.delay, 6)      # dt divides the delay
+    True
+    """
+    _check_vehicle(car)
+    if len(car.road_inputs) != 2:
+        raise ParameterError("car", car, "the delayed Monte Carlo takes two road inputs")
+    road = _stationary_road(road)
+    m = check_count("steps_per_delay", steps_per_delay, 1, 10**6)
+    reps = check_count("n_replicates", n_replicates, 2)
+    seed = check_seed("seed", seed)
+    resolved = car.resolve(params)
+    tau = car.road_delays(resolved, road.v)[1]
+    duration = check_number("duration", duration, low=0.0, unit="s")
+    den, (nf, nr) = car.model(resolved, road)
+    n = len(den)
+    rows = [np.concatenate([np.zeros(max(0, n - len(x))), x]) for x in nf + nr]
+    A, B, C, D = simo_statespace(den, rows)
+    dt = tau / m
+    check_samples(duration, dt, reps)
+    n_t = int(duration / dt) + 1 + m
+    k = len(car.outputs)
+    sums = np.zeros((k, reps))
+    prev = [np.empty((k, 0, reps))]          # the last m samples of the rear rows
+
+    def accumulate(start, y):                # y: (2k, L, reps) at samples start .. start+L-1
+        yf, yr = y[:k], y[k:]
+        R = np.concatenate([prev[0], yr], axis=1)        # samples start - p .. start + L - 1
+        p, L = prev[0].shape[1], y.shape[1]
+        j0 = max(start, m)                               # a full delay behind the sample
+        if j0 < start + L:
+            lo = j0 - m - (start - p)
+            sig = yf[:, j0 - start:] + R[:, lo:lo + (start + L - j0)]
+            sums[...] += np.einsum("omr,omr->or", sig, sig)
+        prev[0] = R[:, -m:]
+
+    stream_outputs(A, B, C, dt, n_t, reps, seed, accumulate)
+    ms_rep = sums / (n_t - m)
+    est = np.sqrt(ms_rep.mean(axis=1))
+    se = ms_rep.std(axis=1, ddof=1) / np.sqrt(reps) / (2 * est)
+    rms = car.result_type(*[float(x) for x in est], delay=float(tau), method="monte carlo")
+    return HalfCarMonteCarlo(rms, dict(zip(car.outputs, map(float, se))), duration, dt)

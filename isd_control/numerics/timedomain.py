@@ -1,0 +1,568 @@
+"""Time domain: exact random-road simulation, time responses and Monte Carlo RMS.
+
+The car (any layout) driven by the shaping-filter road is a linear system
+driven by white noise. :func:`simulate` stacks the road filter and the
+displacement-input state spaces of several designs into one system driven by
+the *same* noise, and samples it exactly: x[k+1] = Φ x[k] + η[k] with
+Φ = exp(A dt) and η ~ N(0, Q_d), Q_d = ∫₀^dt e^{Aτ} B Bᵀ e^{Aᵀτ} dτ (Van Loan's
+method), started from the stationary distribution. Every design therefore
+sees the same road realization, and the samples are exact in distribution at
+any step dt; no zero-order hold or Euler step on white noise is involved.
+
+For a road profile given as samples, :func:`road_response` computes the
+response to the piecewise-linear road through them (first-order hold, exact
+for that input).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from ..models.comfort import check_weighting
+from ..errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_finite,
+                    check_memory, check_number, check_seed)
+from ..models.layouts import as_car, design_list
+from ..models.quarter_car import OUTPUTS, RMSResult
+from ..models.road import RoadModel
+
+__all__ = ["Simulation", "simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS",
+           "stream_outputs", "STREAM_CHUNK", "STREAM_OVERLAP", "MAX_SAMPLES", "check_samples"]
+
+#: Most time steps x replicates one simulation or Monte Carlo run takes (about 10^10 steps
+#: of a quarter car take hours); beyond it a run is refused before it starts.
+MAX_SAMPLES = 10**10
+
+
+def check_samples(duration, dt, n_replicates):
+    """Refuse a run of more than :data:`MAX_SAMPLES` samples, naming ``duration``.
+
+    Examples
+    --------
+    >>> check_samples(200.0, 0.01, 20)
+    400020
+    """
+    n = (duration / dt + 1.0) * n_replicates
+    if not n <= MAX_SAMPLES:
+        raise ParameterError("duration", duration, f"with dt = {dt:g} s and {n_replicates} "
+                             f"replicates needs {n:.3g} samples, more than MAX_SAMPLES = "
+                             f"{MAX_SAMPLES:.0e}; shorten it, raise dt or run fewer replicates")
+    return int(n)
+
+_DEFAULT_ROAD = RoadModel()
+
+
+def _joint_system(designs, road, weighting=None):
+    """Road filter and all designs in one state space driven by the road noise w."""
+    a, q = road.pole, road.noise_gain
+    if a <= 0:
+        raise ParameterError("road", road, "needs cutoff > 0 (a stationary road) to simulate")
+    blocks = []
+    for label, layout, params in designs:
+        car = as_car(layout)
+        A, B, C, D = car.statespace_matrices(car.resolve(params, scalar=True),
+                                             input="displacement", weighting=weighting)
+        blocks.append((A, B, C, D))
+    n = 1 + sum(b[0].shape[0] for b in blocks)
+    A_j = np.zeros((n, n))
+    A_j[0, 0] = -a
+    B_j = np.zeros((n, 1))
+    B_j[0, 0] = q
+    C_j = np.zeros((3 * len(blocks), n))
+    i = 1
+    for d, (A, B, C, D) in enumerate(blocks):
+        m = A.shape[0]
+        A_j[i:i + m, i:i + m] = A
+        A_j[i:i + m, 0] = B[:, 0]
+        C_j[3 * d:3 * d + 3, i:i + m] = C
+        C_j[3 * d:3 * d + 3, 0] = D[:, 0]
+        i += m
+    return A_j, B_j, C_j
+
+
+def _discretize(A, B, dt):
+    """Exact transition Φ and noise covariance Q_d (Van Loan, 1978)."""
+    n = A.shape[0]
+    M = np.zeros((2 * n, 2 * n))
+    M[:n, :n] = -A
+    M[:n, n:] = B @ B.T
+    M[n:, n:] = A.T
+    E = scipy.linalg.expm(M * dt)
+    Phi = E[n:, n:].T
+    Qd = Phi @ E[:n, n:]
+    return Phi, 0.5 * (Qd + Qd.T)
+
+
+def _sqrt_psd(Q):
+    lam, V = np.linalg.eigh(Q)
+    return V * np.sqrt(np.clip(lam, 0.0, None))
+
+
+def _check_timing(duration, dt, A, designs):
+    duration = check_number("duration", duration, low=0.0, unit="s")
+    dt = check_number("dt", dt, low=0.0, unit="s")
+    lam = np.linalg.eigvals(A)
+    if np.any(lam.real >= -1e-12 * np.maximum(np.abs(lam), 1.0)):
+        raise ParameterError("params", [d[2] for d in designs], "the car is not asymptotically stable "
+                             "(for example c = 0): its random response has no stationary RMS")
+    tau = 1.0 / np.min(-lam.real)
+    if duration < 5 * tau:
+        raise ParameterError("duration", duration,
+                             f"must be at least 5 time constants of the slowest mode "
+                             f"(5 x {tau:.3g} s = {5 * tau:.3g} s)")
+    if dt > duration / 10:
+        raise ParameterError("dt", dt, f"must be at most duration/10 = {duration / 10:.3g} s")
+    return duration, dt
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """Sampled random-road responses of several designs on one road realization.
+
+    Attributes
+    ----------
+    t : ndarray
+        Sample times [s].
+    zr : ndarray
+        Road displacement [m], shape ``(n_t,)`` or ``(n_replicates, n_t)``.
+    outputs : dict of str to dict of str to ndarray
+        ``outputs[label][name]``: body acceleration [m/s²], suspension working
+        space [m], dynamic tire load [N], shaped like `zr`.
+
+    Examples
+    --------
+    >>> sim = simulate(["passive"], duration=5.0, dt=0.01, seed=0, n_replicates=3)
+    >>> sim.zr.shape, sim.labels
+    ((3, 501), ['passive'])
+    """
+
+    t: np.ndarray
+    zr: np.ndarray
+    outputs: dict
+
+    @property
+    def labels(self):
+        """list of str: the design labels, in order."""
+        return list(self.outputs)
+
+
+def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replicates=None,
+             outputs=None, decimate=1, weighting=None):
+    """Exact simulation of several designs on the same random road.
+
+    Parameters
+    ----------
+    designs : sequence
+        Layout names, or ``(label, layout[, params])`` tuples.
+    road : RoadModel, optional
+        Default ISO 8608 class C at 20 m/s.
+    duration : float
+        Length of each record [s]; at least five time constants of the slowest mode.
+    dt : float
+        Sample interval [s] (any value is exact at the sample times).
+    seed : int or numpy.random.Generator, optional
+        Passed to :func:`numpy.random.default_rng`.
+    n_replicates : int, optional
+        Independent realizations along a leading axis.
+    outputs : sequence of str, optional
+        Which of :data:`isd_control.OUTPUTS` to keep (default all); the others are
+        not stored.
+    decimate : int
+        Keep every `decimate`-th sample (the simulation still steps at `dt`).
+    weighting : {None, "Wk", "Wd", "We"}
+        ISO 2631-1 frequency weighting of the body acceleration
+        (:func:`isd_control.weighting_filter`), appended to the model exactly.
+
+    Returns
+    -------
+    Simulation
+
+    Examples
+    --------
+    >>> sim = simulate(["passive", "series"], duration=5.0, seed=1)
+    >>> sim.labels, sim.outputs["series"]["body_acceleration"].shape
+    (['passive', 'series'], (1001,))
+    >>> simulate(["passive"], duration=5.0, seed=1, outputs=["dynamic_tire_load"],
+    ...          decimate=10).outputs["passive"]["dynamic_tire_load"].shape
+    (101,)
+    """
+    designs = design_list(designs)
+    road = road if road is not None else _DEFAULT_ROAD
+    if not isinstance(road, RoadModel):
+        raise ParameterTypeError("road", road, "must be a RoadModel")
+    if outputs is not None and (isinstance(outputs, str) or
+                                not isinstance(outputs, (list, tuple)) or not outputs):
+        raise ParameterTypeError("outputs", outputs, "must be a non-empty list of names from "
+                                 f"{', '.join(OUTPUTS)}")
+    keep = list(OUTPUTS) if outputs is None else list(outputs)
+    for name in keep:
+        check_choice("outputs", name, OUTPUTS)
+    decimate = check_count("decimate", decimate, 1, 10**9)
+    A, B, C = _joint_system(designs, road, check_weighting(weighting))
+    duration, dt = _check_timing(duration, dt, A, designs)
+    seed = check_seed("seed", seed)
+    if n_replicates is not None:
+        n_replicates = check_count("n_replicates", n_replicates, 1)
+    reps = 1 if n_replicates is None else n_replicates
+    check_samples(duration, dt, reps)
+    n_t = int(np.floor(duration / dt + 1e-9)) + 1
+    # the rows to compute: the road, then the kept outputs of every design
+    rows = [np.eye(1, A.shape[0])[0]] + [C[3 * d + OUTPUTS.index(name)]
+                                         for d in range(len(designs)) for name in keep]
+    n_keep = (n_t - 1) // decimate + 1
+    check_memory("duration", duration, 8 * len(rows) * reps * n_keep,
+                 f"{n_keep:,} samples x {reps} replicates x {len(rows)} records; shorten it, "
+                 "raise dt or decimate, keep fewer outputs, or use monte_carlo_rms (streamed)")
+    records = np.empty((len(rows), reps, n_keep))
+
+    def store(start, y):                      # y: (rows, m, reps) at steps start..start+m-1
+        first = -start % decimate
+        idx = np.arange(first, y.shape[1], decimate)
+        at = (start + first) // decimate
+        records[:, :, at:at + idx.size] = np.transpose(y[:, idx], (0, 2, 1))
+
+    stream_outputs(A, B, np.array(rows), dt, n_t, reps, seed, store)
+    if n_replicates is None:
+        records = records[:, 0]
+    out = {}
+    for d, (label, _, _) in enumerate(designs):
+        out[label] = {name: records[1 + d * len(keep) + i] for i, name in enumerate(keep)}
+    return Simulation(np.arange(n_keep) * dt * decimate, records[0], out)
+
+
+#: Samples drawn per chunk of the streaming simulation (states x replicates x steps).
+STREAM_CHUNK = 1 << 19
+#: Whether the streaming simulation filters on a second thread while it draws (the same
+#: results either way; see :func:`stream_outputs`).
+STREAM_OVERLAP = True
+
+
+def stream_outputs(A, B, C, dt, n_t, reps, seed, consume, *, chunk=None, overlap=None):
+    """Sample y = C x of dx = A x dt + B dW exactly at n_t steps of dt, chunk by chunk.
+
+    The exact discretization x[k+1] = Φ x[k] + L ε[k] (Van Loan; L Lᵀ = Q_d), started from
+    the stationary distribution, is run in Φ's eigenbasis: every mode is a scalar
+    first-order recursion, filtered in compiled code (:func:`scipy.signal.lfilter`) with
+    its state carried from chunk to chunk; of a complex-conjugate pair only one mode is
+    filtered. Memory is bounded by the chunk, not the duration. The deviates are drawn
+    time-major (step, replicate, state), so a seed gives the same deviates whatever the
+    chunk size, and results that differ only by rounding. An eigenbasis too
+    ill-conditioned for this (cond(V) > 1e8) falls back to the direct recursion.
+
+    Parameters
+    ----------
+    A, B : ndarray
+        Continuous state space driven by unit-intensity white noise (B one column).
+    C : ndarray
+        Output rows.
+    dt : float
+        Step [s].
+    n_t : int
+        Samples (steps + 1, the first being stationary).
+    reps : int
+        Independent replicates.
+    seed : int, Generator or None
+    consume : callable
+        ``consume(start, y)`` with y of shape (n_outputs, m, reps): samples start..start+m-1.
+    chunk : int, optional
+        Deviates per chunk (default :data:`STREAM_CHUNK`).
+    overlap : bool, optional
+        Draw the next chunk's deviates on the calling thread while a second thread filters
+        the current one (the same numbers in the same order, so the same results; `consume`
+        is always called on the calling thread, in order). False: one thread. Default
+        :data:`STREAM_OVERLAP`.
+
+    Examples
+    --------
+    >>> A, B, C = np.array([[-2.0]]), np.array([[2.0]]), np.array([[1.0]])
+    >>> acc = []
+    >>> stream_outputs(A, B, C, 0.1, 20001, 4, 0, lambda s, y: acc.append((y**2).sum()))
+    >>> round(float(sum(acc)) / (20001 * 4), 1)         # stationary variance 4/(2*2) = 1
+    1.0
+    """
+    import control
+    import scipy.signal
+    n = A.shape[0]
+    Phi, Qd = _discretize(A, B, dt)
+    L = _sqrt_psd(Qd)
+    P = control.lyap(A, B @ B.T)
+    L0 = _sqrt_psd(0.5 * (P + P.T))
+    rng = np.random.default_rng(seed)
+    per_step = max(1, (chunk or STREAM_CHUNK) // (reps * n))
+    x0 = rng.standard_normal((reps, n)) @ L0.T
+    consume(0, (x0 @ C.T).T[:, None, :])
+    lam, V = np.linalg.eig(Phi)
+    modal = np.linalg.cond(V) <= 1e8
+    if modal:
+        scale = np.maximum(np.abs(lam), 1e-300)
+        upper = lam.imag > 1e-12 * scale
+        lower = lam.imag < -1e-12 * scale
+        modal = upper.sum() == lower.sum()
+    if not modal:
+        _stream_direct(Phi, L, C, x0, n_t, reps, n, rng, per_step, consume)
+        return
+    Vinv = np.linalg.inv(V)
+    sel = ~lower                                # real modes and one of each pair
+    lam_s = lam[sel]
+    pair = upper[sel]
+    W = Vinv[sel] @ L                           # mode inputs u = W ε (complex)
+    G = (C @ V[:, sel]) * np.where(pair, 2.0, 1.0)      # y = Re(G z)
+    k = lam_s.size
+    # real forms: mode i takes columns cols[i] of eps @ Wr.T (one for a real mode, re and
+    # im for a pair), and gives y = Σ zr @ Gr over the same columns
+    cols, Wrows, Grows = [], [], []
+    for i in range(k):
+        if pair[i]:
+            cols.append((len(Wrows), len(Wrows) + 1))
+            Wrows += [W[i].real, W[i].imag]
+            Grows += [G[:, i].real, -G[:, i].imag]
+        else:
+            cols.append((len(Wrows),))
+            Wrows.append(W[i].real)
+            Grows.append(G[:, i].real)
+    Wr, Gr = np.array(Wrows), np.array(Grows)
+    z0 = x0 @ Vinv[sel].T                       # (reps, k) complex modal state
+    state = [z0[:, i] if pair[i] else z0[:, i].real.copy() for i in range(k)]
+    poles = [lam_s[i] if pair[i] else lam_s[i].real for i in range(k)]
+    GrT = np.ascontiguousarray(Gr.T)
+
+    def filtered(eps):
+        """The outputs of one chunk of deviates (m*reps, n); carries the modal state on."""
+        m = eps.shape[0] // reps
+        uT = Wr @ eps.T                          # (n, m*reps): one contiguous row per column
+        zT = np.empty_like(uT)
+        for i in range(k):
+            c = cols[i]
+            if pair[i]:
+                ui = np.empty((m, reps), dtype=np.complex128)
+                ui.real = uT[c[0]].reshape(m, reps)
+                ui.imag = uT[c[1]].reshape(m, reps)
+            else:
+                ui = uT[c[0]].reshape(m, reps)
+            zi = scipy.signal.lfilter([1.0], [1.0, -poles[i]], ui, axis=0,
+                                      zi=(poles[i] * state[i])[None, :])[0]
+            state[i] = zi[-1]
+            if pair[i]:
+                zT[c[0]].reshape(m, reps)[...] = zi.real
+                zT[c[1]].reshape(m, reps)[...] = zi.imag
+            else:
+                zT[c[0]].reshape(m, reps)[...] = zi
+        return (GrT @ zT).reshape(-1, m, reps)
+
+    starts = list(range(1, n_t, per_step))
+
+    def draw(start):
+        m = min(per_step, n_t - start)
+        return rng.standard_normal((m, reps, n)).reshape(m * reps, n)
+
+    if not (STREAM_OVERLAP if overlap is None else overlap) or len(starts) < 3:
+        for start in starts:
+            consume(start, filtered(draw(start)))
+        return
+    # Two stages on two threads (numpy's generator and lfilter release the GIL): the
+    # deviates of chunk j+1 are drawn while chunk j is filtered. One worker takes the chunks
+    # in order and the deviates come from the one generator in order: the same numbers.
+    from concurrent.futures import ThreadPoolExecutor
+    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="isd-stream") as worker:
+        pending = worker.submit(filtered, draw(starts[0]))
+        for j in range(1, len(starts) + 1):
+            eps = draw(starts[j]) if j < len(starts) else None
+            y = pending.result()
+            if eps is not None:
+                pending = worker.submit(filtered, eps)
+            consume(starts[j - 1], y)
+
+
+def _stream_direct(Phi, L, C, x0, n_t, reps, n, rng, per_step, consume):
+    """The direct recursion x[k+1] = Φ x[k] + L ε[k], chunk by chunk (the fallback)."""
+    x = x0
+    PhiT = Phi.T
+    start = 1
+    while start < n_t:
+        m = min(per_step, n_t - start)
+        noise = rng.standard_normal((m, reps, n)) @ L.T
+        xs = np.empty((m, reps, n))
+        for j in range(m):
+            x = x @ PhiT + noise[j]
+            xs[j] = x
+        consume(start, np.moveaxis(xs @ C.T, -1, 0))
+        start += m
+
+
+def road_response(layout, params, t, zr):
+    """Response of one design to a road profile given as samples.
+
+    The road between samples is taken as linear (first-order hold), for which
+    the discretization is exact; the car starts at rest on the first sample.
+
+    Parameters
+    ----------
+    layout : str, Network or QuarterCar
+    params : mapping or None
+    t : array_like
+        Equally spaced sample times [s].
+    zr : array_like
+        Road displacement [m] at `t`.
+
+    Returns
+    -------
+    dict of str to ndarray
+        Body acceleration [m/s²], suspension working space [m], dynamic tire
+        load [N] at `t`.
+
+    Examples
+    --------
+    >>> t = np.linspace(0, 2, 201)
+    >>> y = road_response("passive", None, t, 0.01 * (t > 0.5))   # a 1 cm step
+    >>> bool(abs(y["suspension_working_space"][-1]) < 1e-3)
+    True
+    """
+    import control
+    t = check_finite("t", t)
+    zr = check_finite("zr", zr)
+    if np.ndim(t) != 1 or np.shape(zr) != np.shape(t) or len(t) < 2:
+        raise ParameterError("zr", np.shape(zr), f"must be 1-D and match t ({np.shape(t)})")
+    dts = np.diff(t)
+    if np.any(dts <= 0) or np.ptp(dts) > 1e-9 * max(dts[0], 1e-300) * len(t):
+        raise ParameterError("t", t, "must be strictly increasing and equally spaced")
+    car = as_car(layout)
+    sys = car.system(params, input="displacement")
+    dsys = control.c2d(sys, float(dts.mean()), method="foh")
+    x0 = _static_state(sys, float(zr[0]))
+    resp = control.forced_response(dsys, U=zr, X0=x0)
+    y = np.atleast_2d(resp.outputs)
+    return {name: y[i] for i, name in enumerate(OUTPUTS)}
+
+
+def _static_state(sys, z0):
+    """Equilibrium state for a constant road height z0 (the car at rest on it)."""
+    A, B = sys.A, sys.B
+    try:
+        return np.linalg.solve(A, -B[:, 0] * z0)
+    except np.linalg.LinAlgError:
+        return np.zeros(A.shape[0])
+
+
+@dataclass(frozen=True)
+class MonteCarloRMS:
+    """Monte Carlo RMS estimates with their standard errors.
+
+    Attributes
+    ----------
+    body_acceleration, suspension_working_space, dynamic_tire_load : float
+        RMS estimates [m/s², m, N], as in :class:`isd_control.RMSResult`.
+    standard_error : RMSResult
+        Standard error of each estimate (same units), from the spread of the
+        independent replicates.
+    duration : float
+        Simulated time per replicate [s].
+    n_replicates : int
+        Independent replicates.
+    layout : str
+        Name of the layout simulated.
+    weighting : str or None
+        The ISO 2631-1 weighting carried by `body_acceleration`, or None.
+
+    Examples
+    --------
+    >>> from isd_control import h2_rms
+    >>> mc = monte_carlo_rms("series", duration=50.0, seed=2, n_replicates=5)
+    >>> bool(abs(mc.z_scores(h2_rms("series"))).max() < 5), mc.n_replicates
+    (True, 5)
+    """
+
+    body_acceleration: float
+    suspension_working_space: float
+    dynamic_tire_load: float
+    standard_error: RMSResult
+    duration: float
+    n_replicates: int
+    layout: str = ""
+    weighting: object = None
+
+    def as_dict(self):
+        """The three RMS estimates keyed by :data:`isd_control.OUTPUTS`."""
+        return {name: getattr(self, name) for name in OUTPUTS}
+
+    def as_array(self):
+        """The three RMS estimates as an array."""
+        return np.array([getattr(self, n) for n in OUTPUTS])
+
+    def z_scores(self, reference):
+        """(estimate - reference) / standard error, per response.
+
+        Parameters
+        ----------
+        reference : RMSResult
+            For example :func:`isd_control.h2_rms` of the same design.
+        """
+        return (self.as_array() - reference.as_array()) / self.standard_error.as_array()
+
+
+def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, seed=None,
+                    n_replicates=20, weighting=None):
+    """RMS responses estimated by simulation, with standard errors.
+
+    The estimate of each RMS is the square root of the mean square over all
+    samples of `n_replicates` independent records (vectorized), each started
+    in the stationary distribution; its standard error comes from the spread
+    of the replicates' mean squares (delta method).
+
+    Parameters
+    ----------
+    layout : str, Network or QuarterCar
+    params : mapping, optional
+        Scalar parameters.
+    road : RoadModel, optional
+    duration : float
+        Simulated time per replicate [s].
+    dt : float
+        Sample interval [s].
+    seed : int or numpy.random.Generator, optional
+        The same seed gives the same result.
+    n_replicates : int
+        Number of independent replicates (>= 2).
+    weighting : {None, "Wk", "Wd", "We"}
+        ISO 2631-1 frequency weighting of the body acceleration
+        (:func:`isd_control.weighting_filter`), appended to the model exactly.
+
+    Returns
+    -------
+    MonteCarloRMS
+
+    Examples
+    --------
+    >>> from isd_control import h2_rms
+    >>> mc = monte_carlo_rms("passive", duration=100.0, seed=0)
+    >>> ref = h2_rms("passive")
+    >>> bool(abs(mc.body_acceleration / ref.body_acceleration - 1) < 0.05)
+    True
+    """
+    n_replicates = check_count("n_replicates", n_replicates, 2)
+    car = as_car(layout)
+    road = road if road is not None else _DEFAULT_ROAD
+    if not isinstance(road, RoadModel):
+        raise ParameterTypeError("road", road, "must be a RoadModel")
+    designs = [(car.name, car, params)]
+    A, B, C = _joint_system(designs, road, check_weighting(weighting))
+    duration, dt = _check_timing(duration, dt, A, designs)
+    seed = check_seed("seed", seed)
+    check_samples(duration, dt, n_replicates)
+    n_t = int(np.floor(duration / dt + 1e-9)) + 1
+    sums = np.zeros((n_replicates, len(OUTPUTS)))
+
+    def accumulate(start, y):                 # only the mean squares are kept
+        sums[...] += np.einsum("omr,omr->ro", y, y)
+
+    stream_outputs(A, B, C, dt, n_t, n_replicates, seed, accumulate)
+    ms_rep = sums / n_t                       # mean square per replicate and output
+    est, se = [], []
+    for i in range(len(OUTPUTS)):
+        ms = ms_rep[:, i]
+        rms = float(np.sqrt(ms.mean()))
+        est.append(rms)
+        se.append(float(ms.std(ddof=1) / np.sqrt(n_replicates) / (2 * rms)))
+    return MonteCarloRMS(*est, standard_error=RMSResult(*se, layout=car.name, method="monte carlo",
+                                                        weighting=weighting),
+                         duration=float(duration), n_replicates=n_replicates, layout=car.name,
+                         weighting=weighting)
