@@ -23,7 +23,8 @@ import numpy as np
 
 from ._io import nearest_existing
 from ._version import __version__
-from .errors import ParameterError, ParameterTypeError, check_path
+from .errors import (ParameterError, ParameterTypeError, check_count, check_path, check_positive,
+                     check_seed)
 from .models.road import ISO8608_CLASSES, ROAD_GAINS, RoadModel
 
 __all__ = ["main", "build_parser", "to_json"]
@@ -464,34 +465,26 @@ def _objective(text):
     return text
 
 
-def _count(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"invalid value {text!r}: an integer >= 0")
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"invalid value {value}: an integer >= 0")
-    return value
+def _typed(parse, check):
+    """An argparse type: `parse` the text, then the library's own check (:mod:`isd_control.errors`),
+    so the command line allows exactly what the functions do; a refusal becomes argparse's
+    one-line error naming the option, with the check's own words."""
+    def convert(text):
+        try:
+            value = parse(text)
+        except ValueError:
+            value = text                        # the check names what is allowed
+        try:
+            return check(value)
+        except (ParameterError, ParameterTypeError) as err:
+            raise argparse.ArgumentTypeError(f"invalid value {text!r}: {err.allowed}")
+    return convert
 
 
-def _seed(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"invalid seed {text!r}: an integer in [0, 2**32)")
-    if not 0 <= value < 2**32:
-        raise argparse.ArgumentTypeError(f"invalid seed {value}: an integer in [0, 2**32)")
-    return value
-
-
-def _positive_int(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"invalid value {text!r}: a positive integer")
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"invalid value {value}: a positive integer")
-    return value
+_count = _typed(int, lambda v: check_count("count", v, 0))
+_positive_int = _typed(int, lambda v: check_count("count", v, 1))
+_seed = _typed(int, lambda v: check_seed("seed", v, generator=False))
+_positive_float = _typed(float, lambda v: check_positive("value", v))
 
 
 def _add_weighting(p, what="report"):
@@ -504,16 +497,6 @@ def _add_method(p):
     p.add_argument("--method", default="fast", choices=("fast", "control", "exact"),
                    help="fast: batched polynomial path, checked; control: python-control state "
                         "space and Lyapunov; exact: 60-digit reference (default fast)")
-
-
-def _positive_float(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"invalid value {text!r}: a positive number")
-    if not 0.0 < value < math.inf:
-        raise argparse.ArgumentTypeError(f"invalid value {text!r}: a positive finite number")
-    return value
 
 
 def build_parser():

@@ -20,6 +20,7 @@ from the atlas seed and its name).
 """
 
 from dataclasses import dataclass, field, replace
+from typing import NamedTuple
 import time
 import warnings
 import zlib
@@ -33,12 +34,14 @@ from ..errors import (AccuracyWarning, ParameterError, ParameterTypeError, check
 from ..numerics.h2 import h2_rms
 from ..models.inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from ..numerics.loads import FLYWHEEL_QUANTITIES
-from .objective import Goal, UnifiedObjective, equivalent_geometries, passive_reference
+from .objective import (Goal, UnifiedObjective, equivalent_geometries, parse_limit,
+                        passive_reference)
 from ..paper_data import PAPER_BOUNDS
 from ..models.quarter_car import OUTPUTS
 from ..models.structures import OPEN, SHORT, Structure, compact_name, enumerate_networks, reduce_tree
 
-__all__ = ["atlas", "Atlas", "AtlasEntry", "optimize_structure", "DEFAULT_ATLAS_BOUNDS",
+__all__ = ["atlas", "Atlas", "AtlasEntry", "AtlasSettings", "AtBound", "optimize_structure",
+           "DEFAULT_ATLAS_BOUNDS",
            "AT_BOUND", "SAME_J", "SAME_RMS", "SAME_ADMITTANCE", "MAX_ATLAS_ELEMENTS"]
 
 #: Largest `max_elements` of :func:`atlas`: 1,889 structures, each optimized and certified
@@ -59,6 +62,62 @@ SAME_J, SAME_RMS = 1e-7, 1e-5
 #: ... and the strut admittances agree to SAME_ADMITTANCE (relative, 0.5-50 Hz).
 SAME_ADMITTANCE = 1e-3
 _GRID_HZ = np.geomspace(0.5, 50.0, 40)
+
+
+class AtBound(NamedTuple):
+    """A parameter of an optimum at a bound of its range (formatted only when shown:
+    ``"c = 0"``, ``"k1 = upper"``)."""
+
+    name: str
+    #: ``"0"`` (a zero lower bound: the element removed), ``"lower"`` or ``"upper"``.
+    bound: str
+
+    def __str__(self):
+        return f"{self.name} = {self.bound}"
+
+
+@dataclass(frozen=True)
+class AtlasSettings:
+    """What every structure of an atlas is optimized with (one task's arguments).
+
+    Attributes
+    ----------
+    objective : str or mapping or None
+        The goal (:class:`isd_control.optimization.objective.Goal`).
+    bounds : mapping or None
+        Ranges by kind (:data:`DEFAULT_ATLAS_BOUNDS`).
+    params : dict
+        Fixed vehicle (and flywheel) parameters.
+    road : RoadModel or None
+    seed : int
+    pop_size, stall_generations : int
+        Of the differential evolution.
+    weighting : str or None
+    limits : tuple of (LoadKey, float)
+        The load limits, parsed once (:func:`isd_control.optimization.objective.parse_limit`).
+    """
+
+    objective: object = None
+    bounds: object = None
+    params: dict = field(default_factory=dict)
+    road: object = None
+    seed: int = 0
+    pop_size: int = 40
+    stall_generations: int = 50
+    weighting: object = None
+    limits: tuple = ()
+
+    @classmethod
+    def of(cls, *, limits=None, params=None, **kw):
+        """Settings from the keywords of :func:`optimize_structure` (limits parsed)."""
+        parsed = tuple((parse_limit(k), v) for k, v in check_mapping("limits", limits).items())
+        return cls(params=dict(check_mapping("params", params)), limits=parsed, **kw)
+
+    def limits_for(self, names, n_inerters):
+        """The limits that apply to a strut with these element names: its elements' (and
+        the main spring's), and the flywheel's where it has exactly one inerter."""
+        return {key: v for key, v in self.limits
+                if key.element in names or (not key.element and n_inerters == 1)}
 
 
 @dataclass(frozen=True)
@@ -96,8 +155,8 @@ class AtlasEntry:
         ``"control"`` (python-control state space and Lyapunov solution) or, where
         python-control cannot solve the design (a zero element leaving an undamped or
         unexcited mode), ``"exact"`` (60-digit arithmetic).
-    at_bounds : tuple of str
-        Parameters at a bound, as ``"c = 0"`` or ``"k1 = upper"``.
+    at_bounds : tuple of AtBound
+        Parameters at a bound (shown as ``"c = 0"`` or ``"k1 = upper"``).
     reduces_to : str
         Name of the smaller structure the optimum reduces to, ``"k"`` (X open) or
         ``""``; see :attr:`reduction`.
@@ -155,7 +214,8 @@ class AtlasEntry:
         row.update({"gap": self.gap, "evaluations": self.evaluations,
                     "wall_time_s": self.wall_time, "control_error": self.control_error,
                     "reference": self.reference,
-                    "at_bounds": "; ".join(self.at_bounds), "reduces_to": self.reduces_to,
+                    "at_bounds": "; ".join(map(str, self.at_bounds)),
+                    "reduces_to": self.reduces_to,
                     "reduction": self.reduction, "group": self.group,
                     "group_leader": self.group_leader, "effective": self.effective})
         return row
@@ -281,38 +341,47 @@ def optimize_structure(structure, *, objective=None, bounds=None, params=None, r
     >>> e.name, e.feasible, round(e.objective, 4)
     ('k ∥ (b — c)', True, 2.7884)
     """
+    settings = AtlasSettings.of(objective=objective, bounds=bounds, params=params, road=road,
+                                seed=seed, pop_size=pop_size,
+                                stall_generations=stall_generations, weighting=weighting,
+                                limits=limits)
+    return _task(structure, settings)
+
+
+def _task(structure, settings):
+    """One structure of an atlas with one BLAS thread (a task, on Dask too)."""
     from threadpoolctl import threadpool_limits
     # one BLAS thread, as on a Dask worker of one thread: a threaded BLAS rounds some small
     # products differently, and the atlas must be the same to the last bit everywhere
     with threadpool_limits(limits=1, user_api="blas"):
-        return _optimize_structure(structure, objective, bounds, params, road, seed, pop_size,
-                                   stall_generations, weighting, limits)
+        return _optimize_structure(structure, settings)
 
 
-def _optimize_structure(structure, objective, bounds, params, road, seed, pop_size,
-                        stall_generations, weighting, limits):
+def _optimize_structure(structure, settings):
     from .ga import optimize
     t0 = time.perf_counter()
-    params = dict(params or {})
-    rng = _bounds(bounds, params)
+    objective, road, weighting = settings.objective, settings.road, settings.weighting
+    params = dict(settings.params)
+    rng = _bounds(settings.bounds, params)
     car = structure.car()
     kinds = structure.kinds
     variables = {p: rng[k] for p, k in kinds.items()}
     # the limits that apply: elements this structure has (flywheel ones need its inerter)
-    limits = {q: v for q, v in (limits or {}).items()
-              if (str(q).rpartition(".")[0] in structure.parameters + ("k",))
-              or (not str(q).rpartition(".")[0] and len(structure.inerters) == 1)}
-    if limits and any(str(q).rpartition(".")[2] in FLYWHEEL_QUANTITIES for q in limits):
+    limits = settings.limits_for(structure.parameters + ("k",), len(structure.inerters))
+    if any(key.quantity in FLYWHEEL_QUANTITIES for key in limits):
         for b in structure.inerters:              # the flywheel needs the geometry itself
             e_key, p_key = car.geometry[b][:2]
             del variables[b]
             variables[e_key] = rng.get("e", DEFAULT_ATLAS_BOUNDS["e"])
             variables[p_key] = rng.get("p", DEFAULT_ATLAS_BOUNDS["p"])
     if "c" not in kinds.values():
-        return _lossless(structure, car, variables, params, road, weighting, t0)
+        lossless = _lossless(structure, car, variables, params, road, weighting, t0)
+        if lossless is not None:
+            return lossless
     res = optimize(car, params=params, road=road, variables=variables, objective=objective,
-                   algorithm="de", seed=_structure_seed(seed, structure.name), pop_size=pop_size,
-                   stall_generations=stall_generations, weighting=weighting, limits=limits)
+                   algorithm="de", seed=_structure_seed(settings.seed, structure.name),
+                   pop_size=settings.pop_size, stall_generations=settings.stall_generations,
+                   weighting=weighting, limits=limits)
     cert = res.certificate
     if cert.objective <= res.objective:
         design, J = dict(cert.params), cert.objective
@@ -320,7 +389,8 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
         design, J = dict(res.params), res.objective
     full = {**params, **design}
     rms = h2_rms(car, full, road, weighting=weighting)
-    goal = UnifiedObjective(car, params, None, road, None, variables, objective, weighting, limits)
+    goal = UnifiedObjective(car, params, road=road, variables=variables, goal=objective,
+                            weighting=weighting, limits=limits)
     judged = goal.assess(params=design)
     ratios = judged.ratios
     fast = rms.as_array()
@@ -341,9 +411,9 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
     for v, z, zlo, zhi in zip(space.variables, Z, *space.internal_bounds):
         span = zhi - zlo
         if span > 0 and z - zlo <= AT_BOUND * span:
-            at.append(f"{v.name} = {'0' if v.lower == 0 else 'lower'}")
+            at.append(AtBound(v.name, "0" if v.lower == 0 else "lower"))
         elif span > 0 and zhi - z <= AT_BOUND * span:
-            at.append(f"{v.name} = upper")
+            at.append(AtBound(v.name, "upper"))
     geometry = {}
     m = params.get("m", FLYWHEEL_MASS)
     r = params.get("r", FLYWHEEL_RADIUS)
@@ -361,12 +431,14 @@ def _optimize_structure(structure, objective, bounds, params, road, seed, pop_si
 
 def _lossless(structure, car, variables, params, road, weighting, t0):
     """A strut without a damper: the car has no dissipation at all (the tire is undamped),
-    so every RMS value is unbounded whatever the parameters; checked at the range centres."""
+    so every RMS value is unbounded whatever the parameters. Evaluated at the range centres:
+    the entry that says so, or None where a value is finite there (then the structure is
+    optimized like any other, and the values decide)."""
     design = {p: float(np.sqrt(lo * hi)) if lo > 0 else 0.5 * (lo + hi)
               for p, (lo, hi) in variables.items()}
     rms = h2_rms(car, {**params, **design}, road, weighting=weighting)
     if not np.all(np.isposinf(rms.as_array())):
-        raise AssertionError(f"{structure.name}: a lossless car with finite RMS values")
+        return None
     inf = float("inf")
     return AtlasEntry(structure, structure.name, structure.n_elements, design,
                       {b: np.empty((0, 2)) for b in structure.inerters}, inf, rms.as_dict(),
@@ -380,10 +452,10 @@ def _reduction(entry, J_of):
     replace, why = {}, []
     kinds = entry.structure.kinds
     for i, p in enumerate(entry.structure.parameters):
-        if f"{p} = 0" in entry.at_bounds and kinds[p] in ("c", "b"):
+        if AtBound(p, "0") in entry.at_bounds and kinds[p] in ("c", "b"):
             replace[i] = OPEN
             why.append(f"{p} = 0 (open, exact)")
-        elif f"{p} = upper" in entry.at_bounds and kinds[p] == "k":
+        elif AtBound(p, "upper") in entry.at_bounds and kinds[p] == "k":
             replace[i] = SHORT
             why.append(f"{p} at its upper bound (nearly rigid)")
     if not replace:
@@ -499,19 +571,19 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
     rng = _bounds(bounds, params)
     structures = [s for n in range(1, max_elements + 1)
                   for s in enumerate_networks(n, max_inerters=max_inerters)]
-    kw = dict(objective=objective, bounds=bounds, params=params, road=road, seed=seed,
-              weighting=weighting, limits=limits)
+    settings = AtlasSettings.of(objective=objective, bounds=bounds, params=params, road=road,
+                                seed=seed, weighting=weighting, limits=limits)
     bar = Progress(progress, "atlas")
     t0 = time.perf_counter()
     results = [None] * len(structures)
     if client is None:
         for i, s in enumerate(structures):
-            results[i] = optimize_structure(s, **kw)
+            results[i] = _task(s, settings)
             bar.update(f"{i + 1}/{len(structures)} structures, last {s.name}, "
                        f"{bar.elapsed:.1f} s", final=i + 1 == len(structures))
     else:
         from dask.distributed import as_completed
-        futures = client.map(optimize_structure, structures, pure=False, **kw)
+        futures = client.map(_task, structures, settings=settings, pure=False)
         index = {f.key: i for i, f in enumerate(futures)}
         for done, fut in enumerate(as_completed(futures), 1):
             results[index[fut.key]] = fut.result()
@@ -531,18 +603,18 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
             results[i] = replace(results[i], group=g_id, group_leader=lead)
     ranked = tuple(sorted(results, key=lambda e: (e.objective, e.n_elements, e.name)))
     passive = passive_reference(params, road, weighting).as_dict()
-    settings = {"max_elements": max_elements, "max_inerters": max_inerters,
+    shown = {"max_elements": max_elements, "max_inerters": max_inerters,
                 "objective": Goal.parse(objective).label, "weighting": weighting,
                 "limits": dict(limits or {}),
                 "bounds": {k: list(v) for k, v in rng.items()},
                 "seed": seed, "structures": len(structures),
                 "wall_time_s": time.perf_counter() - t0,
                 "workers": 1 if client is None else len(client.scheduler_info()["workers"])}
-    return Atlas(ranked, settings, passive, _paper_route(objective, bounds, rng, params, road,
-                                                         weighting, limits))
+    return Atlas(ranked, shown, passive, _paper_route(objective, bounds, rng, params, road,
+                                                      weighting, settings.limits))
 
 
-def _paper_route(objective, bounds, rng, params, road, weighting=None, limits=None):
+def _paper_route(objective, bounds, rng, params, road, weighting=None, limits=()):
     """The paper's two layouts through the paper-layout optimizer and its certificate."""
     from .certificate import certify
     out = {}
@@ -553,14 +625,12 @@ def _paper_route(objective, bounds, rng, params, road, weighting=None, limits=No
             variables = {"e": rng["e"], "c": rng["c"], "p": rng["p"]}
         from ..models.layouts import get_layout
         names = get_layout(layout).strut.symbols
-        apply = {q: v for q, v in (limits or {}).items()
-                 if str(q).rpartition(".")[0] in names + ("",)}
-        if any(str(q).rpartition(".")[2] in FLYWHEEL_QUANTITIES for q in apply) and \
-                "b" in variables:
+        apply = {key: v for key, v in limits if key.element in names + ("",)}
+        if any(key.quantity in FLYWHEEL_QUANTITIES for key in apply) and "b" in variables:
             del variables["b"]
             variables.update(e=rng.get("e", DEFAULT_ATLAS_BOUNDS["e"]),
                              p=rng.get("p", DEFAULT_ATLAS_BOUNDS["p"]))
-        cert = certify(UnifiedObjective(layout, params, None, road, None, variables, objective,
-                                        weighting, apply))
+        cert = certify(UnifiedObjective(layout, params, road=road, variables=variables,
+                                        goal=objective, weighting=weighting, limits=apply))
         out[layout] = {"J": cert.objective, "feasible": cert.feasible, "params": cert.params}
     return out

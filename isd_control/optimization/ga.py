@@ -333,8 +333,9 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
     seed = check_seed("seed", seed, generator=False)
     tol = check_number("tol", tol, low=0.0, low_open=False)
     algorithm = check_choice("algorithm", algorithm, ALGORITHMS)
-    goal = UnifiedObjective(layout, check_mapping("params", params), None, road, bounds, variables, objective,
-                            weighting, limits)
+    goal = UnifiedObjective(layout, check_mapping("params", params), road=road, bounds=bounds,
+                            variables=variables, goal=objective, weighting=weighting,
+                            limits=limits)
     name = goal.layout.name
     bar = Progress(progress, f"{algorithm.upper()} {name}")
     hist = BestHistory()

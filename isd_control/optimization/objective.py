@@ -16,6 +16,7 @@ are the same car, so an optimum is a curve in the (e, p) plane
 
 from dataclasses import dataclass, field
 import numbers
+from typing import NamedTuple
 
 import numpy as np
 
@@ -28,8 +29,39 @@ from ..models.layouts import as_vehicle
 from ..paper_data import PAPER_BOUNDS, PUNISHMENT
 from ..models.quarter_car import OUTPUTS, PASSIVE_DAMPING
 
-__all__ = ["UnifiedObjective", "Goal", "Assessment", "passive_reference", "GOAL_KINDS", "FEASIBILITY_TOL", "equivalent_geometries", "check_bounds",
-           "pymoo_problem", "VARIABLES"]
+__all__ = ["UnifiedObjective", "Goal", "Assessment", "passive_reference", "GOAL_KINDS",
+           "FEASIBILITY_TOL", "equivalent_geometries", "check_bounds", "pymoo_problem", "VARIABLES",
+           "LoadKey", "parse_limit"]
+
+class LoadKey(NamedTuple):
+    """The key of a load limit, parsed: a strut element (its parameter name or index; ""
+    for the flywheel of the one eccentric inerter) and a quantity (``force``,
+    ``velocity``, or a flywheel quantity). Shown as written: ``'c.force'``.
+
+    Examples
+    --------
+    >>> parse_limit("c.force"), parse_limit("flywheel_speed").element
+    ('c.force', '')
+    """
+
+    element: str
+    quantity: str
+
+    def __str__(self):
+        return f"{self.element}.{self.quantity}" if self.element else self.quantity
+
+    def __repr__(self):
+        return repr(str(self))
+
+
+def parse_limit(key):
+    """A load limit's key (``"<element>.<quantity>"``, a bare flywheel quantity, or a
+    :class:`LoadKey`) as a :class:`LoadKey`: the one place the text is split."""
+    if isinstance(key, LoadKey):
+        return key
+    element, _, quantity = str(key).rpartition(".")
+    return LoadKey(element, quantity)
+
 
 #: The design variables of the paper's layouts, in the order of X.
 VARIABLES = ("e", "c", "p")
@@ -407,7 +439,7 @@ class UnifiedObjective:
         for key, limit in limits.items():
             if isinstance(limit, bool) or not isinstance(limit, numbers.Real) or not limit > 0:
                 raise ParameterError(f"limits[{key!r}]", limit, "a limit is a number > 0")
-            element, _, quantity = str(key).rpartition(".")
+            element, quantity = parse_limit(key)
             if not element:
                 ecc = self.layout.eccentric
                 if quantity in FLYWHEEL_QUANTITIES and len(ecc) == 1:

@@ -76,7 +76,7 @@ def pareto_front(layout, *, params=None, bounds=None, road=None, pop_size=100,
     pop_size = check_count("pop_size", pop_size, 4, MAX_POPULATION)
     n_generations = check_count("n_generations", n_generations, 1, 10**6)
     seed = check_seed("seed", seed, generator=False)
-    objective = UnifiedObjective(layout, check_mapping("params", params), None, road, bounds)
+    objective = UnifiedObjective(layout, check_mapping("params", params), road=road, bounds=bounds)
     bar = Progress(progress, f"NSGA-II {objective.layout.name}")
 
     class _Report(Callback):
