@@ -17,35 +17,42 @@ Examples
 
 from ._version import __version__
 from .errors import ParameterError, ParameterTypeError
+# the models
 from .models.network import Damper, Inerter, Network, Parallel, Series, Spring, parallel, series
-from .models.inerter import EccentricInerter, inertance, FLYWHEEL_MASS, FLYWHEEL_RADIUS
+from .models.inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, EccentricInerter, inertance
 from .models.road import ISO8608_CLASSES, ROAD_GAINS, RoadModel
+from .models.comfort import (COMFORT_BANDS, WEIGHTINGS, RecordComfort, VibrationDose,
+                             comfort_reaction, record_comfort, vibration_dose,
+                             weighting_coefficients, weighting_filter)
 from .models.quarter_car import (CAR_KEYS, DEFAULT_VEHICLE, INERTER_KEYS, OUTPUT_UNITS, OUTPUTS,
-                          PASSIVE_DAMPING, QuarterCar, car_polynomials, geometry_keys)
-from .models.layouts import LAYOUTS, as_car, design_list, get_layout, register_layout, unregister_layout
+                                 PASSIVE_DAMPING, QuarterCar, RMSResult, car_polynomials,
+                                 geometry_keys)
 from .models.halfcar import HALF_CAR_DEFAULTS, HALF_CAR_OUTPUTS, HalfCar, HalfCarRMS
-from .numerics.delayed import (HalfCarMonteCarlo, half_car_frequency_response, half_car_h2,
-                      half_car_monte_carlo)
-from .models.quarter_car import RMSResult
+from .models.layouts import (LAYOUTS, as_car, design_list, get_layout, register_layout,
+                             unregister_layout)
+from .models.structures import Structure, compact_name, enumerate_networks
+# the numerics
 from .numerics.h2 import h2_rms, h2_variance_polynomial, h2_variance_statespace
-from .numerics.loads import ElementLoad, ElementSpectra, InerterLoad, StrutLoads, element_spectra, strut_loads
-from .models.comfort import (COMFORT_BANDS, WEIGHTINGS, RecordComfort, VibrationDose, comfort_reaction,
-                      record_comfort, vibration_dose, weighting_coefficients, weighting_filter)
+from .numerics.delayed import (HalfCarMonteCarlo, half_car_frequency_response, half_car_h2,
+                               half_car_monte_carlo)
+from .numerics.loads import (ElementLoad, ElementSpectra, InerterLoad, StrutLoads,
+                             element_spectra, strut_loads)
 from .numerics.frequency import (GAIN_UNITS, FrequencyResponse, Peak, PeakPair, frequency_peaks,
-                        frequency_response, natural_frequencies)
+                                 frequency_response, natural_frequencies)
+from .numerics.timedomain import MonteCarloRMS, Simulation, monte_carlo_rms, road_response, simulate
+# optimization
 from .optimization.design import DesignSpace, Variable
 from .optimization.objective import Goal, UnifiedObjective, equivalent_geometries
 from .optimization.certificate import Certificate, certify
 from .optimization.ga import OptimizationResult, optimize
 from .optimization.pareto import ParetoFront, pareto_front
-from .numerics.timedomain import MonteCarloRMS, Simulation, monte_carlo_rms, road_response, simulate
-from .app.sweeps import ROAD_AXES, SweepResult, sweep
-from .models.structures import Structure, compact_name, enumerate_networks
 from .optimization.atlas import Atlas, AtlasEntry, atlas
+# the application layer
+from .app.sweeps import ROAD_AXES, SweepResult, sweep
 from .app.atlas_report import atlas_report, atlas_summary, write_atlas_report
 from .app.schematic import network_layout, network_plot
 from .app.plotting import (atlas_plot, gain_plot, load_spectrum_plot, pareto_plot, sweep_plot,
-                       time_response_plot, weighting_plot)
+                           time_response_plot, weighting_plot)
 
 
 __all__ = [

@@ -208,8 +208,8 @@ def _add_progress(p):
 
 
 def _cmd_rms(args):
-    from .numerics.h2 import h2_rms
     from .models.quarter_car import OUTPUT_UNITS
+    from .numerics.h2 import h2_rms
     r = h2_rms(args.layout, _parse_set(args.set), _road(args), method=args.method,
                weighting=args.weighting)
     d = _labelled(r.as_dict(), args.weighting)
@@ -251,8 +251,8 @@ def _coord(x):
 
 
 def _cmd_halfcar(args):
-    from .numerics.h2 import h2_rms
     from .models.halfcar import HALF_CAR_UNITS, HalfCar
+    from .numerics.h2 import h2_rms
     car = HalfCar(args.front, args.rear)
     weighting = {"none": None, "iso": "iso"}[args.weighting]
     r = h2_rms(car, _parse_set(args.set), _road(args), method=args.method, weighting=weighting)
@@ -269,8 +269,8 @@ def _cmd_halfcar(args):
 
 
 def _cmd_mc(args):
-    from .numerics.h2 import h2_rms
     from .models.quarter_car import OUTPUT_UNITS
+    from .numerics.h2 import h2_rms
     from .numerics.timedomain import monte_carlo_rms
     params, road = _parse_set(args.set), _road(args)
     mc = monte_carlo_rms(args.layout, params, road, duration=args.duration, dt=args.dt,
@@ -410,6 +410,7 @@ def _cmd_sweep(args):
     summary["weighting"] = args.weighting
     if out_file:
         import io
+
         from ._io import atomic_write_bytes
         os.makedirs(args.out, exist_ok=True)
         buf = io.BytesIO()

@@ -276,3 +276,25 @@ def test_the_layer_checks_can_fail():
     assert not _upward(models, "from ..errors import ParameterError\nfrom . import network\n")
     assert _circle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
     assert _circle({"a": {"b"}, "b": {"c"}, "c": set()}) is None
+
+
+def test_the_architecture_page_names_every_module_where_it_is():
+    # docs/architecture.md is kept true when modules move: its table names each module of
+    # the package once, in its layer, and names no module that does not exist
+    page = open(os.path.join(os.path.dirname(PKG), "docs", "architecture.md"),
+                encoding="utf-8").read()
+    rows = [line.split("|")[1:3] for line in page.splitlines()
+            if line.startswith("| ") and line.count("`") >= 2 and "|" in line[2:]]
+    named = {}
+    for layer, module in rows:
+        layer, module = layer.strip(), module.strip().strip("`")
+        if layer in LAYERS:
+            named[module.replace("/", ".")] = layer
+    actual = {}
+    for path in SOURCES:
+        me = _module_name(path)
+        if me.endswith("__init__") or me == "__main__":
+            continue
+        parts = me.split(".")
+        actual[me if parts[0] == "paper" else parts[-1]] = LAYERS[_layer(me)]
+    assert named == actual

@@ -29,8 +29,8 @@ import tempfile
 
 import numpy as np
 
-from .._io import (atomic_write_bytes, atomic_write_text, nearest_existing, pid_alive,
-                  read_regular, sha256_of_file, umask)
+from .._io import (atomic_write_bytes, atomic_write_text, nearest_existing, pid_alive, read_regular,
+                   sha256_of_file, umask)
 from ..errors import ParameterError, check_path
 
 __all__ = ["MANIFEST", "REPORT_FORMAT", "REPORT_FORMAT_VERSION", "ReportFolder",

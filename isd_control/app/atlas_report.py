@@ -13,8 +13,8 @@ import os
 
 import numpy as np
 
-from ._report import check_report_folder, md_table, write_report_folder
 from ..models.quarter_car import OUTPUTS
+from ._report import check_report_folder, md_table, write_report_folder
 
 __all__ = ["atlas_summary", "write_atlas_report", "atlas_report"]
 
@@ -90,6 +90,7 @@ def atlas_summary(result):
 
 def _networks_figure(result, names):
     import matplotlib.pyplot as plt
+
     from .schematic import network_plot
     fig, axes = plt.subplots(1, len(names), figsize=(2.3 * len(names), 4.2), squeeze=False)
     for ax, name in zip(axes[0], names):

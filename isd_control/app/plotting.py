@@ -7,11 +7,11 @@ objects for further styling. They work headless (Agg) and in a notebook.
 
 import numpy as np
 
-from ..errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_flag,
-                     check_finite, check_mapping, check_number, check_positive)
-from ..numerics.frequency import GAIN_UNITS, frequency_response
+from ..errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_finite,
+                      check_flag, check_mapping, check_number, check_positive)
 from ..models.layouts import design_list
 from ..models.quarter_car import OUTPUTS, parameter_unit
+from ..numerics.frequency import GAIN_UNITS, frequency_response
 
 __all__ = ["gain_plot", "time_response_plot", "pareto_plot", "sweep_plot", "atlas_plot",
            "weighting_plot", "load_spectrum_plot", "TITLES", "UNITS"]
@@ -394,6 +394,7 @@ def weighting_plot(designs, weighting="Wk", omega=None, *, axes=None):
     4
     """
     import matplotlib.pyplot as plt
+
     from ..models.comfort import weighting_filter
     f = np.geomspace(0.1, 100.0, 800) if omega is None else \
         np.atleast_1d(check_positive("omega", omega, "Hz"))

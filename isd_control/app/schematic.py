@@ -175,8 +175,8 @@ def network_plot(network, ax=None, *, title=None, terminals=True):
     'k ∥ (b — c)'
     """
     terminals = check_flag("terminals", terminals)
-    import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection
+    import matplotlib.pyplot as plt
     lay = network_layout(network)
     if ax is None:
         fig, ax = plt.subplots(figsize=(0.9 + 0.9 * lay.width, 0.6 + 1.0 * lay.height))

@@ -54,7 +54,7 @@ import warnings
 import numpy as np
 
 from .._io import (NotRegularFile, atomic_write_bytes, atomic_write_text, open_regular,
-                  read_regular, sha256_of_file, umask)
+                   read_regular, sha256_of_file, umask)
 from .._version import __version__
 from ..errors import ParameterError
 

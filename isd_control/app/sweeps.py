@@ -25,11 +25,11 @@ import numpy as np
 
 from .._io import nearest_existing
 from .._progress import Progress
-from ..errors import (MAX_IN_MEMORY_BYTES, ParameterError, check_count, check_finite,
-                    check_mapping, check_path)
-from ..numerics.h2 import h2_rms
+from ..errors import (MAX_IN_MEMORY_BYTES, ParameterError, check_count, check_finite, check_mapping,
+                      check_path)
 from ..models.layouts import as_vehicle
 from ..models.road import ISO8608_CLASSES, RoadModel
+from ..numerics.h2 import h2_rms
 from .store import ChunkStore, StoreWarning
 
 __all__ = ["SweepResult", "sweep", "check_sweep_size", "ROAD_AXES", "MAX_IN_MEMORY_BYTES",

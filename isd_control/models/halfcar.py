@@ -40,9 +40,9 @@ from types import MappingProxyType
 import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError, check_mapping, check_positive
+from ..paper_data import TABLE1
 from .layouts import as_car
 from .network import Network
-from ..paper_data import TABLE1
 from .quarter_car import CAR_KEYS
 from .vehicle import Description, Output, Strut, Tire, Vehicle, assemble, cancel_common_s
 

@@ -16,8 +16,8 @@ are data, in :mod:`isd_control.paper_data`.
 """
 
 from ..errors import ParameterError, ParameterTypeError, check_flag, check_mapping
-from .network import Damper, Inerter, Network, Spring, parallel, series
 from ..paper_data import PAPER_DESIGNS
+from .network import Damper, Inerter, Network, Spring, parallel, series
 from .quarter_car import QuarterCar
 from .vehicle import Vehicle
 

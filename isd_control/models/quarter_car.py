@@ -36,11 +36,11 @@ import scipy.linalg
 
 from .. import _poly
 from .._cache import beside, cache_of
-from .comfort import WEIGHTINGS, check_weighting
 from ..errors import ParameterError, ParameterTypeError, check_mapping, check_positive
+from ..paper_data import PASSIVE_DAMPING, TABLE1
+from .comfort import WEIGHTINGS, check_weighting
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .network import Inerter, Network, Spring
-from ..paper_data import PASSIVE_DAMPING, TABLE1
 from .road import RoadModel
 from .vehicle import Vehicle
 

@@ -23,7 +23,7 @@ import numpy as np
 import scipy.signal
 
 from ..errors import (ParameterError, ParameterTypeError, check_choice, check_nonnegative,
-                    check_number, check_positive)
+                      check_number, check_positive)
 from ..paper_data import EQ10_NOISE_FACTOR, ROAD_CUTOFF
 
 __all__ = ["RoadModel", "ISO8608_CLASSES", "ROAD_GAINS"]

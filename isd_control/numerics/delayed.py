@@ -18,13 +18,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..models.comfort import weighting_coefficients
 from ..errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_flag,
-                     check_mapping, check_number, check_positive, check_seed)
+                      check_mapping, check_number, check_positive, check_seed)
+from ..models.comfort import weighting_coefficients
 from ..models.quarter_car import simo_statespace
 from ..models.road import RoadModel
-from .timedomain import check_samples, stream_outputs
 from ..models.vehicle import Vehicle
+from .timedomain import check_samples, stream_outputs
 
 __all__ = ["delayed_h2", "delayed_variances", "half_car_h2", "half_car_frequency_response",
            "half_car_monte_carlo", "HalfCarMonteCarlo"]

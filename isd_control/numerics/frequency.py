@@ -14,8 +14,8 @@ import numpy as np
 import scipy.optimize
 
 from .. import _poly
-from ..models.comfort import check_weighting
 from ..errors import ParameterError, check_count, check_flag, check_number, check_positive
+from ..models.comfort import check_weighting
 from ..models.layouts import as_car
 from ..models.network import Damper, Parallel, Series
 from ..models.quarter_car import OUTPUTS, QuarterCar

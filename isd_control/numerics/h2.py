@@ -27,16 +27,16 @@ import math
 
 import numpy as np
 
-from ._compiled import lean_evaluator
 from ..errors import ParameterError, ParameterTypeError, check_choice
-from .exact import variance_exact
+from ..models.comfort import check_weighting
 from ..models.layouts import as_vehicle
+from ..models.quarter_car import OUTPUTS, RMSResult
+from ..models.road import RoadModel
+from ._compiled import lean_evaluator
+from .exact import variance_exact
 from .lyapunov import control_checked, h2_variance_statespace
 from .pipeline import LEAN_SAFE, SMALL, batch_variances, one_design
-from ..models.quarter_car import OUTPUTS, RMSResult
 from .recursion import h2_variance_polynomial
-from ..models.road import RoadModel
-from ..models.comfort import check_weighting
 
 __all__ = ["RMSResult", "h2_rms", "h2_variance_statespace", "h2_variance_polynomial"]
 

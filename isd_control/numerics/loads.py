@@ -24,12 +24,12 @@ import math
 import numpy as np
 
 from ..errors import ParameterTypeError, check_mapping, check_nonnegative, check_positive
-from .exact import variance_exact_polynomials
-from .recursion import variances_checked
 from ..models.inerter import FLYWHEEL_MASS
 from ..models.layouts import as_car
 from ..models.network import Damper, Inerter, Spring
 from ..models.road import RoadModel
+from .exact import variance_exact_polynomials
+from .recursion import variances_checked
 
 __all__ = ["ElementLoad", "InerterLoad", "StrutLoads", "strut_loads", "element_variances",
            "ElementSpectra", "element_spectra",

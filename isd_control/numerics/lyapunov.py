@@ -80,6 +80,7 @@ def control_checked(car, values, road, lyap_method, weighting=None):
     an :class:`isd_control.errors.AccuracyWarning`.
     """
     import warnings
+
     from ..errors import AccuracyWarning
     try:
         A, B, C, D = car.statespace_matrices(values, road, weighting=weighting)

@@ -19,11 +19,11 @@ design of floats.
 
 import numpy as np
 
+from ..models.quarter_car import OUTPUTS
 from ._compiled import evaluator, workspace
 from .exact import exact_fallback
-from ..models.quarter_car import OUTPUTS
-from .recursion import (COND_SAFE, ERROR_TOL, MARGIN_TOL, SIGNS, bump_factors, core, moved,
-                        recheck, triage, variances_checked)
+from .recursion import (COND_SAFE, ERROR_TOL, MARGIN_TOL, SIGNS, bump_factors, core, moved, recheck,
+                        triage, variances_checked)
 
 __all__ = ["CHUNK", "FEW", "SMALL", "WIDE_FLOAT", "LEAN_SAFE", "wide_recheck", "lean_scalar",
            "vouched", "one_design", "compiled_chunk", "recheck_compiled", "evaluate_chunk",

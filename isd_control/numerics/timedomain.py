@@ -19,9 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from ..models.comfort import check_weighting
 from ..errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_finite,
-                    check_memory, check_number, check_seed)
+                      check_memory, check_number, check_seed)
+from ..models.comfort import check_weighting
 from ..models.layouts import as_car, design_list
 from ..models.quarter_car import OUTPUTS, RMSResult
 from ..models.road import RoadModel

@@ -20,25 +20,25 @@ from the atlas seed and its name).
 """
 
 from dataclasses import dataclass, field, replace
-from typing import NamedTuple
 import time
+from typing import NamedTuple
 import warnings
 import zlib
 
 import numpy as np
 
 from .._progress import Progress
-from ..models.comfort import check_weighting
 from ..errors import (AccuracyWarning, ParameterError, ParameterTypeError, check_count,
-                    check_mapping, check_seed)
-from ..numerics.h2 import h2_rms
+                      check_mapping, check_seed)
+from ..models.comfort import check_weighting
 from ..models.inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
-from ..numerics.loads import FLYWHEEL_QUANTITIES
-from .objective import (Goal, UnifiedObjective, equivalent_geometries, parse_limit,
-                        passive_reference)
-from ..paper_data import PAPER_BOUNDS
 from ..models.quarter_car import OUTPUTS
-from ..models.structures import OPEN, SHORT, Structure, compact_name, enumerate_networks, reduce_tree
+from ..models.structures import (OPEN, SHORT, Structure, compact_name, enumerate_networks,
+                                 reduce_tree)
+from ..numerics.h2 import h2_rms
+from ..numerics.loads import FLYWHEEL_QUANTITIES
+from ..paper_data import PAPER_BOUNDS
+from .objective import Goal, UnifiedObjective, equivalent_geometries, parse_limit, passive_reference
 
 __all__ = ["atlas", "Atlas", "AtlasEntry", "AtlasSettings", "AtBound", "optimize_structure",
            "DEFAULT_ATLAS_BOUNDS",
@@ -351,6 +351,7 @@ def optimize_structure(structure, *, objective=None, bounds=None, params=None, r
 def _task(structure, settings):
     """One structure of an atlas with one BLAS thread (a task, on Dask too)."""
     from threadpoolctl import threadpool_limits
+
     # one BLAS thread, as on a Dask worker of one thread: a threaded BLAS rounds some small
     # products differently, and the atlas must be the same to the last bit everywhere
     with threadpool_limits(limits=1, user_api="blas"):

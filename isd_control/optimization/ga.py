@@ -16,15 +16,14 @@ from pymoo.core.callback import Callback
 from pymoo.core.termination import Termination
 
 from .._progress import Progress
-from .certificate import certify
 from ..errors import (ParameterError, check_choice, check_count, check_flag, check_mapping,
-                    check_number, check_seed)
-from ..numerics.h2 import h2_rms
-from ..models.quarter_car import RMSResult
+                      check_number, check_seed)
 from ..models.inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS
-from .objective import UnifiedObjective, equivalent_geometries, pymoo_problem
+from ..models.quarter_car import RMSResult
+from ..numerics.h2 import h2_rms
 from ..paper_data import GA_POPULATION, GA_STALL_GENERATIONS, PAPER_BOUNDS
-
+from .certificate import certify
+from .objective import UnifiedObjective, equivalent_geometries, pymoo_problem
 
 __all__ = ["OptimizationResult", "optimize", "StallTermination", "BestHistory", "ALGORITHMS",
            "MAX_POPULATION"]

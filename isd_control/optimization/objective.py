@@ -20,14 +20,14 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .design import DesignSpace
 from ..errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_mapping,
-                    check_nonnegative, check_number)
-from ..numerics.h2 import h2_rms
+                      check_nonnegative, check_number)
 from ..models.inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance  # noqa: F401 (doctest)
 from ..models.layouts import as_vehicle
-from ..paper_data import PAPER_BOUNDS, PUNISHMENT
 from ..models.quarter_car import OUTPUTS, PASSIVE_DAMPING
+from ..numerics.h2 import h2_rms
+from ..paper_data import PAPER_BOUNDS, PUNISHMENT
+from .design import DesignSpace
 
 __all__ = ["UnifiedObjective", "Goal", "Assessment", "passive_reference", "GOAL_KINDS",
            "FEASIBILITY_TOL", "equivalent_geometries", "check_bounds", "pymoo_problem", "VARIABLES",

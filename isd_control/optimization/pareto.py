@@ -6,10 +6,10 @@ import numpy as np
 from pymoo.core.callback import Callback
 
 from .._progress import Progress
-from ..models.inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
-from .objective import UnifiedObjective, pymoo_problem
 from ..errors import check_count, check_mapping, check_seed
+from ..models.inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .ga import MAX_POPULATION
+from .objective import UnifiedObjective, pymoo_problem
 
 __all__ = ["ParetoFront", "pareto_front"]
 

@@ -4,12 +4,12 @@ Each function draws data computed elsewhere (or computes it on request) and
 returns the matplotlib objects.
 """
 
-from ..numerics.frequency import GAIN_UNITS
-from ..paper_data import PAPER_DESIGNS, PUNISHMENT
 from ..app.plotting import TITLES, UNITS, gain_plot, sweep_plot
-from ..models.quarter_car import OUTPUTS
 from ..errors import ParameterError, check_flag
+from ..models.quarter_car import OUTPUTS
+from ..numerics.frequency import GAIN_UNITS
 from ..numerics.timedomain import simulate
+from ..paper_data import PAPER_DESIGNS, PUNISHMENT
 
 __all__ = ["EXTRA_ECCENTRICITIES", "eccentricity_gain_plot", "paper_time_simulation",
            "paper_time_figures", "gain_figure", "section5_figure"]

@@ -2,10 +2,10 @@
 
 import numpy as np
 
+from ..app.sweeps import sweep
 from ..numerics.h2 import h2_rms
 from ..optimization.objective import UnifiedObjective
 from ..paper_data import PAPER_BOUNDS, PAPER_DESIGNS
-from ..app.sweeps import sweep
 
 __all__ = ["section5_study", "section5_findings"]
 

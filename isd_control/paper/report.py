@@ -17,19 +17,19 @@ import numpy as np
 from .._progress import Progress
 from ..app._report import MANIFEST, check_report_folder, md_table, write_report_folder
 from ..errors import check_flag
-from ..optimization.ga import optimize
 from ..models.comfort import comfort_reaction, vibration_dose
-from ..numerics.loads import element_spectra, strut_loads
-from ..numerics.h2 import h2_rms
-from ..optimization.objective import UnifiedObjective
-from ..optimization.pareto import pareto_front
 from ..models.quarter_car import OUTPUTS
 from ..models.road import RoadModel
+from ..numerics.h2 import h2_rms
+from ..numerics.loads import element_spectra, strut_loads
 from ..numerics.timedomain import monte_carlo_rms
+from ..optimization.ga import optimize
+from ..optimization.objective import UnifiedObjective
+from ..optimization.pareto import pareto_front
 from ..paper_data import (PAPER_BOUNDS, PAPER_DESIGNS, PAPER_INERTANCE, PAPER_TABLE4,
                           PASSIVE_DAMPING, PUNISHMENT)
-from .findings import section5_findings, section5_study
 from .figures import gain_figure, paper_time_figures, paper_time_simulation, section5_figure
+from .findings import section5_findings, section5_study
 from .tables import (design_inertance, design_objective, design_vector, paper_objective,
                      peak_deficits, table4_comparison, table5_comparison)
 

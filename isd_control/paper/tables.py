@@ -7,14 +7,14 @@ published values are in :mod:`isd_control.paper_data`.
 
 import numpy as np
 
-from ..numerics.frequency import frequency_peaks
-from ..optimization.ga import optimize
-from ..numerics.h2 import h2_rms
 from ..models.inerter import inertance
+from ..models.quarter_car import OUTPUT_UNITS, OUTPUTS
+from ..numerics.frequency import frequency_peaks
+from ..numerics.h2 import h2_rms
+from ..optimization.ga import optimize
 from ..optimization.objective import UnifiedObjective
 from ..paper_data import (GA_STALL_GENERATIONS, PAPER_DESIGNS, PAPER_INERTANCE, PAPER_TABLE4,
                           PAPER_TABLE5, PASSIVE_DAMPING, PUNISHMENT, TABLE1)
-from ..models.quarter_car import OUTPUT_UNITS, OUTPUTS
 
 __all__ = ["design_inertance", "design_objective", "design_vector", "peak_deficits",
            "table5_comparison", "format_table5", "table4_comparison", "format_table4",
