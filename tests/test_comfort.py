@@ -236,7 +236,11 @@ def test_weighted_objective_is_weighted_over_weighted():
     X = [0.046, 1317.0, 0.015]
     r = isd.h2_rms("series", {"e": 0.046, "c": 1317.0, "p": 0.015}, weighting="Wk").as_array()
     p = isd.h2_rms("passive", weighting="Wk").as_array()
-    assert float(J(X)) == pytest.approx(float(isd.Goal().value(r / p)), rel=1e-14)
+    # eq. (11) written out (it re-ran the package's own Goal().value, issue 27 audit):
+    # the sum of the ratios, plus the punishment 100 where one exceeds 1
+    ratios = r / p
+    expect = ratios.sum() + (100.0 if (ratios > 1.0).any() else 0.0)
+    assert float(J(X)) == pytest.approx(expect, rel=1e-14)
     # the paper's series design worsens the weighted comfort: a finding, by two routes
     assert r[0] > p[0] and isd.h2_rms("series").body_acceleration < isd.h2_rms("passive").body_acceleration
 

@@ -12,6 +12,7 @@ import shutil
 import subprocess
 import sys
 import time
+import warnings
 
 import numpy as np
 import pytest
@@ -227,7 +228,8 @@ def test_a_claim_is_alive_while_its_writer_is_and_not_a_moment_longer(tmp_path):
 
 
 @pytest.mark.parametrize("content", ["pid", "old format", "garbage", "fifo", "link"])
-def test_a_stale_claim_whose_pid_is_reused_is_taken_over(tmp_path, ref, content, victim):
+def test_a_stale_claim_whose_pid_is_reused_is_taken_over(tmp_path, ref, content, victim,
+                                                         monkeypatch):
     # issue 22 (6): a stale claim naming a pid that now belongs to a live process (here: this
     # one, and our parent) made every resume wait forever
     store = tmp_path / "store"
@@ -250,10 +252,13 @@ def test_a_stale_claim_whose_pid_is_reused_is_taken_over(tmp_path, ref, content,
         else:
             os.symlink(victim, claim)
     (store / f".writer-{dead}").write_text("left by a killed writer")
-    t = time.time()
-    with deadline(30):
+    # taken over at once: any wait for the claims' writers warns after WAIT_NOTICE, made
+    # short and an error (it was a wall-clock bound of 15 s, issue 27 audit: a timing
+    # assertion); the deadline only stops a hang
+    monkeypatch.setattr(sweeps_mod, "WAIT_NOTICE", 0.2)
+    with deadline(30), warnings.catch_warnings():
+        warnings.filterwarnings("error", message="waiting for", category=StoreWarning)
         assert_exact(stored(store), ref)
-    assert time.time() - t < 15
     assert not glob.glob(str(store / "*.claim")) and not glob.glob(str(store / ".writer-*"))
 
 
