@@ -10,11 +10,10 @@ collected (:func:`weakref.finalize`), so an id is never reused while its entry l
 import threading
 import weakref
 
-__all__ = ["cache_of", "beside"]
+__all__ = ["cache_of"]
 
 _TABLE = {}
 _LOCK = threading.Lock()
-_MISSING = object()
 
 
 def cache_of(obj):
@@ -50,32 +49,3 @@ def cache_of(obj):
                 weakref.finalize(obj, _TABLE.pop, id(obj), None)
     return hit
 
-
-def beside(method):
-    """A read-only property computed once per object and kept in :func:`cache_of` (the
-    immutable object's ``__dict__`` holds only its fields: it pickles as it was made).
-
-    Examples
-    --------
-    >>> class Circle:
-    ...     def __init__(self, r):
-    ...         self.r = r
-    ...     @beside
-    ...     def area(self):
-    ...         return 3.0 * self.r ** 2
-    >>> c = Circle(2.0)
-    >>> c.area, "area" in vars(c)
-    (12.0, False)
-    """
-    name = method.__name__
-
-    def get(self):
-        cache = _TABLE.get(id(self))            # (cache_of inlined: this is on hot paths)
-        if cache is not None:
-            value = cache.get(name, _MISSING)
-            if value is not _MISSING:
-                return value
-        value = cache_of(self)[name] = method(self)
-        return value
-
-    return property(get, doc=method.__doc__)

@@ -244,9 +244,9 @@ def test_resolve_of_plain_floats_is_the_general_route():
 
 @pytest.mark.bitwise
 def test_a_used_car_pickles_without_its_caches():
-    # compiled evaluators, prepared plans and derived names are kept beside the car
-    # (isd_control._cache), not in it: after any use its __dict__ holds its fields only, and it
-    # pickles (multiprocessing, Dask) with the same results
+    # compiled evaluators and prepared plans are kept beside the car (isd_control._cache),
+    # not in it: use adds nothing to its __dict__ (its fields and the constants derived at
+    # construction), and it pickles (multiprocessing, Dask) with the same results
     import pickle
     from isd_control import Damper, Inerter, Spring, parallel, series
     car = isd.QuarterCar(parallel(Spring(), series(Inerter(), Damper())), {"b": 300.0},
@@ -257,7 +257,10 @@ def test_a_used_car_pickles_without_its_caches():
               isd.h2_rms(car, p, weighting="Wk").as_array()]
     isd.frequency_response(car, p)
     import dataclasses
-    assert set(vars(car)) == {f.name for f in dataclasses.fields(car)}
+    fresh = isd.QuarterCar(car.strut, car.defaults, name="used", eccentric="b")
+    assert set(vars(car)) == set(vars(fresh))
+    assert set(vars(car)) - {f.name for f in dataclasses.fields(car)} == \
+        {"geometry", "parameter_names", "base_values"}
     assert not hasattr(isd.QuarterCar, "__getstate__") or \
         isd.QuarterCar.__getstate__ is object.__getstate__
     copy = pickle.loads(pickle.dumps(car))

@@ -35,7 +35,7 @@ import numpy as np
 import scipy.linalg
 
 from .. import _poly
-from .._cache import beside, cache_of
+from .._cache import cache_of
 from ..errors import ParameterError, ParameterTypeError, check_mapping, check_positive
 from ..paper_data import PASSIVE_DAMPING, TABLE1
 from .comfort import WEIGHTINGS, check_weighting
@@ -342,6 +342,10 @@ class Step(enum.Enum):
     INERTANCE = "inertance"
 
 
+# the steps as plain names: an Enum member looked up on its class costs a call each time
+_DEFAULT, _STRICT, _STRUT, _INERTANCE = Step.DEFAULT, Step.STRICT, Step.STRUT, Step.INERTANCE
+
+
 class PlanStep(NamedTuple):
     """One step of a float plan: the resolved value `key`, how it is made, its argument."""
 
@@ -374,6 +378,16 @@ class QuarterCar(Vehicle):
         (names by :func:`geometry_keys`: ``e, p, m, r`` for one such inerter,
         ``e_b1, p_b1, ...`` for several) or the inertance itself, not both.
         Default none: every inertance is given directly.
+
+    Attributes
+    ----------
+    parameter_names : tuple of str
+        Every key :meth:`resolve` accepts.
+    geometry : mapping
+        Eccentric inerter name -> names of its (e, p, m, r) parameters.
+    base_values : dict
+        The values every call starts from: the default vehicle, the passive damping, then
+        the layout's `defaults`.
 
     Examples
     --------
@@ -434,6 +448,21 @@ class QuarterCar(Vehicle):
                 raise ParameterError("strut", sym, "a strut parameter may not be named like a "
                                      f"car parameter ({', '.join(CAR_KEYS)}){also}; rename it")
         object.__setattr__(self, "eccentric", ecc)
+        # constants of the car, derived once here (not caches: a pickle is the constructor
+        # call, __reduce__); the compiled evaluators and plans are kept beside it (_cache)
+        geo = {b: geometry_keys(b, len(ecc)) for b in ecc}
+        names = list(CAR_KEYS) + list(self.strut.symbols)   # (disjoint: checked above)
+        for keys in geo.values():
+            names += list(keys)
+        object.__setattr__(self, "geometry", MappingProxyType(geo))
+        object.__setattr__(self, "parameter_names", tuple(names))
+        object.__setattr__(self, "base_values",
+                           {**DEFAULT_VEHICLE, "c": PASSIVE_DAMPING, **dict(self.defaults)})
+
+    def __reduce__(self):
+        """Pickled as its constructor call (the derived constants are rebuilt)."""
+        return (type(self), (self.strut, self.defaults, self.name, self.description,
+                             self.eccentric))
 
     # -- the vehicle protocol -----------------------------------------------
     @property
@@ -484,24 +513,6 @@ class QuarterCar(Vehicle):
     def uses_inerter_geometry(self):
         """bool: whether the layout declares an eccentric inerter (see `eccentric`)."""
         return bool(self.eccentric)
-
-    @beside
-    def geometry(self):
-        """dict: eccentric inerter name -> names of its (e, p, m, r) parameters."""
-        return MappingProxyType({b: geometry_keys(b, len(self.eccentric)) for b in self.eccentric})
-
-    @beside
-    def parameter_names(self):
-        """tuple of str: every key :meth:`resolve` accepts."""
-        names = list(CAR_KEYS) + list(self.strut.symbols)   # (disjoint: __post_init__)
-        for keys in self.geometry.values():
-            names += list(keys)
-        return tuple(names)
-
-    @beside
-    def _base_values(self):
-        """The defaults every call starts from (the vehicle, passive damping, the layout's)."""
-        return {**DEFAULT_VEHICLE, "c": PASSIVE_DAMPING, **dict(self.defaults)}
 
     def resolve(self, params=None, *, scalar=False):
         """Complete and check a parameter mapping.
@@ -555,7 +566,7 @@ class QuarterCar(Vehicle):
                 raise ParameterError(b, params[b],
                                      f"give either {b} or the inerter geometry "
                                      f"({', '.join(given)}), not both")
-        merged = dict(self._base_values)
+        merged = dict(self.base_values)
         for b, keys in geometry.items():
             if b in params:
                 for key in keys:
@@ -618,12 +629,13 @@ class QuarterCar(Vehicle):
             One step per resolved value, in order; False where the general route
             (:meth:`resolve`) must decide.
         """
-        plans = cache_of(self).setdefault("float plans", {})
-        plan = plans.get(keys)
+        cache = cache_of(self)
+        plan = cache.get(("float plan", keys))
         if plan is None:
             plan = self._plan_floats(keys)
-            if len(plans) < 256:
-                plans[keys] = plan
+            n = cache["float plans"] = cache.get("float plans", 0) + 1
+            if n <= 256:
+                cache[("float plan", keys)] = plan
         return plan
 
     def _plan_floats(self, keys):
@@ -632,7 +644,7 @@ class QuarterCar(Vehicle):
         if any(k not in allowed for k in keys):
             return False
         given = set(keys)
-        merged = dict(self._base_values)
+        merged = dict(self.base_values)
         for b, geo in self.geometry.items():
             if b in given:
                 if any(k in given for k in geo):
@@ -695,15 +707,18 @@ class QuarterCar(Vehicle):
         for v in params.values():
             if type(v) is not float:
                 return None
-        plan = self.float_plan(tuple(params))
+        keys = tuple(params)
+        plan = cache_of(self).get(("float plan", keys))      # (float_plan's cache, inlined)
+        if plan is None:
+            plan = self.float_plan(keys)
         if plan is False:
             return None
         values = {}
         for key, how, arg in plan:
-            if how is Step.DEFAULT:
+            if how is _DEFAULT:
                 values[key] = arg
                 continue
-            if how is Step.INERTANCE:
+            if how is _INERTANCE:
                 ev, pv, mv, rv = [params[x] if g else x for g, x in arg]
                 if not (0.0 <= ev < math.inf and 0.0 < pv < math.inf and 0.0 < mv < math.inf
                         and 0.0 < rv < math.inf):
@@ -713,7 +728,7 @@ class QuarterCar(Vehicle):
                     return None
             else:
                 v = params[key]
-                if not _float_in_range(v, how is Step.STRICT):
+                if not _float_in_range(v, how is _STRICT):
                     return None
             values[key] = v
         return values

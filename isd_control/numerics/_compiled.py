@@ -576,14 +576,14 @@ def evaluator(car, arrays=None, *, weighting=None, bumped=False):
     >>> names
     ('ms', 'mu', 'kt', 'k', 'b', 'c')
     """
-    key = (None if arrays is None else frozenset(arrays), weighting, bool(bumped))
-    cache = cache_of(car).setdefault("compiled", {})
+    key = ("compiled", None if arrays is None else frozenset(arrays), weighting, bool(bumped))
+    cache = cache_of(car)
     hit = cache.get(key)
     if hit is None:
         if arrays is None:
             hit = compile_car(car, weighting, bumped)
         else:
-            hit = compile_batch(car, key[0], weighting, bumped)
+            hit = compile_batch(car, key[1], weighting, bumped)
         cache[key] = hit
     return hit
 
@@ -614,8 +614,8 @@ def lean_evaluator(car, keys=(), weighting=None):
     >>> margin > 0.01, g({"c": 1317}, 0.111 * 20, 1.0)    # an int: the general route
     (True, None)
     """
-    key = (keys, weighting)
-    cache = cache_of(car).setdefault("lean", {})
+    key = ("lean", keys, weighting)
+    cache = cache_of(car)
     hit = cache.get(key, False)
     if hit is False:
         plan = car.float_plan(keys)
@@ -624,6 +624,7 @@ def lean_evaluator(car, keys=(), weighting=None):
         else:
             names, f = evaluator(car, weighting=weighting)
             hit = compile_lean(plan, names, f, inertance, VALUE_RANGE)
-        if len(cache) < 256:
+        n = cache["lean evaluators"] = cache.get("lean evaluators", 0) + 1
+        if n <= 256:                        # a bounded cache (key tuples are the user's)
             cache[key] = hit
     return hit
