@@ -15,6 +15,7 @@ refactoring kept the speed (issue 27).
 """
 
 import argparse
+import itertools
 import json
 import os
 import statistics
@@ -23,6 +24,8 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import docs_tables  # noqa: E402
 
 #: name -> (setup, statement, value): timed as ``statement`` after ``setup``; ``value`` an
 #: expression whose float bytes are compared between the trees.
@@ -108,18 +111,27 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default="HEAD~1", help="git revision to compare with")
     ap.add_argument("--rounds", type=int, default=3, help="alternating rounds (default 3)")
+    ap.add_argument("--quick", action="store_true", help="the first two workloads (a smoke run)")
+    ap.add_argument("--docs", metavar="PATH",
+                    help="also write the table into section 'ab' of this page")
     args = ap.parse_args(argv)
-    base = _worktree(args.baseline)
+    with docs_tables.tee_into_docs(args.docs, "ab"):
+        _compare(args.baseline, args.rounds,
+                 dict(itertools.islice(WORKLOADS.items(), 2 if args.quick else None)))
+
+
+def _compare(baseline, rounds, workloads):
+    base = _worktree(baseline)
     try:
         rev = subprocess.run(["git", "-C", base, "rev-parse", "--short", "HEAD"],
                              capture_output=True, text=True, check=True).stdout.strip()
-        print(f"baseline {args.baseline} ({rev}) against this tree; {args.rounds} rounds, "
+        print(f"baseline {baseline} ({rev}) against this tree; {rounds} rounds, "
               "each side in fresh interpreters, alternating; one BLAS thread\n")
         print("| workload | baseline | this tree | ratio | ratio spread | values |")
         print("|---|---:|---:|---:|---:|---|")
-        for name, workload in WORKLOADS.items():
+        for name, workload in workloads.items():
             a, b, ratios, same = [], [], [], True
-            for _ in range(args.rounds):
+            for _ in range(rounds):
                 ra, rb = _run(base, workload), _run(ROOT, workload)
                 a.append(ra["best"])
                 b.append(rb["best"])

@@ -77,6 +77,17 @@ def test_atlas_benchmark_quick_mode():
     assert "same result to the last bit: True" in out.stdout
 
 
+@pytest.mark.slow
+def test_the_ab_benchmark_compares_two_trees():
+    # this tree against its own commit: both imported (checked by the script), values equal
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", "ab.py"), "--baseline",
+                          "HEAD", "--rounds", "1", "--quick"], capture_output=True, text=True,
+                         timeout=300, cwd=ROOT)
+    assert out.returncode == 0, out.stderr
+    rows = [line for line in out.stdout.splitlines() if line.startswith("| h2_rms")]
+    assert len(rows) == 2 and all(r.endswith("| identical |") for r in rows), out.stdout
+
+
 def _docs_tables():
     sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
     try:

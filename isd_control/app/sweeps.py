@@ -355,7 +355,7 @@ def _assemble(spec, shape, bounds, results, st):
 
 def _quantities(spec):
     return list(spec["car"].outputs) + _reported_inertances(spec["car"], spec["base"],
-                                                               spec["names"])
+                                                            spec["names"])
 
 
 def _description(spec, names):

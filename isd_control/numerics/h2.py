@@ -121,14 +121,14 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
         if got is not None and got[1] >= LEAN_SAFE:
             var = got[0]
             return RMSResult.of_floats(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]),
-                                        car.name, w)
+                                       car.name, w)
     values = car.resolve_floats(params) if params is None or type(params) is dict else None
     if values is None:
         values = car.resolve(params)
     if method == "fast" and all(type(v) is float for v in values.values()):
         var = one_design(car, values, road, w)
         return RMSResult.of_floats(math.sqrt(var[0]), math.sqrt(var[1]), math.sqrt(var[2]),
-                                    car.name, w)
+                                   car.name, w)
     shape = np.broadcast_shapes(*(np.shape(v) for v in values.values()))
     size = int(np.prod(shape))
     # values common to the batch stay floats (on the compiled route, in one-design dicts)

@@ -400,7 +400,7 @@ def recheck(den, nums, out, at, shape, dtype=None):
         return tuple(x if _poly.is_zero(x) or np.ndim(x) == 0 else np.broadcast_to(x, shape)[at]
                      for x in p)
     return moved(sub(den), [sub(n) for n in nums], [np.broadcast_to(v, shape)[at] for v in out],
-                  dtype)
+                 dtype)
 
 
 def moved(den, nums, out, dtype=None):

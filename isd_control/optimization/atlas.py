@@ -605,12 +605,12 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
     ranked = tuple(sorted(results, key=lambda e: (e.objective, e.n_elements, e.name)))
     passive = passive_reference(params, road, weighting).as_dict()
     shown = {"max_elements": max_elements, "max_inerters": max_inerters,
-                "objective": Goal.parse(objective).label, "weighting": weighting,
-                "limits": dict(limits or {}),
-                "bounds": {k: list(v) for k, v in rng.items()},
-                "seed": seed, "structures": len(structures),
-                "wall_time_s": time.perf_counter() - t0,
-                "workers": 1 if client is None else len(client.scheduler_info()["workers"])}
+             "objective": Goal.parse(objective).label, "weighting": weighting,
+             "limits": dict(limits or {}),
+             "bounds": {k: list(v) for k, v in rng.items()},
+             "seed": seed, "structures": len(structures),
+             "wall_time_s": time.perf_counter() - t0,
+             "workers": 1 if client is None else len(client.scheduler_info()["workers"])}
     return Atlas(ranked, shown, passive, _paper_route(objective, bounds, rng, params, road,
                                                       weighting, settings.limits))
 
