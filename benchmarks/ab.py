@@ -80,7 +80,7 @@ code = compile(stmt, "<workload>", "eval")
 eval(code, ns)
 times = []
 total = 0.0
-while total < 0.5 or len(times) < 5:
+while total < 1.0 or len(times) < 5:
     t0 = time.perf_counter(); eval(code, ns); dt = time.perf_counter() - t0
     times.append(dt); total += dt
     if len(times) >= 20000:
