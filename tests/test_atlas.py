@@ -138,7 +138,7 @@ def test_dask_gives_the_same_atlas_to_the_last_bit():
     distributed = pytest.importorskip("distributed")
     local = isd.atlas(2)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster, \
+                                  dashboard_address=":0") as cluster, \
             distributed.Client(cluster) as client:
         remote = isd.atlas(2, client=client)
     assert [e.name for e in local.entries] == [e.name for e in remote.entries]

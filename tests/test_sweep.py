@@ -90,7 +90,7 @@ def test_dask_local_cluster_gives_the_same_bits():
     kw = dict(e=np.linspace(0, 0.1, 30), p=np.linspace(0.005, 0.03, 25), chunk_size=100)
     local = isd.sweep("series", {"c": 1317.0}, **kw)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster, \
+                                  dashboard_address=":0") as cluster, \
             distributed.Client(cluster) as client:
         remote = isd.sweep("series", {"c": 1317.0}, client=client, **kw)
     for name in local.data:

@@ -96,3 +96,14 @@ def test_the_vehicles_implement_the_protocol():
 def test_a_vehicle_without_delays_is_not_sent_to_the_delayed_route():
     with pytest.raises(isd.ParameterTypeError, match="'car'"):
         isd.half_car_h2(isd.get_layout("series"))
+
+
+@pytest.mark.parametrize("call", [
+    lambda car: isd.frequency_response(car),
+    lambda car: isd.strut_loads(car),
+    lambda car: isd.monte_carlo_rms(car, duration=10.0, seed=1),
+])
+def test_quarter_car_functions_name_the_half_car_routes(call):
+    # a half car given to a quarter-car function: a type error naming the routes that take it
+    with pytest.raises(isd.ParameterTypeError, match="is a half car.*half_car_frequency_response"):
+        call(isd.HalfCar("series", "series"))

@@ -148,6 +148,10 @@ def as_car(layout):
         return QuarterCar(layout)
     if isinstance(layout, str):
         return get_layout(layout)
+    if isinstance(layout, Vehicle):
+        raise ParameterTypeError("layout", layout, f"is a {layout.kind}; this function takes a "
+                                 "quarter car (the half car: h2_rms, sweep, UnifiedObjective, "
+                                 "half_car_frequency_response, half_car_monte_carlo)")
     raise ParameterTypeError("layout", layout, "must be a layout name, a Network or a QuarterCar")
 
 

@@ -12,8 +12,9 @@ The record is compiled twice over:
   is reused once its value is dead, so a call allocates nothing of the batch's size);
   the values common to the batch stay floats.
 
-The arithmetic is that of the general routes (:func:`isd_control.numerics.recursion.variances_checked`),
-operation for operation: the results are equal bit for bit. The traces assume what the
+The arithmetic is that of the general routes, operation for operation: the recursion is
+the one definition of :func:`isd_control.numerics.recursion.recursion`, run here on traced
+values (:class:`TraceOps`), so the results are equal bit for bit. The traces assume what the
 general routes decide at run time: that no strut value is zero (a zero damper or inerter
 in series changes the structure) and that the road has a low-cut pole; callers check
 those. Where any design leaves the common case (a failing Routh pivot, a vanishing
