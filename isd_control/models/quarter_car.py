@@ -329,6 +329,36 @@ def simo_statespace(den, nums):
     return A, B, C, D
 
 
+def _check_range(values):
+    """Every nonzero value within :data:`VALUE_RANGE` (SI units), else a named error."""
+    lo, hi = VALUE_RANGE
+    for key, v in values.items():
+        if type(v) is float:
+            bad = v != 0.0 and not lo <= abs(v) <= hi
+        else:
+            a = np.abs(v)
+            bad = bool(np.any((a != 0) & ((a < lo) | (a > hi))))
+        if bad:
+            raise ParameterError(key, v, f"is outside the supported range: nonzero values "
+                                 f"from {lo:g} to {hi:g} (SI units)")
+
+
+def _check_shapes(values, scalar):
+    """The arrays broadcast together (and, with `scalar`, there are none)."""
+    shapes = {k: np.shape(v) for k, v in values.items() if type(v) is not float and np.ndim(v)}
+    if len(set(shapes.values())) > 1:
+        try:
+            np.broadcast_shapes(*shapes.values())
+        except ValueError:
+            raise ParameterError("params", shapes, "arrays do not broadcast together "
+                                 "(numpy rules: trailing axes equal or 1)") from None
+    if scalar and shapes:
+        for key, v in values.items():
+            if np.ndim(v) != 0:
+                raise ParameterTypeError(key, v, "must be a scalar here (one design; "
+                                         "use h2_rms or frequency_response for batches)")
+
+
 class Step(enum.Enum):
     """How :meth:`QuarterCar.resolve_floats` completes one value (a step of its plan)."""
 
@@ -553,6 +583,16 @@ class QuarterCar(Vehicle):
             if fast is not None:
                 return fast
         params = check_mapping("params", params)
+        merged = self._merged(params)
+        values = self._completed(merged)
+        values.update(self.strut.check_values(values))
+        _check_range(values)
+        _check_shapes(values, scalar)
+        return values
+
+    def _merged(self, params):
+        """The given values over the defaults, after checking the keys (each eccentric
+        inerter given by its inertance or its geometry, not both)."""
         allowed = self.parameter_names
         for key in params:
             if key not in allowed:
@@ -572,6 +612,12 @@ class QuarterCar(Vehicle):
                 for key in keys:
                     merged.pop(key, None)
         merged.update(params)
+        return merged
+
+    def _completed(self, merged):
+        """The car's and the strut's values from the merged ones (the car's checked > 0,
+        each eccentric inertance by eq. (2) from its geometry)."""
+        geometry = self.geometry
         values = {}
         for key in CAR_KEYS:
             values[key] = check_positive(key, merged[key], _UNITS[key])
@@ -590,29 +636,6 @@ class QuarterCar(Vehicle):
             else:
                 raise ParameterError(sym, None, f"needs a value (layout {self.name!r} "
                                      "has no default for it)")
-        values.update(self.strut.check_values(values))
-        lo, hi = VALUE_RANGE
-        for key, v in values.items():
-            if type(v) is float:
-                bad = v != 0.0 and not lo <= abs(v) <= hi
-            else:
-                a = np.abs(v)
-                bad = bool(np.any((a != 0) & ((a < lo) | (a > hi))))
-            if bad:
-                raise ParameterError(key, v, f"is outside the supported range: nonzero values "
-                                     f"from {lo:g} to {hi:g} (SI units)")
-        shapes = {k: np.shape(v) for k, v in values.items() if type(v) is not float and np.ndim(v)}
-        if len(set(shapes.values())) > 1:
-            try:
-                np.broadcast_shapes(*shapes.values())
-            except ValueError:
-                raise ParameterError("params", shapes, "arrays do not broadcast together "
-                                     "(numpy rules: trailing axes equal or 1)") from None
-        if scalar and shapes:
-            for key, v in values.items():
-                if np.ndim(v) != 0:
-                    raise ParameterTypeError(key, v, "must be a scalar here (one design; "
-                                             "use h2_rms or frequency_response for batches)")
         return values
 
     def float_plan(self, keys):
