@@ -257,7 +257,7 @@ def test_a_stale_claim_whose_pid_is_reused_is_taken_over(tmp_path, ref, content,
     # assertion); the deadline only stops a hang
     monkeypatch.setattr(sweeps_mod, "WAIT_NOTICE", 0.2)
     with deadline(30), warnings.catch_warnings():
-        warnings.filterwarnings("error", message="waiting for", category=StoreWarning)
+        warnings.filterwarnings("error", message=".*waiting for", category=StoreWarning)
         assert_exact(stored(store), ref)
     assert not glob.glob(str(store / "*.claim")) and not glob.glob(str(store / ".writer-*"))
 
