@@ -7,21 +7,7 @@ import pytest
 
 import isd_control as isd
 from isd_control.models.structures import enumerate_networks
-from isd_control.models.vehicle import (Description, Output, Strut, Tire, Vehicle, assemble,
-                                 cancel_common_s)
-
-
-def _quarter_car_description(num, den, ms, mu, kt):
-    return Description(coordinates=("zs", "zu"), inputs=("road",),
-                       mass=((ms, 0.0), (0.0, mu)), struts=(Strut((1.0, -1.0), num, den),),
-                       tires=(Tire(1, kt, 0),),
-                       outputs=(Output("acceleration", (1.0, 0.0)),
-                                Output("displacement", (1.0, -1.0)), Output("tire", 0)))
-
-
-def _monic(p):
-    p = np.trim_zeros(np.asarray([float(x) for x in p], dtype=float), "f")
-    return p / p[0]
+from isd_control.models.vehicle import Vehicle, assemble, cancel_common_s
 
 
 @pytest.mark.parametrize("n", [1, 2, 3])
@@ -39,8 +25,7 @@ def test_the_assembled_quarter_car_is_the_closed_form(n):
         values = {k: float(v) * rng.uniform(0.5, 2.0)
                   for k, v in car.resolve(given, scalar=True).items()}
         N, D = (np.array([float(x) for x in p]) for p in car.strut.admittance_polynomials(values))
-        den, nums = assemble(_quarter_car_description(N, D, values["ms"], values["mu"],
-                                                      values["kt"]))
+        den, nums = assemble(car.assembly(values))
         den, nums = cancel_common_s(den, [x[0] for x in nums])
         P, ref = isd.car_polynomials(tuple(N), tuple(D), values["ms"], values["mu"], values["kt"])
         P = [float(x) for x in P]
@@ -107,3 +92,16 @@ def test_quarter_car_functions_name_the_half_car_routes(call):
     # a half car given to a quarter-car function: a type error naming the routes that take it
     with pytest.raises(isd.ParameterTypeError, match="is a half car.*half_car_frequency_response"):
         call(isd.HalfCar("series", "series"))
+
+
+@pytest.mark.parametrize("layout", ["passive", "series", "parallel"])
+def test_the_delayed_route_on_a_quarter_car_is_h2_rms(layout):
+    # the protocol's model of the quarter car through the delayed route (scipy's Lyapunov
+    # solution, one undelayed input) against Åström's recursion of h2_rms: two independent
+    # routes; a Lyapunov solve of a balanced 5-state system is good to ~1e-12 here
+    from isd_control.numerics.delayed import _lyap_scipy, delayed_variances
+    car = isd.get_layout(layout)
+    values = car.resolve(scalar=True)
+    den, nums = car.model(values, isd.RoadModel())
+    var = delayed_variances(den, nums, car.road_delays(values, 20.0), _lyap_scipy)
+    np.testing.assert_allclose(np.sqrt(var), isd.h2_rms(layout).as_array(), rtol=1e-9)

@@ -42,7 +42,7 @@ from .comfort import WEIGHTINGS, check_weighting
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .network import Inerter, Network, Spring
 from .road import RoadModel
-from .vehicle import Vehicle
+from .vehicle import Description, Output, Strut, Tire, Vehicle
 
 __all__ = ["RMSResult", "QuarterCar", "car_polynomials", "simo_statespace", "OUTPUTS", "OUTPUT_UNITS",
            "DEFAULT_VEHICLE", "PASSIVE_DAMPING", "INERTER_KEYS", "CAR_KEYS", "geometry_keys",
@@ -537,6 +537,56 @@ class QuarterCar(Vehicle):
     def road_delays(self, resolved, v):
         """(0.0,): one road input, undelayed."""
         return (0.0,)
+
+    def model(self, resolved, road=None, *, points=None):
+        """The three outputs over one denominator as float arrays, for the one road input
+        (:meth:`polynomials`; with a road, its noise through the shaping filter).
+
+        Parameters
+        ----------
+        resolved : mapping
+            Scalar output of :meth:`resolve`.
+        road : RoadModel, optional
+            None: per unit road displacement.
+        points : None
+            (Body points are the half car's.)
+
+        Returns
+        -------
+        den : ndarray
+        nums : list of list of ndarray
+            ``[numerators of OUTPUTS]``, for the one road input.
+        """
+        if points:
+            raise ParameterError("points", points, "body points are the half car's")
+        P, nums = self.polynomials(resolved, road, input="noise" if road is not None
+                                   else "displacement")
+        return (np.array([float(x) for x in P]),
+                [[np.array([float(x) for x in n]) for n in nums]])
+
+    def assembly(self, values):
+        """The quarter car as a :class:`isd_control.models.vehicle.Description` (sprung
+        and unsprung mass, the strut between them, the tire to the road): the general
+        assembly's input. The fast routes use the closed form of :func:`car_polynomials`;
+        ``assemble(car.assembly(values))`` gives the same transfer functions (a test).
+
+        Parameters
+        ----------
+        values : mapping
+            Scalar output of :meth:`resolve`.
+
+        Returns
+        -------
+        Description
+        """
+        N, D = (np.array([float(x) for x in p])
+                for p in self.strut.admittance_polynomials(values))
+        return Description(coordinates=("zs", "zu"), inputs=self.road_inputs,
+                           mass=((values["ms"], 0.0), (0.0, values["mu"])),
+                           struts=(Strut((1.0, -1.0), N, D),),
+                           tires=(Tire(1, values["kt"], 0),),
+                           outputs=(Output("acceleration", (1.0, 0.0)),
+                                    Output("displacement", (1.0, -1.0)), Output("tire", 0)))
 
     # -- parameters ---------------------------------------------------------
     @property

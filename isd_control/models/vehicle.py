@@ -130,6 +130,20 @@ class Vehicle:
         """`weighting` if the vehicle takes it (:attr:`weightings`), else a named error."""
         raise NotImplementedError
 
+    def road_delays(self, resolved, v):
+        """The delay [s] of each road input at speed `v` [m/s] (the first 0)."""
+        raise NotImplementedError
+
+    def model(self, resolved, road=None, *, points=None):
+        """The outputs per road input over one denominator: (den, nums), ``nums[j][k]``
+        output k's numerator for road input j (float arrays); with a road, its unit noise
+        through the shaping filter."""
+        raise NotImplementedError
+
+    def assembly(self, *resolved):
+        """The vehicle as a :class:`Description` (the input of :func:`assemble`)."""
+        raise NotImplementedError
+
     def reported_inertances(self, given):
         """The eccentric inertances a sweep reports beside the outputs (those computed from
         a geometry, not in `given`)."""
