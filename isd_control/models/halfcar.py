@@ -14,9 +14,11 @@ F = Y(s) s δ act on the body downward for a compression δ = z_body - z_wheel:
     ms z''  = -Ff - Fr,            iy θ'' = -lf Ff + lr Fr,
     muf zuf'' = Ff - ktf (zuf - zrf),  mur zur'' = Fr - ktr (zur - zrr),
 
-with Ff = Yf s (z + lf θ - zuf), Fr = Yr s (z - lr θ - zur). Each equation is multiplied
-by the strut denominators, and the four unknowns solved by Cramer's rule in polynomials:
-every output is (N_f(s) z_rf + N_r(s) z_rr) / det(s).
+with Ff = Yf s (z + lf θ - zuf), Fr = Yr s (z - lr θ - zur): a
+:class:`~isd_control.models.vehicle.Description` (:meth:`HalfCar.assembly`) that the one
+assembly routine (:func:`~isd_control.models.vehicle.assemble`) turns into polynomials,
+each equation multiplied by the strut denominators and the four unknowns solved by
+Cramer's rule: every output is (N_f(s) z_rf + N_r(s) z_rr) / det(s).
 
 The road: the rear wheel follows the front on the same track, z_rr(t) = z_rf(t - τ),
 τ = (lf + lr) / v, and z_rf is the shaping filter q/(s + a) of unit white noise w. An
@@ -26,8 +28,9 @@ variance is exactly
 
     Var y = c_f X c_fᵀ + c_r X c_rᵀ + 2 c_f e^{Aτ} X c_rᵀ,   A X + X Aᵀ + e1 e1ᵀ = 0,
 
-a Lyapunov solution and one matrix exponential: no rational approximation of the delay.
-The white-velocity road (``cutoff=0``, a = 0) is not stationary: refused.
+a Lyapunov solution and one matrix exponential: no rational approximation of the delay
+(computed in :mod:`isd_control.numerics.delayed`). The white-velocity road (``cutoff=0``,
+a = 0) is not stationary: refused.
 
 With dynamic index 1 (iy = ms lf lr) the body's two ends move independently: the corners
 are quarter cars of sprung masses ms lr/(lf + lr) (front) and ms lf/(lf + lr) (rear),

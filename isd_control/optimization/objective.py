@@ -24,7 +24,7 @@ from ..errors import (ParameterError, ParameterTypeError, check_choice, check_co
                       check_nonnegative, check_number)
 from ..models.inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance  # noqa: F401 (doctest)
 from ..models.layouts import as_vehicle
-from ..models.quarter_car import OUTPUTS, PASSIVE_DAMPING
+from ..models.quarter_car import OUTPUTS
 from ..numerics.h2 import h2_rms
 from ..paper_data import PAPER_BOUNDS, PUNISHMENT
 from .design import DesignSpace
@@ -280,9 +280,8 @@ def passive_reference(params=None, road=None, weighting=None):
     >>> round(passive_reference({"c": 5000.0, "b": 300.0}).body_acceleration, 4)
     1.3217
     """
-    vehicle = {k: v for k, v in check_mapping("params", params).items()
-               if k in ("ms", "mu", "k", "kt")}
-    return h2_rms("passive", {"c": PASSIVE_DAMPING, **vehicle}, road, weighting=weighting)
+    passive, vehicle = as_vehicle("passive").passive_counterpart(params)
+    return h2_rms(passive, vehicle, road, weighting=weighting)
 
 
 @dataclass(frozen=True)
