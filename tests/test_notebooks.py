@@ -55,24 +55,48 @@ def test_committed_without_outputs(name):
             assert not cell.outputs and cell.execution_count is None, name
 
 
+#: Executes one notebook in a fresh kernel and prints its error outputs as JSON. The kernel
+#: talks over IPC sockets under the test's own folder: with TCP, two xdist workers starting
+#: kernels at once can be handed the same free ports between choosing and binding them.
+_EXECUTE = r"""
+import json, os, sys
+import nbformat
+from jupyter_client.manager import KernelManager
+from nbclient import NotebookClient
+path, workdir = sys.argv[1], sys.argv[2]
+nb = nbformat.read(path, as_version=4)
+km = KernelManager(kernel_name="python3", transport="ipc", ip=os.path.join(workdir, "kernel"))
+NotebookClient(nb, km=km, timeout=60, resources={"metadata": {"path": workdir}}).execute()
+print(json.dumps([o.get("ename", "") + ": " + o.get("evalue", "")
+                  for c in nb.cells if c.cell_type == "code" for o in c.outputs
+                  if o.output_type == "error"]))
+"""
+
+#: Wall-clock bound of one notebook's run [s]; the slowest takes ~9 s alone, ~15 s under load.
+NOTEBOOK_WALL = 90
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", NOTEBOOKS)
 def test_notebook_executes(name, tmp_path):
-    from nbclient import NotebookClient
-    nb = nbformat.read(os.path.join(NB_DIR, name), as_version=4)
-    env_backend = os.environ.get("MPLBACKEND")
-    os.environ["MPLBACKEND"] = "Agg"
-    try:
-        # the slowest notebook runs in ~9 s. Three times in five CI runs (2026-12-15) the Bode explorer
-        # (ipywidgets) passed only after ~605 s: a kernel message lost and waited for until this
-        # timeout, then passed over; a short timeout bounds such a stall (cause not found yet)
-        NotebookClient(nb, timeout=120, kernel_name="python3",
-                       resources={"metadata": {"path": str(tmp_path)}}).execute()
-    finally:
-        if env_backend is None:
-            os.environ.pop("MPLBACKEND", None)
-        else:
-            os.environ["MPLBACKEND"] = env_backend
-    errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs
-              if o.output_type == "error"]
-    assert not errors
+    import json
+    import subprocess
+    import sys
+    env = dict(os.environ, MPLBACKEND="Agg")
+    # Three times in six full runs (2026-12-15) a notebook passed only after a stall as long as
+    # the cell timeout (a kernel message lost: not reproduced alone). A run beyond
+    # NOTEBOOK_WALL is killed and run once more in a fresh kernel; a second stall fails.
+    for attempt in (1, 2):
+        work = tmp_path / f"run{attempt}"
+        work.mkdir()
+        try:
+            out = subprocess.run([sys.executable, "-c", _EXECUTE,
+                                  os.path.join(NB_DIR, name), str(work)],
+                                 capture_output=True, text=True, env=env, timeout=NOTEBOOK_WALL)
+            break
+        except subprocess.TimeoutExpired:
+            if attempt == 2:
+                pytest.fail(f"{name} stalled twice beyond {NOTEBOOK_WALL} s")
+    assert out.returncode == 0, out.stderr[-3000:]
+    errors = json.loads(out.stdout.strip().splitlines()[-1])
+    assert not errors, errors
