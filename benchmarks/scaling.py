@@ -64,18 +64,18 @@ def best(fn, min_total=0.3, min_reps=3):
     return min(times)
 
 
-def h2_growth(sizes, batch):
+def h2_growth(sizes, batch, min_total=0.3):
     rows = []
     rng = np.random.default_rng(0)
     for n in sizes:
         car = strut(n)
         order = car.system().nstates
         p = {"c": rng.uniform(500.0, 3000.0, batch)}
-        t_batch = best(lambda: isd.h2_rms(car, p)) / batch
+        t_batch = best(lambda: isd.h2_rms(car, p), min_total) / batch
         one = {"c": 1500.0}
-        t_scalar = best(lambda: isd.h2_rms(car, one))
-        t_lyap = best(lambda: lyapunov_rms(car, one))
-        t_ctrl = best(lambda: isd.h2_rms(car, one, method="control"))
+        t_scalar = best(lambda: isd.h2_rms(car, one), min_total)
+        t_lyap = best(lambda: lyapunov_rms(car, one), min_total)
+        t_ctrl = best(lambda: isd.h2_rms(car, one, method="control"), min_total)
         err = float(np.max(np.abs(isd.h2_rms(car, one).as_array() /
                                   isd.h2_rms(car, one, method="exact").as_array() - 1)))
         rows.append({"elements": n, "states": order, "batch_us": t_batch * 1e6,
@@ -168,9 +168,10 @@ def main(argv=None):
     args = ap.parse_args(argv)
     with docs_tables.tee_into_docs(args.docs, 'scaling'):
         sizes = [2, 4, 6] if args.quick else [2, 3, 4, 5, 6, 7, 8]
-        growth = h2_growth(sizes, 10**3 if args.quick else 10**4)
+        # the smoke run times briefly: it checks that every route runs, not how fast
+        growth = h2_growth(sizes, 10**3 if args.quick else 10**4, 0.02 if args.quick else 0.3)
         if args.quick:
-            cases, loop_cases = [(10**4, 20), (10**4, 5)], {(10**4, 20)}
+            cases, loop_cases = [(10**4, 20)], {(10**4, 20)}
         else:
             cases = [(10**4, 20), (10**5, 20), (10**6, 20), (10**7, 20), (10**5, 5), (10**5, 80)]
             loop_cases = {(10**5, 20), (10**6, 20)}

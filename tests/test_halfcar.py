@@ -191,8 +191,8 @@ def test_optimize_the_half_car_tied_and_together():
     r = isd.h2_rms(car, tied.params)
     p = isd.h2_rms(HalfCar("passive", "passive"))
     ratios = np.array([getattr(r, k) / getattr(p, k) for k in HALF_CAR_GOAL_OUTPUTS])
-    assert tied.objective == pytest.approx(float(isd.Goal.parse(
-        None, HALF_CAR_GOAL_OUTPUTS).value(ratios)), rel=1e-12)
+    # feasible, so J is the plain sum of the six ratios (eq. 11 without its punishment)
+    assert tied.objective == pytest.approx(float(ratios.sum()), rel=1e-12)
     passive = isd.UnifiedObjective(HalfCar("passive", "passive"), variables={"c": (900.0, 1100.0)})
     assert float(passive(params={"c": 1000.0})) == pytest.approx(6.0, rel=1e-12)
     # front and rear apart (c at the tied optimum): a tied name sets both axles, so the tied
