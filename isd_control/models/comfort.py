@@ -67,7 +67,7 @@ def weighting_coefficients(name):
     Returns
     -------
     num, den : ndarray
-        W(s) = num(s) / den(s), s in rad/s; |W| is dimensionless.
+        W(s) = num(s) / den(s), s in rad/s; ``|W|`` is dimensionless.
 
     Examples
     --------
@@ -217,7 +217,7 @@ class RecordComfort:
     mtvv : float
         Maximum transient vibration value: the largest 1 s running RMS [m/s²].
     crest_factor : float
-        max |a| / a_w.
+        ``max |a| / a_w``.
     duration : float
         Record length [s].
 

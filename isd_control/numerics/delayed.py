@@ -228,7 +228,7 @@ def half_car_frequency_response(car, params=None, omega=None, *, hz=False, v=20.
     omega : ndarray
         [rad/s].
     gains : dict
-        Output -> |H(jω)| per unit road displacement.
+        Output -> ``|H(jω)|`` per unit road displacement.
     tau : float
         [s].
 

@@ -1,6 +1,6 @@
 """Frequency responses per unit road displacement, and their peaks (Figures 7-9, Table 5).
 
-The gains are |G(jω)| of the three outputs for the road displacement z_r as
+The gains are ``|G(jω)|`` of the three outputs for the road displacement z_r as
 input: body acceleration [(m/s²)/m], suspension working space [m/m] and
 dynamic tire load [N/m]. They are evaluated from the same polynomials as the
 H2 values (:meth:`QuarterCar.polynomials`), vectorized over frequency and
@@ -64,7 +64,7 @@ class FrequencyResponse:
 
     @property
     def gain(self):
-        """dict of str to ndarray: |G(jω)| per output, units in :data:`GAIN_UNITS`."""
+        """dict of str to ndarray: ``|G(jω)|`` per output, units in :data:`GAIN_UNITS`."""
         return {k: np.abs(v) for k, v in self.response.items()}
 
     def to_frd(self):
@@ -256,7 +256,7 @@ def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000
     The gain on a log grid is split at the geometric mean of the lowest and the
     highest undamped natural frequency (:func:`natural_frequencies`); in each
     band the largest local maximum of the grid is refined by a bounded Brent
-    search of -|G|² over log-frequency between its grid neighbours.
+    search of ``-|G|²`` over log-frequency between its grid neighbours.
 
     Parameters
     ----------

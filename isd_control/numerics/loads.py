@@ -13,7 +13,7 @@ is 2π a / p, with a = F / b the relative acceleration (F the inerter force). Th
 mass m at radius e feels m e ω² radially and m e dω/dt tangentially; for the zero-mean
 Gaussian response E[ω⁴] = 3 σ_ω⁴ and ω, dω/dt are uncorrelated (a stationary process and
 its derivative), so the mean square of the unbalance force is exact:
-E[F²] = (m e)² (3 σ_ω⁴ + σ_ω̇²). The expected rate at which |ω| exceeds a speed u
+E[F²] = (m e)² (3 σ_ω⁴ + σ_ω̇²). The expected rate at which ``|ω|`` exceeds a speed u
 (crossings of +u upward and of -u downward) is Rice's (1/π)(σ_ω̇/σ_ω) exp(-u²/(2σ_ω²)).
 """
 
@@ -108,7 +108,7 @@ class InerterLoad(ElementLoad):
         return self.flywheel_speed * 60.0 / (2 * math.pi)
 
     def exceedance_rate(self, speed):
-        """Expected rate [1/s] at which |ω| exceeds `speed` [rad/s] (Rice's formula).
+        """Expected rate [1/s] at which ``|ω|`` exceeds `speed` [rad/s] (Rice's formula).
 
         Parameters
         ----------
@@ -318,7 +318,7 @@ def element_spectra(layout, params=None, road=None, *, frequency=None):
     """Force and velocity spectra of every strut element under the random road.
 
     The same polynomials as :func:`strut_loads` at s = j2πf; for the unit-intensity
-    white noise of the road model the one-sided PSD is 2 |G(j2πf)|², whose integral over
+    white noise of the road model the one-sided PSD is ``2 |G(j2πf)|²``, whose integral over
     f is the variance :func:`strut_loads` gives.
 
     Parameters

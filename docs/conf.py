@@ -1,0 +1,159 @@
+"""Sphinx configuration of the isd_control documentation.
+
+Build (from the repository root, after ``pip install ".[docs]"``)::
+
+    python -m sphinx -W --keep-going -b html docs docs/_build/html
+
+Three parts of the site are generated at build time from the installed package, so they
+cannot drift from it: the API reference (one page per name of ``isd_control.__all__`` and
+``isd_control.paper.__all__``, grouped by layer), the command-line reference (each
+subcommand's ``--help``, from the parser itself) and the executed notebooks (copied from
+``notebooks/`` and run by myst-nb; a notebook that fails fails the build). At the end the
+build checks that every public name has its page.
+"""
+
+import os
+import shutil
+
+import isd_control
+import isd_control.paper
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+project = "isd_control"
+author = "the isd_control developers"
+copyright = "2026, " + author
+release = version = isd_control.__version__
+
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.mathjax",
+    "numpydoc",
+    "myst_nb",
+]
+source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
+exclude_patterns = ["_build", "**.ipynb_checkpoints"]
+templates_path = []
+
+html_theme = "pydata_sphinx_theme"
+html_title = f"isd_control {release}"
+html_theme_options = {"navigation_with_keys": False, "show_toc_level": 2}
+
+autosummary_generate = True
+autodoc_default_options = {"members": False}
+numpydoc_show_class_members = False
+numpydoc_class_members_toctree = False
+numpydoc_xref_param_type = False
+
+myst_enable_extensions = ["dollarmath", "colon_fence"]
+myst_heading_anchors = 3
+nb_execution_mode = "force"
+nb_execution_raise_on_error = True
+nb_execution_timeout = 300
+nb_merge_streams = True
+suppress_warnings = ["myst.header"]
+
+#: The layers of the package (docs/architecture.md), in the order of the API reference.
+LAYERS = (("models", "Models: networks, the inerter, roads, comfort, vehicles"),
+          ("numerics", "Numerics: RMS values, frequency responses, simulation, loads"),
+          ("optimization", "Optimization: design spaces, objectives, search, the atlas"),
+          ("app", "Application: sweeps, reports, plots"),
+          ("", "Foundation: errors and version"))
+
+
+def _layer_of(obj):
+    module = getattr(obj, "__module__", None) or ""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 2 and parts[0] == "isd_control" else ""
+
+
+def _write(path, text):
+    """Write a generated page only when it changes (Sphinx then rebuilds only what did)."""
+    old = open(path, encoding="utf-8").read() if os.path.exists(path) else None
+    if old != text:
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(text)
+
+
+def _api_pages():
+    """api/index.rst: every public name, grouped by the layer that defines it."""
+    os.makedirs(os.path.join(HERE, "api"), exist_ok=True)
+    groups = {key: [] for key, _ in LAYERS}
+    for name in isd_control.__all__:
+        obj = getattr(isd_control, name)
+        layer = _layer_of(obj) if callable(obj) else ""
+        groups.setdefault(layer, []).append(name)
+    lines = ["API reference", "=============", "",
+             "Every public name of :mod:`isd_control` (the general toolbox) and of",
+             ":mod:`isd_control.paper` (the paper's study), one page each, generated from",
+             "their docstrings. Functions and classes are grouped by the layer that defines",
+             "them; data (constants and tables) are listed with the foundation.", ""]
+    lines += [".. currentmodule:: isd_control", ""]
+    for key, title in LAYERS:
+        names = groups.get(key) or []
+        if not names:
+            continue
+        lines += [title, "-" * len(title), "", ".. autosummary::", "   :toctree: generated/",
+                  ""]
+        lines += [f"   {n}" for n in names] + [""]
+    title = "The paper's study: isd_control.paper"
+    lines += [title, "-" * len(title), "", ".. currentmodule:: isd_control.paper", "",
+              ".. autosummary::", "   :toctree: generated/", ""]
+    lines += [f"   {n}" for n in isd_control.paper.__all__] + [""]
+    _write(os.path.join(HERE, "api", "index.rst"), "\n".join(lines))
+
+
+def _cli_page():
+    """cli.md: the command line's help, subcommand by subcommand, from the parser itself."""
+    import argparse
+    from isd_control.cli import build_parser
+    parser = build_parser()
+    out = ["# The command line", "",
+           "Generated from the parser of `isd-control` at build time (`isd-control --help`).",
+           "", "```text", parser.format_help().rstrip(), "```", ""]
+    for action in parser._actions:                       # the subcommands' parsers
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                out += [f"## `isd-control {name}`", "", "```text",
+                        sub.format_help().rstrip(), "```", ""]
+    _write(os.path.join(HERE, "cli.md"), "\n".join(out))
+
+
+def _notebooks():
+    """notebooks/: the repository's notebooks, copied to be executed by myst-nb."""
+    dest = os.path.join(HERE, "notebooks")
+    os.makedirs(dest, exist_ok=True)
+    src = os.path.join(ROOT, "notebooks")
+    names = sorted(f for f in os.listdir(src) if f.endswith(".ipynb"))
+    for name in names:
+        target = os.path.join(dest, name)
+        data = open(os.path.join(src, name), "rb").read()
+        if not os.path.exists(target) or open(target, "rb").read() != data:
+            shutil.copyfile(os.path.join(src, name), target)
+    lines = ["# Notebooks", "",
+             "The repository's notebooks, executed when this site was built.", "",
+             "```{toctree}", ":maxdepth: 1", ""] + [n[:-len(".ipynb")] for n in names] + ["```", ""]
+    _write(os.path.join(dest, "index.md"), "\n".join(lines))
+
+
+def _check_every_name_has_a_page(app, exception):
+    if exception is not None or app.builder.name != "html":
+        return
+    missing = []
+    for mod, names in (("isd_control", isd_control.__all__),
+                       ("isd_control.paper", isd_control.paper.__all__)):
+        for n in names:
+            page = os.path.join(app.outdir, "api", "generated", f"{mod}.{n}.html")
+            if not os.path.exists(page):
+                missing.append(f"{mod}.{n}")
+    if missing:
+        raise RuntimeError("no API page for " + ", ".join(missing))
+
+
+def setup(app):
+    _api_pages()
+    _cli_page()
+    _notebooks()
+    app.connect("build-finished", _check_every_name_has_a_page)
