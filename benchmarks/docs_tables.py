@@ -26,6 +26,7 @@ SECTIONS = {
     "sweeps": "python benchmarks/sweeps.py",
     "store": "python benchmarks/store.py",
     "halfcar": "python benchmarks/halfcar.py",
+    "explore": "python benchmarks/explore.py",
     "ab": "python benchmarks/ab.py --baseline 317b15b --rounds 5",
 }
 

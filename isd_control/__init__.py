@@ -53,6 +53,7 @@ from .app.atlas_report import atlas_report, atlas_summary, write_atlas_report
 from .app.schematic import network_layout, network_plot
 from .app.plotting import (atlas_plot, gain_plot, load_spectrum_plot, pareto_plot, sweep_plot,
                            time_response_plot, weighting_plot)
+from .app.explore import Explorer, explore
 
 
 __all__ = [
@@ -79,5 +80,5 @@ __all__ = [
     "Structure", "enumerate_networks", "compact_name", "Atlas", "AtlasEntry", "atlas",
     "atlas_summary", "write_atlas_report", "atlas_report", "network_layout", "network_plot",
     "gain_plot", "time_response_plot", "pareto_plot", "sweep_plot", "atlas_plot",
-    "weighting_plot",
+    "weighting_plot", "explore", "Explorer",
 ]

@@ -78,6 +78,14 @@ def test_atlas_benchmark_quick_mode():
 
 
 @pytest.mark.slow
+def test_the_explorer_benchmark_runs():
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", "explore.py"),
+                          "--reps", "2"], capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.count(" ms |") >= 6 and "half car" in out.stdout
+
+
+@pytest.mark.slow
 def test_the_ab_benchmark_compares_two_trees():
     # this tree against its own commit: both imported (checked by the script), values equal
     out = subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", "ab.py"), "--baseline",

@@ -180,6 +180,8 @@ def test_the_keyword_table_covers_the_public_api():
         "road_response", "time_response_plot", "pareto_plot", "atlas_plot", "atlas_summary",
         "load_spectrum_plot", "weighting_coefficients", "StrutLoads", "Variable", "Peak",
         "PeakPair",
+        # the explorer's widgets: built by explore (in the table)
+        "Explorer",
     }
     missing = []
     for name in isd.__all__:
