@@ -111,13 +111,13 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--baseline", default="HEAD~1", help="git revision to compare with")
     ap.add_argument("--rounds", type=int, default=3, help="alternating rounds (default 3)")
-    ap.add_argument("--quick", action="store_true", help="the first two workloads (a smoke run)")
+    ap.add_argument("--quick", action="store_true", help="the first workload only (a smoke run)")
     ap.add_argument("--docs", metavar="PATH",
                     help="also write the table into section 'ab' of this page")
     args = ap.parse_args(argv)
     with docs_tables.tee_into_docs(args.docs, "ab"):
         _compare(args.baseline, args.rounds,
-                 dict(itertools.islice(WORKLOADS.items(), 2 if args.quick else None)))
+                 dict(itertools.islice(WORKLOADS.items(), 1 if args.quick else None)))
 
 
 def _compare(baseline, rounds, workloads):

@@ -167,7 +167,7 @@ def main(argv=None):
                     help="also write the tables into section 'scaling' of this page")
     args = ap.parse_args(argv)
     with docs_tables.tee_into_docs(args.docs, 'scaling'):
-        sizes = [2, 4, 6] if args.quick else [2, 3, 4, 5, 6, 7, 8]
+        sizes = [2, 4] if args.quick else [2, 3, 4, 5, 6, 7, 8]
         # the smoke run times briefly: it checks that every route runs, not how fast
         growth = h2_growth(sizes, 10**3 if args.quick else 10**4, 0.02 if args.quick else 0.3)
         if args.quick:

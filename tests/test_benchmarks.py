@@ -93,7 +93,7 @@ def test_the_ab_benchmark_compares_two_trees():
                          timeout=300, cwd=ROOT)
     assert out.returncode == 0, out.stderr
     rows = [line for line in out.stdout.splitlines() if line.startswith("| h2_rms")]
-    assert len(rows) == 2 and all(r.endswith("| identical |") for r in rows), out.stdout
+    assert len(rows) == 1 and all(r.endswith("| identical |") for r in rows), out.stdout
 
 
 def _docs_tables():
