@@ -113,7 +113,7 @@ TABLE = {
     "sweep_plot": (_plot(lambda **kw: isd.sweep_plot(_sweep_result(), **{
         "name": "body_acceleration", **kw})), ["name", "kind", "mark", "levels"], True),
     "explore": (lambda **kw: isd.explore("passive", **{"plot": False, **kw}),
-                ["params", "vehicle", "weighting", "variables", "goal", "road", "plot"], True),
+                ["params", "vehicle", "weighting", "variables", "goal", "road", "by", "plot"], True),
 }
 
 #: Values no keyword should take silently, and some that many take: each outcome must be a

@@ -58,6 +58,20 @@ def test_any_network_gets_log_sliders_where_its_range_spans_decades():
         isd.h2_rms(isd.QuarterCar(strut), {"k1": 3.0e4, "c": 1500.0}).as_dict(), rel=1e-14)
 
 
+def test_the_eccentric_inerter_by_its_geometry_or_its_inertance():
+    by_b = isd.explore("series", by="inertance", plot=False)
+    assert set(by_b.sliders) == {"b", "c"}
+    assert type(by_b.sliders["b"]).__name__ == "FloatLogSlider"      # 87.7 .. 9475 kg
+    _move(by_b, b=isd.inertance(0.046, 0.015), c=1317.0)
+    by_ep = isd.explore("series", plot=False)
+    _move(by_ep, e=0.046, p=0.015, c=1317.0)
+    # only b enters the dynamics: the same car either way (to the rounding of eq. 2 and the
+    # slider's log steps: the b slider lands within 1e-12 of the inertance it was given)
+    assert by_b.state.rms == pytest.approx(by_ep.state.rms, rel=1e-9)
+    with pytest.raises(isd.ParameterError, match="'by'"):
+        isd.explore("series", by="mass")
+
+
 def test_the_half_car_is_explored_by_its_tied_names():
     car = isd.HalfCar("series", "series")
     assert default_variables(car) == {"b": pytest.approx(isd.UnifiedObjective("series").b_range),

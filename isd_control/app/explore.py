@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ParameterError, check_mapping
+from ..errors import ParameterError, check_choice, check_mapping
 from ..models.layouts import as_vehicle
 from ..models.network import Damper, Inerter, Spring
 from ..numerics.delayed import half_car_frequency_response
@@ -29,7 +29,7 @@ __all__ = ["explore", "Explorer", "ExplorerState", "explorer_state", "explorer_g
 FREQUENCIES_HZ = np.geomspace(0.3, 30.0, 240)
 
 
-def default_variables(layout):
+def default_variables(layout, by="geometry"):
     """The ranges an explorer (or an optimization) of a layout starts from.
 
     The paper's layouts (a damper ``c`` and one eccentric inerter) take the paper's
@@ -43,6 +43,9 @@ def default_variables(layout):
     Parameters
     ----------
     layout : str, Network or Vehicle
+    by : {"geometry", "inertance"}
+        An eccentric inerter by its geometry e, p [m], or by its inertance b [kg] over the
+        range that geometry reaches.
 
     Returns
     -------
@@ -53,10 +56,13 @@ def default_variables(layout):
     --------
     >>> default_variables("series")
     {'e': (0.0, 0.1), 'c': (0.0, 4000.0), 'p': (0.005, 0.03)}
+    >>> default_variables("series", by="inertance")
+    {'b': (87.72981689857211, 9474.820225045787), 'c': (0.0, 4000.0)}
     >>> default_variables("passive")
     {'c': (0.0, 4000.0)}
     """
     car = as_vehicle(layout)
+    check_choice("by", by, ("geometry", "inertance"))
     b_range = UnifiedObjective("series").b_range
     kinds = {Spring: "k", Damper: "c", Inerter: "b"}
     out = {}
@@ -66,7 +72,8 @@ def default_variables(layout):
             if name is None or name == "k" or name in out:
                 continue
             kind = kinds[type(el)]
-            if kind == "b" and name in qc.eccentric and len(car.struts) == 1:
+            if kind == "b" and name in qc.eccentric and len(car.struts) == 1 and \
+                    by == "geometry":
                 e_key, p_key = qc.geometry[name][:2]
                 out[e_key], out[p_key] = DEFAULT_ATLAS_BOUNDS["e"], DEFAULT_ATLAS_BOUNDS["p"]
             else:
@@ -315,7 +322,7 @@ def _render(state, units):
 
 
 def explore(layout, params=None, *, vehicle=None, weighting=None, variables=None, goal=None,
-            road=None, plot=True):
+            road=None, by="geometry", plot=True):
     """An interactive explorer of a layout's designs (ipywidgets, in a notebook).
 
     Parameters
@@ -334,6 +341,9 @@ def explore(layout, params=None, *, vehicle=None, weighting=None, variables=None
     goal : str or mapping, optional
         The objective's goal (:class:`isd_control.Goal`); default eq. (11).
     road : RoadModel, optional
+    by : {"geometry", "inertance"}
+        Without `variables`: an eccentric inerter's sliders are its geometry e and p, or its
+        inertance b (:func:`default_variables`).
     plot : bool
         Draw the gains against the passive vehicle (False: read-outs only).
 
@@ -353,8 +363,8 @@ def explore(layout, params=None, *, vehicle=None, weighting=None, variables=None
     car = as_vehicle(layout)
     start = check_mapping("params", params)
     fixed = check_mapping("vehicle", vehicle)
-    variables = default_variables(car) if variables is None else check_mapping("variables",
-                                                                              variables)
+    variables = default_variables(car, by) if variables is None else check_mapping("variables",
+                                                                                  variables)
     for name in start:
         if name not in variables:
             raise ParameterError("params", name, "starting values are for the design "
