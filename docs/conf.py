@@ -35,7 +35,7 @@ extensions = [
 ]
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
 exclude_patterns = ["_build", "**.ipynb_checkpoints"]
-templates_path = []
+templates_path = ["_templates"]
 
 html_theme = "pydata_sphinx_theme"
 html_title = f"isd_control {release}"
@@ -63,6 +63,28 @@ LAYERS = (("models", "Models: networks, the inerter, roads, comfort, vehicles"),
           ("", "Foundation: errors and version"))
 
 
+#: Module-level names the API reference documents beside the namespace's (referenced from
+#: the public docstrings).
+BUILDING_BLOCKS = (
+    "isd_control.models.vehicle.Vehicle", "isd_control.models.vehicle.Description",
+    "isd_control.models.vehicle.Strut", "isd_control.models.vehicle.Tire",
+    "isd_control.models.vehicle.Output", "isd_control.models.vehicle.assemble",
+    "isd_control.models.vehicle.cancel_common_s",
+    "isd_control.models.halfcar.HALF_CAR_GOAL_OUTPUTS",
+    "isd_control.models.halfcar.half_car_polynomials",
+    "isd_control.models.structures.ordered_parts",
+    "isd_control.numerics.recursion.variances_checked", "isd_control.numerics.exact.variance_exact",
+    "isd_control.numerics.pipeline.WIDE_FLOAT", "isd_control.numerics.timedomain.stream_outputs",
+    "isd_control.optimization.design.LOG_SPAN", "isd_control.optimization.objective.FEASIBILITY_TOL",
+    "isd_control.optimization.objective.LoadKey", "isd_control.optimization.objective.parse_limit",
+    "isd_control.optimization.atlas.DEFAULT_ATLAS_BOUNDS",
+    "isd_control.optimization.atlas.AtlasSettings", "isd_control.optimization.atlas.AtBound",
+    "isd_control.app.schematic.NetworkLayout", "isd_control.app.explore.default_variables",
+    "isd_control.app.explore.explorer_state", "isd_control.app.explore.explorer_gains",
+    "isd_control.app.explore.ExplorerState",
+)
+
+
 def _layer_of(obj):
     module = getattr(obj, "__module__", None) or ""
     parts = module.split(".")
@@ -80,6 +102,8 @@ def _write(path, text):
 def _api_pages():
     """api/index.rst: every public name, grouped by the layer that defines it."""
     os.makedirs(os.path.join(HERE, "api"), exist_ok=True)
+    # autosummary writes api/generated/ afresh: a page of a name no longer listed would stay
+    shutil.rmtree(os.path.join(HERE, "api", "generated"), ignore_errors=True)
     groups = {key: [] for key, _ in LAYERS}
     for name in isd_control.__all__:
         obj = getattr(isd_control, name)
@@ -90,7 +114,7 @@ def _api_pages():
              ":mod:`isd_control.paper` (the paper's study), one page each, generated from",
              "their docstrings. Functions and classes are grouped by the layer that defines",
              "them; data (constants and tables) are listed with the foundation.", ""]
-    lines += [".. currentmodule:: isd_control", ""]
+    lines += [".. module:: isd_control", ""]
     for key, title in LAYERS:
         names = groups.get(key) or []
         if not names:
@@ -99,9 +123,18 @@ def _api_pages():
                   ""]
         lines += [f"   {n}" for n in names] + [""]
     title = "The paper's study: isd_control.paper"
-    lines += [title, "-" * len(title), "", ".. currentmodule:: isd_control.paper", "",
+    lines += [title, "-" * len(title), "", ".. module:: isd_control.paper", "",
               ".. autosummary::", "   :toctree: generated/", ""]
     lines += [f"   {n}" for n in isd_control.paper.__all__] + [""]
+    lines += ["Building blocks", "---------------", "",
+              "Public names of the layers' modules that the namespace does not re-export:",
+              ":doc:`blocks`.", "", ".. toctree::", "   :hidden:", "", "   blocks", ""]
+    blocks = ["Building blocks, by module", "==========================", "",
+              "Public names of the layers' modules that the namespace does not re-export",
+              "(the vehicle protocol and its assembly, pieces of the pipeline and the atlas),",
+              "under their modules' names.", "", ".. autosummary::", "   :toctree: generated/", ""]
+    blocks += [f"   {n}" for n in BUILDING_BLOCKS] + [""]
+    _write(os.path.join(HERE, "api", "blocks.rst"), "\n".join(blocks))
     _write(os.path.join(HERE, "api", "index.rst"), "\n".join(lines))
 
 

@@ -214,7 +214,7 @@ def write_atlas_report(result, out, *, top=8):
 
 
 def atlas_report(out, max_elements=4, **kwargs):
-    """Compute the atlas (:func:`isd_control.optimization.atlas`) and write its report into `out`.
+    """Compute the atlas (:func:`isd_control.atlas`) and write its report into `out`.
 
     The folder is checked before any computing.
 
@@ -223,7 +223,7 @@ def atlas_report(out, max_elements=4, **kwargs):
     out : str or path
     max_elements : int
     **kwargs
-        Passed to :func:`isd_control.optimization.atlas`.
+        Passed to :func:`isd_control.atlas`.
 
     Returns
     -------

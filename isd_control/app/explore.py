@@ -186,7 +186,7 @@ def _widgets():
 
 
 class Explorer:
-    """The widgets of :func:`explore` (displayed as its :attr:`widget`).
+    """The widgets of :func:`explore` (displayed as its :attr:`~Explorer.widget`).
 
     Parameters
     ----------
@@ -337,13 +337,13 @@ def explore(layout, params=None, *, vehicle=None, weighting=None, variables=None
     weighting : {None, "Wk", "Wd", "We"}
         Also show the ISO 2631-1 weighted body acceleration a_w.
     variables : mapping, optional
-        Name -> (lower, upper) [SI]; default :func:`default_variables`.
+        Name -> (lower, upper) [SI]; default :func:`.default_variables`.
     goal : str or mapping, optional
         The objective's goal (:class:`isd_control.Goal`); default eq. (11).
     road : RoadModel, optional
     by : {"geometry", "inertance"}
         Without `variables`: an eccentric inerter's sliders are its geometry e and p, or its
-        inertance b (:func:`default_variables`).
+        inertance b (:func:`.default_variables`).
     plot : bool
         Draw the gains against the passive vehicle (False: read-outs only).
 

@@ -304,7 +304,7 @@ def atlas_plot(result, top=12, *, axes=None):
     Parameters
     ----------
     result : Atlas
-        From :func:`isd_control.optimization.atlas`.
+        From :func:`isd_control.atlas`.
     top : int
         Structures shown besides the paper's layouts.
     axes : pair of matplotlib Axes, optional

@@ -123,7 +123,7 @@ def _draw(net, x, y, height, seg, thick, labels):
 
 
 def network_layout(network):
-    """The drawing of a network as data (:class:`NetworkLayout`).
+    """The drawing of a network as data (:class:`.NetworkLayout`).
 
     Parameters
     ----------

@@ -81,7 +81,7 @@ ISO_WEIGHTS = MappingProxyType({"heave_acceleration": "Wk", "pitch_acceleration"
 
 @dataclass(frozen=True)
 class HalfCar(Vehicle):
-    """A half car with a front and a rear strut of any network (a :class:`Vehicle`).
+    """A half car with a front and a rear strut of any network (a :class:`.Vehicle`).
 
     Parameters
     ----------

@@ -38,10 +38,10 @@ class Network:
     >>> isinstance(net, Network), net.symbols, net.n_storage
     (True, ('k', 'c'), 1)
 
-    The public surface that the models build on: :meth:`check_values`
-    (range-check a parameter mapping once) and :meth:`admittance_polynomials`
+    The public surface that the models build on: :meth:`~isd_control.Network.check_values`
+    (range-check a parameter mapping once) and :meth:`~isd_control.Network.admittance_polynomials`
     (numerator and denominator of Y(s) as coefficient tuples of
-    :mod:`isd_control._poly`, structural zeros kept as such). Subclasses
+    ``isd_control._poly``, structural zeros kept as such). Subclasses
     implement ``_coefficients(values, exact)`` behind the latter.
     """
 
@@ -137,7 +137,7 @@ class Network:
         Parameters
         ----------
         values : mapping
-            Output of :meth:`check_values` (floats, or arrays that broadcast).
+            Output of :meth:`~isd_control.Network.check_values` (floats, or arrays that broadcast).
         exact : bool
             Also cancel shared non-structural factors numerically (scalar
             values only); powers of s and identical parts are always
@@ -147,7 +147,7 @@ class Network:
         -------
         num, den : tuple
             Coefficients highest power first; entries are floats, arrays, or the
-            structural zero ``0`` of :mod:`isd_control._poly`.
+            structural zero ``0`` of ``isd_control._poly``.
 
         Examples
         --------
@@ -165,19 +165,19 @@ class Network:
         :meth:`elements`) has velocity ``(a_i / D) V`` and force ``(f_i / D) V``, with
         polynomials a_i, f_i found without any division: a parallel group passes its
         velocity to every part, a series group its force (each part's velocity is its share
-        of the impedance). (N, D) are those of :meth:`admittance_polynomials` (the same
+        of the impedance). (N, D) are those of :meth:`~isd_control.Network.admittance_polynomials` (the same
         structural cancellations), so the shares belong to the same model.
 
         Parameters
         ----------
         values : mapping
-            Output of :meth:`check_values`; every element nonzero (an element of value 0
+            Output of :meth:`~isd_control.Network.check_values`; every element nonzero (an element of value 0
             is an open circuit that changes the structure: leave it out of the network).
 
         Returns
         -------
         num, den : tuple
-            As :meth:`admittance_polynomials`.
+            As :meth:`~isd_control.Network.admittance_polynomials`.
         shares : list of (tuple, tuple)
             (a_i, f_i) per element.
 

@@ -136,13 +136,13 @@ def car_polynomials(num, den, ms, mu, kt, shares=None):
     ----------
     num, den : tuple
         Strut admittance coefficients (highest power first), as coefficient
-        tuples of :mod:`isd_control._poly` (floats or batch arrays).
+        tuples of ``isd_control._poly`` (floats or batch arrays).
     ms, mu : float or ndarray
         Sprung and unsprung mass [kg].
     kt : float or ndarray
         Tire stiffness [N/m].
     shares : list of (tuple, tuple), optional
-        The strut's internal outputs (:meth:`Network.element_polynomials`): each
+        The strut's internal outputs (:meth:`isd_control.Network.element_polynomials`): each
         element's velocity and force as (a/D) and (f/D) times the velocity across
         the strut, which is s (z_s - z_u). Given, they are returned as further
         numerators over the same P: velocity -kt ms s³ a, force -kt ms s³ f.
@@ -412,7 +412,7 @@ class QuarterCar(Vehicle):
     Attributes
     ----------
     parameter_names : tuple of str
-        Every key :meth:`resolve` accepts.
+        Every key :meth:`~isd_control.QuarterCar.resolve` accepts.
     geometry : mapping
         Eccentric inerter name -> names of its (e, p, m, r) parameters.
     base_values : dict
@@ -545,7 +545,7 @@ class QuarterCar(Vehicle):
         Parameters
         ----------
         resolved : mapping
-            Scalar output of :meth:`resolve`.
+            Scalar output of :meth:`~isd_control.QuarterCar.resolve`.
         road : RoadModel, optional
             None: per unit road displacement.
         points : None
@@ -573,7 +573,7 @@ class QuarterCar(Vehicle):
         Parameters
         ----------
         values : mapping
-            Scalar output of :meth:`resolve`.
+            Scalar output of :meth:`~isd_control.QuarterCar.resolve`.
 
         Returns
         -------
@@ -700,7 +700,7 @@ class QuarterCar(Vehicle):
         -------
         tuple of PlanStep or False
             One step per resolved value, in order; False where the general route
-            (:meth:`resolve`) must decide.
+            (:meth:`~isd_control.QuarterCar.resolve`) must decide.
         """
         cache = cache_of(self)
         plan = cache.get(("float plan", keys))
@@ -752,18 +752,18 @@ class QuarterCar(Vehicle):
         return tuple(plan)
 
     def resolve_floats(self, params=None):
-        """:meth:`resolve` for one design of plain floats, prepared once (the lean route).
+        """:meth:`~isd_control.QuarterCar.resolve` for one design of plain floats, prepared once (the lean route).
 
         Parameters
         ----------
         params : dict, optional
-            As for :meth:`resolve`, every value a Python float.
+            As for :meth:`~isd_control.QuarterCar.resolve`, every value a Python float.
 
         Returns
         -------
         dict or None
-            The values of :meth:`resolve`, bit for bit, where every value is a float and
-            passes every check; None otherwise (:meth:`resolve` then decides, and names
+            The values of :meth:`~isd_control.QuarterCar.resolve`, bit for bit, where every value is a float and
+            passes every check; None otherwise (:meth:`~isd_control.QuarterCar.resolve` then decides, and names
             any error).
 
         Examples
@@ -813,7 +813,7 @@ class QuarterCar(Vehicle):
         Parameters
         ----------
         values : mapping
-            Output of :meth:`resolve` (floats, or arrays that broadcast as a batch).
+            Output of :meth:`~isd_control.QuarterCar.resolve` (floats, or arrays that broadcast as a batch).
         road : RoadModel, optional
             Used when ``input="noise"`` (default: class C at 20 m/s).
         input : {"noise", "displacement"}
@@ -832,7 +832,7 @@ class QuarterCar(Vehicle):
         -------
         den : tuple
         nums : list of tuple
-            Coefficient tuples of :mod:`isd_control._poly`, in the order of
+            Coefficient tuples of ``isd_control._poly``, in the order of
             :data:`OUTPUTS`.
         """
         if input not in ("noise", "displacement"):
@@ -853,12 +853,12 @@ class QuarterCar(Vehicle):
         """The strut's internal outputs: each element's velocity and force over the car's P.
 
         The same model as :meth:`polynomials` (:func:`car_polynomials` with the shares
-        of :meth:`Network.element_polynomials`), so the loads are further outputs of it.
+        of :meth:`isd_control.Network.element_polynomials`), so the loads are further outputs of it.
 
         Parameters
         ----------
         values : mapping
-            Output of :meth:`resolve` (no strut element of value 0).
+            Output of :meth:`~isd_control.QuarterCar.resolve` (no strut element of value 0).
         road : RoadModel, optional
         input : {"noise", "displacement"}
 
@@ -895,7 +895,7 @@ class QuarterCar(Vehicle):
         Parameters
         ----------
         params : mapping, optional
-            Scalar parameters, see :meth:`resolve`.
+            Scalar parameters, see :meth:`~isd_control.QuarterCar.resolve`.
         road : RoadModel, optional
             Road model for ``input="noise"`` (default: class C, 20 m/s).
         input : {"noise", "displacement"}
@@ -934,7 +934,7 @@ class QuarterCar(Vehicle):
         Parameters
         ----------
         values : mapping
-            Scalar output of :meth:`resolve`.
+            Scalar output of :meth:`~isd_control.QuarterCar.resolve`.
         road : RoadModel, optional
             For ``input="noise"`` (default: class C at 20 m/s).
         input : {"noise", "displacement"}

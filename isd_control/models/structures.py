@@ -326,7 +326,7 @@ def compact_name(network):
     """The compact form of a network: ``∥`` parallel, ``—`` series, in the canonical order.
 
     A spring named ``k`` (the main spring) comes first in its group; then single
-    elements, then groups (see the module's order; :func:`ordered_parts`).
+    elements, then groups (see the module's order; :func:`.ordered_parts`).
 
     Parameters
     ----------

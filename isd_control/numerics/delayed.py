@@ -190,7 +190,7 @@ def half_car_h2(car, params=None, road=None, *, method="fast", points=None, weig
         body points (a seat, say) in the result's ``points``.
     weighting : {None, "iso"}
         ``"iso"``: the accelerations ISO 2631-1 weighted, exactly (the filter appended),
-        each output by :meth:`~isd_control.HalfCar.weighting_of` (Wk vertical, We pitch);
+        each output by ``HalfCar.weighting_of`` (Wk vertical, We pitch);
         working spaces and tire loads unchanged.
 
     Returns

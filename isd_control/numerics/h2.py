@@ -53,7 +53,7 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
         A registered layout name (``"passive"``, ``"series"``, ``"parallel"``
         or one added by :func:`register_layout`), a strut network, or a car; a
         :class:`isd_control.HalfCar` gives a :class:`isd_control.HalfCarRMS`
-        (:func:`isd_control.models.halfcar.half_car_h2`, the wheelbase delay exact).
+        (:func:`isd_control.half_car_h2`, the wheelbase delay exact).
     params : mapping, optional
         The paper's symbols: ``ms``, ``mu`` [kg], ``k``, ``kt`` [N/m],
         ``c`` [N s/m], and the inerter either as ``b`` [kg] or as its
@@ -66,12 +66,12 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
     method : {"fast", "control", "exact"}
         ``"fast"``: batched numpy evaluation (Åström's recursion, the model compiled
         to straight-line code); a design for which float64 cannot vouch
-        (:func:`variances_checked`) is recomputed in a wider float with the same
-        checks (:data:`WIDE_FLOAT`, where numpy has one) or else on the exact route.
+        (:func:`.variances_checked`) is recomputed in a wider float with the same
+        checks (:data:`.WIDE_FLOAT`, where numpy has one) or else on the exact route.
         ``"control"``: python-control state space and Lyapunov Gramian, one parameter
         set at a time, cross-checked (an ill-conditioned design gives the exact value
         and an ``AccuracyWarning``). ``"exact"``:
-        the same polynomials in 60-digit arithmetic (:func:`variance_exact`),
+        the same polynomials in 60-digit arithmetic (:func:`.variance_exact`),
         one design at a time, slow.
     lyap_method : {None, "slycot", "scipy"}
         Lyapunov solver for ``method="control"``.

@@ -85,7 +85,7 @@ class AtlasSettings:
     objective : str or mapping or None
         The goal (:class:`isd_control.optimization.objective.Goal`).
     bounds : mapping or None
-        Ranges by kind (:data:`DEFAULT_ATLAS_BOUNDS`).
+        Ranges by kind (:data:`.DEFAULT_ATLAS_BOUNDS`).
     params : dict
         Fixed vehicle (and flywheel) parameters.
     road : RoadModel or None
@@ -159,7 +159,7 @@ class AtlasEntry:
         Parameters at a bound (shown as ``"c = 0"`` or ``"k1 = upper"``).
     reduces_to : str
         Name of the smaller structure the optimum reduces to, ``"k"`` (X open) or
-        ``""``; see :attr:`reduction`.
+        ``""``; see :attr:`~isd_control.AtlasEntry.reduction`.
     reduction : str
         Why: for example ``"c2 = 0 (open, exact)"`` or ``"k1 at its upper bound
         (nearly rigid)"``.
@@ -223,7 +223,7 @@ class AtlasEntry:
 
 @dataclass(frozen=True)
 class Atlas:
-    """The ranked atlas (compute with :func:`atlas`, render with :func:`isd_control.app.atlas_report`).
+    """The ranked atlas (compute with :func:`atlas`, render with :func:`isd_control.atlas_report`).
 
     Attributes
     ----------
@@ -316,7 +316,7 @@ def optimize_structure(structure, *, objective=None, bounds=None, params=None, r
     objective : str or mapping, optional
         The goal (:class:`isd_control.optimization.objective.Goal`); default eq. (11).
     bounds : mapping, optional
-        Ranges by kind (:data:`DEFAULT_ATLAS_BOUNDS`).
+        Ranges by kind (:data:`.DEFAULT_ATLAS_BOUNDS`).
     params : mapping, optional
         Fixed vehicle (and flywheel) parameters.
     road : RoadModel, optional
@@ -531,7 +531,7 @@ def atlas(max_elements=4, *, objective=None, bounds=None, max_inerters=1, params
     bounds : mapping, optional
         Ranges by kind: ``e`` [m] and ``p`` [m] of the eccentric inerter (or ``b`` [kg]
         directly), ``c`` [N s/m] of each damper, ``k`` [N/m] of each extra spring;
-        default :data:`DEFAULT_ATLAS_BOUNDS` (b in about [87.7, 9475] kg).
+        default :data:`.DEFAULT_ATLAS_BOUNDS` (b in about [87.7, 9475] kg).
     max_inerters : int
         At most this many inerters per structure (default 1).
     params : mapping, optional

@@ -4,7 +4,7 @@ A :class:`DesignSpace` maps a vector X of design variables (natural units, in th
 order of :attr:`DesignSpace.names`) to the parameter mapping that
 :func:`isd_control.h2_rms` takes, and to the internal coordinates an optimizer
 works in: the value itself, or its logarithm where the range spans a decade or
-more (:data:`LOG_SPAN`). Every other parameter keeps a fixed value.
+more (:data:`.LOG_SPAN`). Every other parameter keeps a fixed value.
 
 Only the inertance enters the dynamics, so a space that varies an eccentric
 inerter's geometry (e, p) has a *dynamic* equivalent varying b over the
@@ -97,8 +97,8 @@ class DesignSpace:
     variables : mapping
         Parameter name -> ``(lower, upper)`` [SI units], optionally with a third
         entry ``"log"`` or ``"linear"`` (default: log where upper/lower >=
-        :data:`LOG_SPAN`). Names are the layout's parameters
-        (:attr:`QuarterCar.parameter_names`); for an eccentric inerter either
+        :data:`.LOG_SPAN`). Names are the layout's parameters
+        (:attr:`isd_control.QuarterCar.parameter_names`); for an eccentric inerter either
         its inertance or its geometry (``e``, ``p``).
     params : mapping, optional
         Fixed values of other parameters (defaults of the layout otherwise).

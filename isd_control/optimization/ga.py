@@ -70,7 +70,7 @@ class OptimizationResult:
     params : dict
         The design variables at the optimum (usable in ``h2_rms`` with the fixed ones).
     goal : str
-        What was minimized (:attr:`Goal.label`).
+        What was minimized (:attr:`isd_control.Goal.label`).
     algorithm : str
         ``"ga"`` or ``"de"``.
 

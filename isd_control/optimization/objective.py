@@ -111,7 +111,7 @@ class Goal:
 
     * ``"eq11"``: J = r1 + r2 + r3, plus the punishment (100) where any r > 1;
       feasible where every r <= 1 (the paper's eq. 11). "> 1" means beyond
-      :data:`FEASIBILITY_TOL` (1e-9), below which float64 cannot tell.
+      :data:`.FEASIBILITY_TOL` (1e-9), below which float64 cannot tell.
     * weighted: J = sum of w_i r_i (weights >= 0); no constraint.
     * constrained: J = r_i of one index, subject to the other two <= 1 (not worse
       than passive); a design breaking a constraint carries the punishment and is
@@ -330,13 +330,13 @@ class UnifiedObjective:
         the same vehicle and road.
     road : RoadModel, optional
     bounds : (lb, ub), optional
-        Bounds of the paper's X = [e, c, p] (default :data:`PAPER_BOUNDS`); only
+        Bounds of the paper's X = [e, c, p] (default :data:`isd_control.paper.PAPER_BOUNDS`); only
         without `variables`.
     variables : mapping, optional
         The design variables and their ranges (see :class:`DesignSpace`); default
         the paper's [e, c, p], which needs a damper ``c`` and an eccentric inerter ``b``.
     goal : str, mapping or Goal, optional
-        What is minimized (:meth:`Goal.parse`); default eq. (11).
+        What is minimized (:meth:`isd_control.Goal.parse`); default eq. (11).
     weighting : {None, "Wk", "Wd", "We"}
         ISO 2631-1 weighting of the body acceleration, in the design's RMS values and
         in the passive reference alike (ratios of weighted to weighted).
@@ -579,7 +579,7 @@ def equivalent_geometries(b, bounds=None, n=60, m=FLYWHEEL_MASS, r=FLYWHEEL_RADI
     b : float
         Inertance [kg].
     bounds : (lb, ub), optional
-        Bounds of [e, c, p]; default :data:`PAPER_BOUNDS`.
+        Bounds of [e, c, p]; default :data:`isd_control.paper.PAPER_BOUNDS`.
     n : int
         Points along e.
     m, r : float

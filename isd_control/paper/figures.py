@@ -34,12 +34,12 @@ def eccentricity_gain_plot(layout="series", eccentricities=EXTRA_ECCENTRICITIES,
     params : mapping, optional
         Overrides of the ISD design.
     omega, hz, axes
-        As for :func:`gain_plot`.
+        As for :func:`isd_control.gain_plot`.
 
     Returns
     -------
     fig, axes
-        As for :func:`gain_plot`.
+        As for :func:`isd_control.gain_plot`.
 
     Examples
     --------

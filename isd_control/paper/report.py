@@ -193,7 +193,7 @@ COMFORT_EXPOSURE = 3600.0
 
 
 def load_rows():
-    """The paper's designs' loads on the strut and on the device (:func:`strut_loads`).
+    """The paper's designs' loads on the strut and on the device (:func:`isd_control.strut_loads`).
 
     Returns
     -------

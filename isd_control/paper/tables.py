@@ -254,7 +254,7 @@ def optimization_tables(seed=0, progress=False, stall_generations=GA_STALL_GENER
     dict of str to dict
         Per layout (``"series"``, ``"parallel"``): ``paper`` (e, c, p, b as
         printed, b by eq. (2), J implied by Table 4, J of the paper's design in
-        our model), ``ga`` (an :class:`OptimizationResult`), ``certificate``.
+        our model), ``ga`` (an :class:`isd_control.OptimizationResult`), ``certificate``.
 
     Examples
     --------
