@@ -26,7 +26,7 @@ def test_the_assembled_quarter_car_is_the_closed_form(n):
                   for k, v in car.resolve(given, scalar=True).items()}
         N, D = (np.array([float(x) for x in p]) for p in car.strut.admittance_polynomials(values))
         den, nums = assemble(car.assembly(values))
-        den, nums = cancel_common_s(den, [x[0] for x in nums])
+        den, nums = cancel_common_s(den, nums[0])
         P, ref = isd.car_polynomials(tuple(N), tuple(D), values["ms"], values["mu"], values["kt"])
         P = [float(x) for x in P]
         # the assembly keeps a common factor D (both rows were multiplied by the strut's

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError, check_choice, check_mapping
+from ..models.inerter import inertance
 from ..models.layouts import as_vehicle
 from ..models.network import Damper, Inerter, Spring
 from ..numerics.delayed import half_car_frequency_response
@@ -63,7 +64,9 @@ def default_variables(layout, by="geometry"):
     """
     car = as_vehicle(layout)
     check_choice("by", by, ("geometry", "inertance"))
-    b_range = UnifiedObjective("series").b_range
+    # eq. (2) at the corners of the paper's geometry bounds (Table 1 flywheel)
+    (e_lo, e_hi), (p_lo, p_hi) = DEFAULT_ATLAS_BOUNDS["e"], DEFAULT_ATLAS_BOUNDS["p"]
+    b_range = (inertance(e_lo, p_hi), inertance(e_hi, p_lo))
     kinds = {Spring: "k", Damper: "c", Inerter: "b"}
     out = {}
     for prefix, qc in car.struts:
@@ -165,15 +168,17 @@ def explorer_gains(objective, design, frequency_hz=FREQUENCIES_HZ):
     car = objective.layout
     passive, passive_params = car.passive_counterpart(objective.params)
     params = {**objective.params, **{k: float(v) for k, v in design.items()}}
+    g = _gains(car, params, frequency_hz)
+    p = _gains(as_vehicle(passive), passive_params, frequency_hz)
+    return {k: (g[k], p[k]) for k in car.goal_outputs[:3]}
+
+
+def _gains(car, params, frequency_hz):
+    """Output -> gain per unit road displacement of one vehicle at `frequency_hz` [Hz]."""
     f = np.asarray(frequency_hz, dtype=float)
-    names = car.goal_outputs[:3]
     if len(car.road_inputs) > 1:
-        g = half_car_frequency_response(car, params, f, hz=True)[1]
-        p = half_car_frequency_response(as_vehicle(passive), passive_params, f, hz=True)[1]
-    else:
-        g = frequency_response(car, params, f, hz=True).gain
-        p = frequency_response(passive, passive_params, f, hz=True).gain
-    return {k: (g[k], p[k]) for k in names}
+        return half_car_frequency_response(car, params, f, hz=True)[1]
+    return frequency_response(car, params, f, hz=True).gain
 
 
 def _widgets():
@@ -273,8 +278,8 @@ class Explorer:
 
     def _redraw(self):
         from matplotlib.figure import Figure
-        gains = explorer_gains(self.objective, self.design)
         if self._figure is None:
+            gains = explorer_gains(self.objective, self.design)
             from matplotlib.ticker import FuncFormatter, NullLocator
             plain = FuncFormatter(lambda v, _: f"{v:g}")      # no mathtext to lay out
             # a fixed layout and no minor tick labels: a redraw is then a quarter of the cost
@@ -295,9 +300,11 @@ class Explorer:
             axes[0].legend(fontsize=8)
             self._figure = fig
         else:
-            for name, (g, _) in gains.items():
-                line = self._lines[name]
-                line.set_ydata(g)
+            # the passive curves stay as drawn: only the design's gains are recomputed
+            obj = self.objective
+            design = _gains(obj.layout, {**obj.params, **self.design}, FREQUENCIES_HZ)
+            for name, line in self._lines.items():
+                line.set_ydata(design[name])
                 line.axes.relim()
                 line.axes.autoscale_view()
         from IPython.display import display

@@ -351,9 +351,7 @@ def half_car_polynomials(car, body, front, rear, road=None, *, points=None):
         Per output (:data:`HALF_CAR_OUTPUTS`, then the points), numerators of the front and
         the rear road input.
     """
-    den, nums = assemble(car.assembly(body, front, rear, points))
-    outs = [[row[0] for row in nums], [row[1] for row in nums]]       # per road input
-    det = den
+    det, outs = assemble(car.assembly(body, front, rear, points))     # per road input
     if road is not None:
         a, q = road.pole, road.noise_gain
         det = np.convolve(det, np.array([1.0, a]))

@@ -46,7 +46,7 @@ Examples
 ...                 tires=(Tire(1, 190000.0, 0),),
 ...                 outputs=(Output("acceleration", (1.0, 0.0)),))
 >>> den, nums = assemble(d)
->>> den, nums = cancel_common_s(den, [n[0] for n in nums])
+>>> den, nums = cancel_common_s(den, nums[0])          # the one road input
 >>> den.tolist()                     # the passive quarter car's characteristic polynomial
 [14400.0, 365000.0, 68830000.0, 190000000.0, 4180000000.0]
 """
@@ -266,7 +266,8 @@ def assemble(description):
         det(s), highest power first (common powers of s not cancelled: see
         :func:`cancel_common_s`).
     nums : list of list of ndarray
-        ``nums[k][j]``: output k's numerator for road input j.
+        ``nums[j][k]``: output k's numerator for road input j (the order of
+        :meth:`Vehicle.model`).
     """
     d = description
     n = len(d.coordinates)
@@ -320,7 +321,7 @@ def assemble(description):
                 raise ParameterError("kind", o.kind, "an output is 'acceleration', "
                                      "'displacement' or 'tire'")
         per_input.append(outs)
-    return det, [list(x) for x in zip(*per_input)]
+    return det, per_input
 
 
 def cancel_common_s(den, nums):

@@ -205,7 +205,6 @@ def half_car_h2(car, params=None, road=None, *, method="fast", points=None, weig
     >>> round(r.delay, 4), sorted(r.points)
     (0.13, ['driver'])
     """
-    _check_vehicle(car)
     return delayed_h2(car, params, road, method=method, points=points, weighting=weighting)
 
 
