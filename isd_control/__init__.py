@@ -45,8 +45,9 @@ from .numerics.frequency import (GAIN_UNITS, FrequencyResponse, Peak, PeakPair, 
                                  frequency_response, natural_frequencies)
 from .numerics.streaming import Simulation
 from .numerics.timedomain import MonteCarloRMS, monte_carlo_rms, road_response, simulate
-from .numerics.nonlinear import (Device, LinearizedBacklash, LinearizedFriction, NonlinearRMS,
-                                 SemiActive, linearized_backlash, linearized_friction,
+from .numerics.devices import Device, SemiActive
+from .numerics.nonlinear import (LinearizedBacklash, LinearizedFriction, NonlinearRMS,
+                                 linearized_backlash, linearized_friction,
                                  nonlinear_monte_carlo, nonlinear_response, skyhook_h2)
 # optimization
 from .optimization.design import DesignSpace, Variable

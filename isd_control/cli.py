@@ -343,7 +343,8 @@ def _cmd_mc(args):
 def _cmd_nonlinear(args):
     from .models.quarter_car import OUTPUT_UNITS
     from .numerics.h2 import h2_rms
-    from .numerics.nonlinear import Device, linearized_friction, nonlinear_monte_carlo
+    from .numerics.devices import Device
+    from .numerics.nonlinear import linearized_friction, nonlinear_monte_carlo
     params, road = _parse_set(args.set), _road(args)
     device = Device(friction=args.friction, friction_viscous=args.friction_viscous,
                     backlash=args.backlash, coupling=args.coupling,
@@ -351,7 +352,7 @@ def _cmd_nonlinear(args):
                     rebound_ratio=args.rebound_ratio, clutch_force=args.clutch_force)
     control = None
     if args.control != "none":
-        from .numerics.nonlinear import SemiActive
+        from .numerics.devices import SemiActive
         control = SemiActive(args.control.replace("-", " "), args.mode, gain=args.control_gain)
     mc = nonlinear_monte_carlo(args.layout, params, device, road, duration=args.duration,
                                dt=args.dt, seed=args.seed, n_replicates=args.replicates,
@@ -790,7 +791,8 @@ def build_parser():
     s = command("nonlinear", _cmd_nonlinear, "a real device (friction, backlash, coupling, end "
                 "stops, asymmetric damping) on the random road by simulation, beside the ideal "
                 "device's exact H2")
-    s.add_argument("layout", choices=("passive", "series"), help="passive or series strut")
+    s.add_argument("layout", help="a registered layout (passive, series, parallel, ...): "
+                   "passive and series written out, any other by its node equations")
     s.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
                    help="vehicle and strut parameters (SI units)")
     _add_road(s)

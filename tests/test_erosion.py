@@ -4,7 +4,8 @@ import pytest
 
 import isd_control as isd
 from isd_control.app.erosion import erosion_plot, erosion_study
-from isd_control.numerics.nonlinear import Device, nonlinear_monte_carlo
+from isd_control.numerics.devices import Device
+from isd_control.numerics.nonlinear import nonlinear_monte_carlo
 
 
 def test_the_exact_and_linearized_rows_reach_their_limits():
@@ -77,3 +78,30 @@ def test_designing_for_the_rubbing_inerter():
         design_for_friction(-1.0)
     with pytest.raises(isd.ParameterError, match="bounds"):
         design_for_friction(10.0, bounds={"k": (1.0, 2.0)})
+
+
+def test_the_study_of_a_strut_with_two_inerters():
+    # any strut: the friction linearized on each inerter, the coupling exact in series with
+    # each. Limits: friction 0 and a coupling of 1e12 N/m are the ideal strut (its own H2,
+    # computed on the original network); at 50 N the row is the equivalent network built by
+    # hand, each inerter beside its own c_eq (the per-inerter fixed point)
+    net = isd.parallel(isd.Spring(), isd.series(isd.Inerter("b1"), isd.Damper()),
+                       isd.series(isd.Inerter("b2"), isd.Damper("c2")))
+    car = isd.QuarterCar(net, {"b1": 300.0, "b2": 100.0, "c2": 2000.0}, "two inerters")
+    st = erosion_study(layout=car, monte_carlo=False, friction=(0.0, 50.0), coupling=(1e12,))
+    ideal = isd.h2_rms(car).as_dict()
+    f0, f50 = st.table("friction")
+    for k in isd.OUTPUTS:
+        assert f0[f"ratio_{k}"] * st.passive[k] == pytest.approx(ideal[k], rel=1e-12)
+        assert st.table("coupling")[0][f"ratio_{k}"] * st.passive[k] == pytest.approx(
+            ideal[k], rel=1e-6)
+    (ce1, _), (ce2, _) = isd.linearized_friction(device=Device(friction=50.0),
+                                                 layout=car).per_inerter
+    by_hand = isd.parallel(
+        isd.Spring(), isd.series(isd.parallel(isd.Inerter(300.0), isd.Damper(ce1)), isd.Damper()),
+        isd.series(isd.parallel(isd.Inerter(100.0), isd.Damper(ce2)), isd.Damper(2000.0)))
+    want = isd.h2_rms(by_hand).as_dict()
+    for k in isd.OUTPUTS:
+        assert f50[f"ratio_{k}"] * st.passive[k] == pytest.approx(want[k], rel=1e-12)
+    assert ce1 != pytest.approx(ce2, rel=0.1)        # each inerter at its own velocity
+    assert st.layout == "two inerters"

@@ -8,8 +8,9 @@ import pytest
 
 import isd_control as isd
 from isd_control.numerics import nonlinear
-from isd_control.numerics.nonlinear import (Device, linearized_friction, nonlinear_monte_carlo,
-                                            nonlinear_response, road_samples)
+from isd_control.numerics.devices import Device, SemiActive
+from isd_control.numerics.nonlinear import (linearized_friction, nonlinear_monte_carlo,
+                                            nonlinear_response, road_samples, skyhook_h2)
 
 ROAD = isd.RoadModel()
 
@@ -114,7 +115,7 @@ def test_designs_share_the_road_and_friction_erodes_the_series_benefit():
     (lambda: Device(coupling=-5.0), "coupling"),
     (lambda: Device(rebound_ratio=0.0), "rebound_ratio"),
     (lambda: Device(friction="high"), "friction"),
-    (lambda: nonlinear_monte_carlo("parallel", duration=5.0), "layout"),
+    (lambda: nonlinear_monte_carlo(3.0, duration=5.0), "layout"),
     (lambda: nonlinear_monte_carlo("passive", device=Device(friction=10.0), duration=5.0), "device"),
     (lambda: nonlinear_monte_carlo("series", device=Device(stop_travel=0.01, stop_stiffness=1e9),
                                    duration=5.0, dt=1e-3), "largest stable step"),
@@ -156,7 +157,6 @@ def test_cli_nonlinear(capsys):
 
 # -- semi-active struts -------------------------------------------------------------------------
 
-from isd_control.numerics.nonlinear import SemiActive, skyhook_h2  # noqa: E402
 
 
 def test_a_semi_active_law_with_no_range_is_the_passive_strut():

@@ -1,9 +1,10 @@
-"""How much of the series inerter's benefit survives a real device: the erosion study.
+"""How much of an inerter strut's benefit survives a real device: the erosion study.
 
-For the paper's series optimum (or any series design), the RMS ratios to the passive car
-as the device departs from the ideal: friction (statistical linearization on the exact
-H2 route, and Monte Carlo), a finite coupling stiffness between screw and flywheel (a
-linear spring in series with the inerter: exact, the network k ∥ (b — k_c — c)), backlash
+For the paper's series optimum (or any strut with inerters: an atlas structure, a
+synthesized network), the RMS ratios to the passive car as the device departs from the
+ideal: friction (statistical linearization per inerter on the exact H2 route, and Monte
+Carlo), a finite coupling stiffness between screw and flywheel (a linear spring in series
+with each inerter: exact, for the series strut the network k ∥ (b — k_c — c)), backlash
 across that coupling and end stops (Monte Carlo). Compute with :func:`erosion_study`, draw
 with :func:`erosion_plot`.
 """
@@ -15,10 +16,10 @@ import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError, check_count, check_mapping, check_seed
 from ..models.layouts import as_car
-from ..models.network import Damper, Inerter, Spring, parallel, series
 from ..models.quarter_car import OUTPUTS
 from ..numerics.h2 import h2_rms
-from ..numerics.nonlinear import Device, linearized_friction, nonlinear_monte_carlo
+from ..numerics.devices import Device
+from ..numerics.nonlinear import linearized_backlash, linearized_friction, nonlinear_monte_carlo
 
 __all__ = ["ErosionStudy", "erosion_study", "erosion_plot", "EROSION_DEFAULTS", "DeviceDesign",
            "design_for_friction"]
@@ -52,7 +53,9 @@ class ErosionStudy:
         The friction [N] at which the linearized body-acceleration ratio reaches 1 (the
         benefit gone); inf where it stays below 1 up to 1 kN.
     params : dict
-        The series design.
+        The design.
+    layout : str
+        The strut's name.
 
     Examples
     --------
@@ -66,6 +69,7 @@ class ErosionStudy:
     ideal: dict
     vanishing_friction: float
     params: dict
+    layout: str = "series"
 
     def table(self, parameter):
         """The rows of one parameter, in order."""
@@ -76,16 +80,21 @@ def _ratios(rms, passive):
     return {f"ratio_{k}": float(np.ravel(getattr(rms, k))[0]) / passive[k] for k in OUTPUTS}
 
 
-def erosion_study(params=None, road=None, *, friction=None, coupling=None, backlash=None,
-                  stop_travel=None, monte_carlo=True, duration=20.0, dt=1e-3, seed=0,
-                  n_replicates=4):
-    """The series design's RMS ratios to passive as the device departs from the ideal.
+def erosion_study(params=None, road=None, *, layout="series", friction=None, coupling=None,
+                  backlash=None, stop_travel=None, monte_carlo=True, duration=20.0, dt=1e-3,
+                  seed=0, n_replicates=4):
+    """A strut's RMS ratios to passive as the device departs from the ideal.
 
     Parameters
     ----------
     params : mapping, optional
-        The series layout's values (default: the paper's series optimum).
+        The layout's values (default: its defaults, for the series layout the paper's
+        optimum).
     road : RoadModel, optional
+    layout : str, Network or QuarterCar
+        Any strut with an inerter (default the paper's series strut); the device acts on
+        each of its inerters (the friction linearized per inerter, the coupling exact in
+        series with each, the simulation by the strut's node equations).
     friction, coupling, backlash, stop_travel : sequence of float, optional
         The values studied (:data:`EROSION_DEFAULTS`), SI units.
     monte_carlo : bool
@@ -119,20 +128,19 @@ def erosion_study(params=None, road=None, *, friction=None, coupling=None, backl
         except (TypeError, ValueError):
             raise ParameterError(name, given, "must be a sequence of numbers") from None
         ranges[name] = values
-    car = as_car("series")
+    car = as_car(layout)
     values = car.resolve(params)
-    passive = h2_rms("passive", {k: values[k] for k in ("ms", "mu", "kt", "k")}, road).as_dict()
-    ideal = h2_rms("series", params, road)
+    passive = h2_rms("passive", {k: values[k] for k in ("ms", "mu", "kt", "k") if k in values},
+                     road).as_dict()
+    ideal = h2_rms(car, params, road)
     rows = []
     for F in ranges["friction"]:
-        lin = linearized_friction(params, Device(friction=F), road)
+        lin = linearized_friction(params, Device(friction=F), road, layout=car)
         rows.append({"parameter": "friction", "value": F, "route": "linearized",
                      **_ratios(lin.rms, passive)})
-    net = parallel(Spring("k"), series(Inerter("b"), Spring("kc"), Damper("c")))
-    fixed = {k: float(values[k]) for k in ("ms", "mu", "kt", "k", "b", "c")}
     for kc in ranges["coupling"]:
-        Device(coupling=kc)                              # the same checks as the device's
-        rms = h2_rms(net, {**fixed, "kc": kc}, road)
+        # a linear coupling in series with each inerter: exact (its linearization is itself)
+        rms = linearized_backlash(params, Device(coupling=kc), road, layout=car).rms
         rows.append({"parameter": "coupling", "value": kc, "route": "exact",
                      **_ratios(rms, passive)})
     if monte_carlo:
@@ -142,24 +150,24 @@ def erosion_study(params=None, road=None, *, friction=None, coupling=None, backl
         runs += [("stop_travel", x, Device(stop_travel=x, stop_stiffness=2e5, smoothing=1e-4))
                  for x in ranges["stop_travel"]]
         for name, value, device in runs:
-            mc = nonlinear_monte_carlo("series", params, device, road, duration=duration, dt=dt,
+            mc = nonlinear_monte_carlo(layout, params, device, road, duration=duration, dt=dt,
                                        seed=seed, n_replicates=n_replicates)
             row = {"parameter": name, "value": value, "route": "monte carlo",
                    **_ratios(mc, passive)}
             row.update({f"se_{k}": float(mc.standard_error[k][0]) / passive[k] for k in OUTPUTS})
             rows.append(row)
-    vanish = _vanishing_friction(params, road, passive["body_acceleration"])
+    vanish = _vanishing_friction(params, road, passive["body_acceleration"], car)
     return ErosionStudy(rows, passive, ideal.as_dict(), vanish,
-                        {k: float(v) for k, v in values.items()})
+                        {k: float(v) for k, v in values.items()}, car.name)
 
 
-def _vanishing_friction(params, road, passive_ba):
+def _vanishing_friction(params, road, passive_ba, car):
     """The friction at which the linearized body acceleration equals the passive car's."""
     from scipy.optimize import brentq
 
     def excess(F):
-        return linearized_friction(params, Device(friction=F), road).rms.body_acceleration \
-            - passive_ba
+        return linearized_friction(params, Device(friction=F), road,
+                                   layout=car).rms.body_acceleration - passive_ba
 
     if excess(0.0) >= 0:
         return 0.0

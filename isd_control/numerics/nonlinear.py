@@ -33,12 +33,18 @@ flywheel's equivalent stroke y,
 * an asymmetric damper c(v) = c_comp + (c_reb - c_comp) σ(v/v_s), c_reb/c_comp the
   ``rebound_ratio`` about the mean c (σ the logistic function).
 
+Any other strut network runs through its node equations
+(:class:`isd_control.numerics.device_network.NetworkDeviceModel`), the device's laws
+(:mod:`isd_control.numerics.devices`) on each of its inerters (friction, coupling and
+backlash or clutch) and dampers (asymmetry, semi-active law), the end stops across it; for
+the passive and series struts the two routes agree to rounding (tested).
+
 Smoothing keeps the right-hand side smooth, so the fixed step keeps its order once it
 resolves the smoothing scales (a choice: event location would cost a root search per
 design and step in the batch).
 """
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 import math
 
 import numpy as np
@@ -46,11 +52,13 @@ import numpy as np
 from ..errors import (ParameterError, ParameterTypeError, check_count, check_finite,
                       check_mapping, check_number, check_positive, check_seed)
 from ..models.layouts import as_car
+from ..models.network import Inerter
 from ..models.road import RoadModel
+from .device_network import NetworkDeviceModel, network_graph
+from .devices import Device, SemiActive, real_number
 
-__all__ = ["Device", "NonlinearRMS", "nonlinear_monte_carlo", "nonlinear_response",
+__all__ = ["NonlinearRMS", "nonlinear_monte_carlo", "nonlinear_response",
            "LinearizedFriction", "linearized_friction", "LinearizedBacklash", "linearized_backlash",
-           "SemiActive", "SEMI_ACTIVE_LAWS",
            "skyhook_h2",
            "road_samples", "RK4_STABILITY", "GRAVITY", "CLUTCH_NEWTON"]
 
@@ -65,156 +73,6 @@ CLUTCH_NEWTON = 8
 #: and 2.83 on the imaginary: a step with |λ| dt above this for the stiffest linearized mode
 #: is refused, naming the largest stable step.
 RK4_STABILITY = 2.5
-
-
-@dataclass(frozen=True)
-class Device:
-    """The nonlinearities of a real strut and ball-screw inerter (SI units; all 0 or inf:
-    the ideal linear device).
-
-    Parameters
-    ----------
-    friction : float
-        Coulomb friction force of the inerter's screw and bearings F_f [N].
-    friction_viscous : float
-        Viscous friction c_f of the inerter [N s/m].
-    friction_velocity : float
-        v_s [m/s]: the smoothing of the Coulomb law (tanh(v/v_s)) and of the asymmetric
-        damper.
-    backlash : float
-        Dead band δ_b between the screw and the flywheel [m] (needs a finite `coupling`).
-    coupling : float
-        Stiffness k_c of the screw and flywheel coupling [N/m] (inf: rigid).
-    stop_travel : float
-        End stops at ±x_max of the deflection [m] (inf: none).
-    stop_stiffness : float
-        k_stop of the end stops [N/m].
-    rebound_ratio : float
-        c_rebound / c_compression of the damper about its mean c (1: symmetric).
-    smoothing : float
-        ε [m]: the width over which the dead bands (backlash, stops) are smoothed.
-    clutch_force : float
-        F_s [N]: a slipping clutch between the screw and the flywheel transmits at most this
-        force (tanh of the slip velocity over `friction_velocity`; inf: none), which limits
-        the flywheel's acceleration to F_s / b (needs a rigid coupling).
-
-    Examples
-    --------
-    >>> Device(friction=50.0).is_linear, Device().is_linear
-    (False, True)
-    """
-
-    friction: float = 0.0
-    friction_viscous: float = 0.0
-    friction_velocity: float = 1e-3
-    backlash: float = 0.0
-    coupling: float = math.inf
-    stop_travel: float = math.inf
-    stop_stiffness: float = 1e6
-    rebound_ratio: float = 1.0
-    smoothing: float = 1e-5
-    clutch_force: float = math.inf
-
-    def __post_init__(self):
-        for name in ("friction", "friction_viscous", "backlash"):
-            object.__setattr__(self, name, _scalar(name, getattr(self, name), "nonnegative"))
-        for name in ("friction_velocity", "stop_stiffness", "rebound_ratio", "smoothing"):
-            object.__setattr__(self, name, _scalar(name, getattr(self, name), "positive"))
-        for name in ("coupling", "stop_travel", "clutch_force"):
-            object.__setattr__(self, name, _scalar(name, getattr(self, name), "positive or inf"))
-        if not math.isinf(self.clutch_force) and not math.isinf(self.coupling):
-            raise ParameterError("clutch_force", self.clutch_force, "a clutch needs a rigid "
-                                 "coupling (coupling = inf)")
-        if self.backlash > 0 and math.isinf(self.coupling):
-            raise ParameterError("backlash", self.backlash, "needs a finite coupling stiffness "
-                                 "(the contact of screw and flywheel across the dead band)")
-
-    @property
-    def is_linear(self):
-        """bool: no friction, backlash, stops or asymmetry (a rigid or linear coupling)."""
-        return (self.friction == 0 and self.backlash == 0 and math.isinf(self.stop_travel)
-                and self.rebound_ratio == 1.0 and math.isinf(self.clutch_force))
-
-    def as_dict(self):
-        """The parameters as a dict."""
-        return {f.name: getattr(self, f.name) for f in fields(self)}
-
-
-#: The control laws of :class:`SemiActive`.
-SEMI_ACTIVE_LAWS = ("skyhook", "groundhook", "inerter", "ideal skyhook")
-
-
-@dataclass(frozen=True)
-class SemiActive:
-    """A semi-active strut: its damper (or the series strut's inerter) set at every instant
-    by a control law, within a passive range (the damper only dissipates).
-
-    Parameters
-    ----------
-    law : {"skyhook", "groundhook", "inerter", "ideal skyhook"}
-        ``"skyhook"``: the damper imitates a damper of `gain` from the body to the sky
-        (the force c_sky v_s where the damper can give it: v_s v_c > 0, else c_min);
-        ``"groundhook"``: the same on the wheel's velocity (-v_u); ``"inerter"`` (the series
-        strut): the inertance b_max while the damper's velocity and the body's agree
-        (v_s v_c > 0), else b_min (a choice: the inerter branch then opposes the body's
-        motion), ignoring the momentum of the switch; ``"ideal skyhook"``: the linear
-        reference, an active force -`gain` v_s on the body beside the passive strut (exact
-        H2: :func:`skyhook_h2`).
-    mode : {"on-off", "continuous"}
-        On-off: c_max or c_min (b_max or b_min), switched smoothly over `velocity`;
-        continuous: c = clip(gain v_s v_c / (v_c² + velocity²), c_min, c_max).
-    gain : float
-        c_sky (or c_ground) [N s/m].
-    c_min, c_max : float
-        The damper's range [N s/m], 0 <= c_min <= c_max.
-    b_min, b_max : float
-        The inertance's range [kg] (law ``"inerter"``), 0 < b_min <= b_max.
-    velocity : float
-        [m/s], the switch's smoothing.
-
-    Examples
-    --------
-    >>> SemiActive("skyhook", gain=2500.0).mode
-    'on-off'
-    """
-
-    law: str
-    mode: str = "on-off"
-    gain: float = 2500.0
-    c_min: float = 300.0
-    c_max: float = 4000.0
-    b_min: float = 100.0
-    b_max: float = 1000.0
-    velocity: float = 1e-3
-
-    def __post_init__(self):
-        if not isinstance(self.law, str) or self.law not in SEMI_ACTIVE_LAWS:
-            raise ParameterError("law", self.law, f"must be one of {', '.join(SEMI_ACTIVE_LAWS)}")
-        if not isinstance(self.mode, str) or self.mode not in ("on-off", "continuous"):
-            raise ParameterError("mode", self.mode, "must be 'on-off' or 'continuous'")
-        for name in ("gain", "c_min"):
-            object.__setattr__(self, name, _scalar(name, getattr(self, name), "nonnegative"))
-        for name in ("c_max", "b_min", "b_max", "velocity"):
-            object.__setattr__(self, name, _scalar(name, getattr(self, name), "positive"))
-        if self.c_min > self.c_max:
-            raise ParameterError("c_min", self.c_min, f"must be <= c_max = {self.c_max:g}")
-        if self.b_min > self.b_max:
-            raise ParameterError("b_min", self.b_min, f"must be <= b_max = {self.b_max:g}")
-
-    def switch(self, a, b):
-        """0..1: on where a b > 0 (smoothed over the square of ``velocity``)."""
-        return 0.5 * (1 + np.tanh(0.5 * a * b / self.velocity ** 2))
-
-    def damping(self, vs, vu, vc):
-        """The damper's coefficient c(t) [N s/m] for the law."""
-        ref = vs if self.law == "skyhook" else -vu
-        if self.mode == "on-off":
-            return self.c_min + (self.c_max - self.c_min) * self.switch(ref, vc)
-        return np.clip(self.gain * ref * vc / (vc * vc + self.velocity ** 2), self.c_min, self.c_max)
-
-    def inertance(self, vs, vc):
-        """The inertance b(t) [kg] for the law ``"inerter"``."""
-        return self.b_min + (self.b_max - self.b_min) * self.switch(vs, vc)
 
 
 def skyhook_h2(params=None, gain=2500.0, road=None):
@@ -245,7 +103,7 @@ def skyhook_h2(params=None, gain=2500.0, road=None):
     road = RoadModel() if road is None else road
     if not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
-    g = _scalar("gain", gain, "nonnegative")
+    g = real_number("gain", gain, "nonnegative")
     v = as_car("passive").resolve(check_mapping("params", params))
     ms, mu, kt, k, c = (float(v[x]) for x in ("ms", "mu", "kt", "k", "c"))
     a, q = road.pole, road.noise_gain
@@ -263,18 +121,6 @@ def skyhook_h2(params=None, gain=2500.0, road=None):
     var = np.einsum("ij,jk,ik->i", C, X, C)
     return dict(zip(_OUTS, np.sqrt(np.maximum(var, 0.0)).tolist()))
 
-
-def _scalar(name, value, kind):
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise ParameterTypeError(name, value, "must be a real number")
-    v = float(value)
-    ok = {"nonnegative": 0 <= v < math.inf, "positive": 0 < v < math.inf,
-          "positive or inf": v > 0 and not math.isnan(v)}[kind]
-    if not ok:
-        raise ParameterError(name, value, {"nonnegative": "must be >= 0 (finite)",
-                                           "positive": "must be > 0 (finite)",
-                                           "positive or inf": "must be > 0 (inf: none)"}[kind])
-    return v
 
 
 def road_samples(road, dt, n_t, shape, seed):
@@ -319,16 +165,6 @@ def road_samples(road, dt, n_t, shape, seed):
     return np.broadcast_to(z.T, tuple(shape) + (n_t,))
 
 
-def _softplus(u):
-    return np.logaddexp(0.0, u)
-
-
-def _deadband(x, h, eps):
-    """D(x; h) smoothed over eps: 0 inside ±h, x ∓ h outside (h = 0: x itself)."""
-    if h == 0 and eps == 0:
-        return x
-    return eps * (_softplus((x - h) / eps) - _softplus((-x - h) / eps)) if h > 0 else x
-
 
 @dataclass(frozen=True)
 class _Model:
@@ -349,14 +185,29 @@ class _Model:
     def n_states(self):
         return 4 + (0 if self.layout == "passive" else (2 if self.rigid else 3))
 
+    def initial(self, zr0):
+        """The state at rest on the road's first sample."""
+        x = np.zeros(np.shape(zr0) + (self.n_states,))
+        x[..., 0] = zr0
+        x[..., 2] = zr0
+        return x
+
+    def deflection(self, x):
+        return x[..., 0] - x[..., 2]
+
+    def wheel(self, x):
+        return x[..., 2]
+
+    def friction_terms(self, x, zr):
+        """(the friction power [W], the flywheel's equivalent stroke rate [m/s])."""
+        if self.layout != "series":
+            return None, None
+        v = x[..., 5] if self.rigid else x[..., 6]
+        return self.friction(v) * v, v
+
     def damper(self, v):
         """c(v) v of the (possibly asymmetric) damper."""
-        r = self.device.rebound_ratio
-        if r == 1.0:
-            return self.c * v
-        c_reb, c_comp = 2 * self.c * r / (1 + r), 2 * self.c / (1 + r)
-        s = 0.5 * (1 + np.tanh(0.5 * v / self.device.friction_velocity))   # logistic
-        return (c_comp + (c_reb - c_comp) * s) * v
+        return self.device.damper_force(self.c, v)
 
     def damper_inverse(self, F):
         """v with c(v) v = F (symmetric: F/c; asymmetric: Newton from F / c)."""
@@ -371,17 +222,10 @@ class _Model:
         return v
 
     def friction(self, v):
-        d = self.device
-        out = d.friction_viscous * v
-        if d.friction:
-            out = out + d.friction * np.tanh(v / d.friction_velocity)
-        return out
+        return self.device.friction_force(v)
 
     def stop(self, delta):
-        d = self.device
-        if math.isinf(d.stop_travel):
-            return 0.0
-        return d.stop_stiffness * _deadband(delta, d.stop_travel, d.smoothing)
+        return self.device.stop_force(delta)
 
     def rhs(self, x, zr):
         """dx/dt and the strut force F for states x (..., n) and the road zr (...)."""
@@ -428,7 +272,7 @@ class _Model:
         else:
             xb, y, vy = x[..., 4], x[..., 5], x[..., 6]
             d = self.device
-            Fc = d.coupling * _deadband(xb - y, 0.5 * d.backlash, d.smoothing)
+            Fc = d.coupling_force(xb - y)
             dx[..., 4] = ddelta - self.damper_inverse(Fc)
             dx[..., 5] = vy
             dx[..., 6] = (Fc - self.friction(vy)) / self.b
@@ -485,11 +329,11 @@ def _model(layout, params, device, control=None):
         raise ParameterTypeError("device", device, "must be a Device")
     if control is not None and not isinstance(control, SemiActive):
         raise ParameterTypeError("control", control, "must be a SemiActive law or None")
-    name = layout if isinstance(layout, str) else getattr(layout, "name", None)
+    name = layout if isinstance(layout, str) else None
     if name not in ("passive", "series"):
-        raise ParameterError("layout", layout, "the nonlinear model has the passive strut "
-                             "(k ∥ c) and the paper's series strut (k ∥ (b — c)): 'passive' "
-                             "or 'series'")
+        # any other strut: its node equations (device_network), the same device and laws
+        car = as_car(layout)
+        return NetworkDeviceModel(car.strut, car.resolve(params), device, control)
     car = as_car(name)
     v = car.resolve(params)
     if name == "passive" and not device.is_linear and (device.friction or device.backlash
@@ -514,9 +358,25 @@ def _model(layout, params, device, control=None):
                   rigid=math.isinf(device.coupling), control=control)
 
 
+def _flywheel_pitch(car, params, n_d):
+    """The pitch p [m] of the strut's one eccentric inerter given by its geometry (NaN
+    where the inertance is given, or the strut has no or several inerters)."""
+    inerters = [e for e, _, _ in network_graph(car.strut)[0] if isinstance(e, Inerter)]
+    nan = np.full(n_d, np.nan)
+    if len(inerters) != 1 or not isinstance(inerters[0].b, str):
+        return nan
+    sym = inerters[0].b
+    keys = dict(car.geometry).get(sym)
+    if keys is None or sym in params:
+        return nan
+    geo = {**dict(car.defaults), **params}
+    return np.broadcast_to(np.asarray(geo.get(keys[1], np.nan), dtype=float), (n_d,))
+
+
 def _check_step(model, dt):
     ctl = model.control
-    if ctl is not None and ctl.law != "ideal skyhook":     # its stiffest setting
+    if isinstance(model, _Model) and ctl is not None and ctl.law != "ideal skyhook":
+        # its stiffest setting (the network model's laws carry theirs)
         import dataclasses
         model = dataclasses.replace(
             model, c=np.maximum(model.c, ctl.c_max),
@@ -533,11 +393,8 @@ def _check_step(model, dt):
 def _integrate(model, zr, dt, consume):
     """RK4 over the road samples zr (..., n_t), first-order hold between them; consume(k,
     x, F, zr_k) at every sample. Stops with a named error where a design diverges."""
-    shape = zr.shape[:-1]
-    x = np.zeros(shape + (model.n_states,))
     # at rest on the first sample: static deflections are zero, the wheel on the road
-    x[..., 0] = zr[..., 0]
-    x[..., 2] = zr[..., 0]
+    x = model.initial(zr[..., 0])
     n_t = zr.shape[-1]
     _, F = model.rhs(x, zr[..., 0])
     consume(0, x, F, zr[..., 0])
@@ -565,7 +422,11 @@ def nonlinear_response(layout, params=None, device=None, t=None, zr=None, *, con
 
     Parameters
     ----------
-    layout : {"passive", "series"}
+    layout : str, Network or QuarterCar
+        Any strut: ``"passive"`` and ``"series"`` (by name) run their written-out models,
+        every other layout, network or car its node equations
+        (:mod:`isd_control.numerics.device_network`), with the device on each of its
+        inerters and dampers.
     params : mapping, optional
         The quarter car's and the strut's values (scalars).
     device : Device, optional
@@ -609,8 +470,8 @@ def nonlinear_response(layout, params=None, device=None, t=None, zr=None, *, con
 
     def keep(k, x, F, z):
         out["body_acceleration"][k] = -F / model.ms
-        out["suspension_working_space"][k] = x[..., 0] - x[..., 2]
-        out["dynamic_tire_load"][k] = model.kt * (x[..., 2] - z)
+        out["suspension_working_space"][k] = model.deflection(x)
+        out["dynamic_tire_load"][k] = model.kt * (model.wheel(x) - z)
 
     _integrate(model, zr[None], dt, lambda k, x, F, z: keep(k, x[0], F[0], z[0]))
     return out
@@ -690,7 +551,11 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
 
     Parameters
     ----------
-    layout : {"passive", "series"}
+    layout : str, Network or QuarterCar
+        Any strut: ``"passive"`` and ``"series"`` (by name) run their written-out models,
+        every other layout, network or car its node equations
+        (:mod:`isd_control.numerics.device_network`), with the device on each of its
+        inerters and dampers.
     params : mapping, optional
         Scalars or 1-D arrays (designs) of the quarter car's and the strut's values.
     device : Device, optional
@@ -756,8 +621,8 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
         if k < n0:
             return
         y = {"body_acceleration": -F / model.ms,
-             "suspension_working_space": x[..., 0] - x[..., 2],
-             "dynamic_tire_load": model.kt * (x[..., 2] - z)}
+             "suspension_working_space": model.deflection(x),
+             "dynamic_tire_load": model.kt * (model.wheel(x) - z)}
         for key, val in y.items():
             sums[key] += val * val
             peaks[key] = np.maximum(peaks[key], np.max(np.abs(val), axis=-1))
@@ -770,9 +635,10 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
                 entries[key] += now[key] & ~state[key]
         for key in now:
             state[key] = now[key]
-        if model.layout == "series":
-            v = x[..., 5] if model.rigid else x[..., 6]
-            power[...] += model.friction(v) * v
+        pw, v = model.friction_terms(x, z)
+        if pw is not None:
+            power[...] += pw
+        if v is not None:
             speed[...] += v * v
 
     _integrate(model, zr, dt, acc)
@@ -780,10 +646,7 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
     ms = {k: s / n for k, s in sums.items()}
     rms = {k: np.sqrt(m.mean(axis=1)) for k, m in ms.items()}
     se = {k: m.std(axis=1, ddof=1) / np.sqrt(reps) / (2 * rms[k]) for k, m in ms.items()}
-    car = as_car(model.layout)
-    geo = {**dict(car.defaults), **params}
-    p = (np.broadcast_to(np.asarray(geo.get("p", np.nan), dtype=float), (n_d,))
-         if model.layout == "series" and "b" not in params else np.full(n_d, np.nan))
+    p = _flywheel_pitch(as_car(layout), params, n_d)
     fly = 2 * np.pi * np.sqrt(speed.mean(axis=1) / n) / p
     return NonlinearRMS(rms["body_acceleration"], rms["suspension_working_space"],
                         rms["dynamic_tire_load"], se, peaks,
@@ -793,21 +656,70 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
                         fly, (n - 1) * dt, dt, reps)
 
 
+def _inerters_replaced(network, make, names):
+    """The network with each inerter replaced by make(inerter, name), the names (one per
+    inerter, in order of appearance) appended to `names`."""
+    from ..models.network import Bridge, Parallel, Series, bridge, parallel, series
+    if isinstance(network, Inerter):
+        names.append(f"device_{len(names)}")
+        return make(network, names[-1])
+    if isinstance(network, Parallel):
+        return parallel(*(_inerters_replaced(p, make, names) for p in network.parts))
+    if isinstance(network, Series):
+        return series(*(_inerters_replaced(p, make, names) for p in network.parts))
+    if isinstance(network, Bridge):
+        return bridge(*(_inerters_replaced(p, make, names) for p in network.parts))
+    return network
+
+
+def _linearized(layout, params, road, make, start, update, tol, max_iterations):
+    """The fixed point of a statistical linearization applied to every inerter of the strut:
+    make(inerter, name) its equivalent linear network (the element `name` carrying the
+    equivalent value), start the values at the ideal device, update(loads of the elements
+    `name`, values) the next values; damped (the map overshoots). Returns (the values per
+    inerter, the loads at the fixed point, the exact RMS, iterations)."""
+    from ..models.quarter_car import QuarterCar
+    from .h2 import h2_rms
+    from .loads import strut_loads
+    car = as_car(layout)
+    values = car.resolve(check_mapping("params", params), scalar=True)
+    names = []
+    net = _inerters_replaced(car.strut, make, names)
+    if not names:
+        raise ParameterError("layout", getattr(car, "name", layout), "has no inerter: the "
+                             "device's friction, coupling and backlash are the inerter's")
+    lin = QuarterCar(net, name=f"{car.name} (linearized)")
+    fixed = {k: float(values[k]) for k in lin.parameter_names if k in values}
+    eq = dict(zip(names, start))
+    loads = strut_loads(lin, {**fixed, **eq}, road)
+    it = 0
+    for it in range(1, max_iterations + 1):
+        new = update([loads[n] for n in names], [eq[n] for n in names])
+        done = all(abs(a - eq[n]) <= tol * max(abs(a), 1e-300) for n, a in zip(names, new))
+        eq = {n: 0.5 * (eq[n] + a) for n, a in zip(names, new)}
+        loads = strut_loads(lin, {**fixed, **eq}, road)
+        if done:
+            break
+    return [eq[n] for n in names], [loads[n] for n in names], h2_rms(lin, {**fixed, **eq}, road), it
+
+
 @dataclass(frozen=True)
 class LinearizedFriction:
-    """The statistical (equivalent) linearization of the inerter's friction.
+    """The statistical (equivalent) linearization of the inerters' friction.
 
     Attributes
     ----------
     equivalent_damping : float
         c_eq [N s/m] of the viscous damper that replaces the friction, in parallel with the
-        inerter: c_f + F_f sqrt(2/π) / σ_v (Coulomb friction on a Gaussian velocity of RMS
-        σ_v, the smoothing neglected).
+        (first) inerter: c_f + F_f sqrt(2/π) / σ_v (Coulomb friction on a Gaussian velocity
+        of RMS σ_v, the smoothing neglected).
     inerter_velocity : float
-        σ_v [m/s], the RMS velocity across the inerter at the fixed point.
+        σ_v [m/s], the RMS velocity across that inerter at the fixed point.
     rms : RMSResult
         The equivalent linear car's exact RMS values (:func:`isd_control.h2_rms`).
     iterations : int
+    per_inerter : tuple of (float, float)
+        (c_eq, σ_v) of each inerter of the strut, in the order of its elements.
 
     Examples
     --------
@@ -820,21 +732,25 @@ class LinearizedFriction:
     inerter_velocity: float
     rms: object
     iterations: int
+    per_inerter: tuple = ()
 
 
-def linearized_friction(params=None, device=None, road=None, *, tol=1e-10, max_iterations=200):
-    """An "analytic" RMS for the series strut with a rubbing inerter: statistical
-    linearization, c_eq = c_f + F_f sqrt(2/π) / σ_v, solved by fixed-point iteration with
-    the exact H2 route (the equivalent network k ∥ ((b ∥ c_eq) — c), its inerter's RMS
-    velocity by :func:`isd_control.strut_loads`).
+def linearized_friction(params=None, device=None, road=None, *, layout="series", tol=1e-10,
+                        max_iterations=200):
+    """An "analytic" RMS for a strut with rubbing inerters: statistical linearization,
+    c_eq = c_f + F_f sqrt(2/π) / σ_v for each inerter, solved by fixed-point iteration with
+    the exact H2 route (each inerter b replaced by b ∥ c_eq: for the series strut
+    k ∥ ((b ∥ c_eq) — c); σ_v by :func:`isd_control.strut_loads`).
 
     Parameters
     ----------
     params : mapping, optional
-        The series layout's values (scalars).
+        The layout's values (scalars).
     device : Device
-        Its ``friction`` and ``friction_viscous`` (the rest must be ideal).
+        Its ``friction`` and ``friction_viscous`` (the rest must be ideal), on every inerter.
     road : RoadModel, optional
+    layout : str, Network or QuarterCar
+        The strut (default the paper's series strut).
     tol : float
         Relative change of c_eq at which the iteration stops.
     max_iterations : int
@@ -848,8 +764,10 @@ def linearized_friction(params=None, device=None, road=None, *, tol=1e-10, max_i
     >>> lin = linearized_friction(device=Device(friction=50.0))
     >>> bool(lin.equivalent_damping > 0), lin.rms.body_acceleration > 1.3
     (True, True)
+    >>> len(linearized_friction(device=Device(friction=50.0), layout="parallel").per_inerter)
+    1
     """
-    from ..models.network import Damper, Inerter, Spring, parallel, series
+    from ..models.network import Damper, parallel
     from .h2 import h2_rms
     from .loads import strut_loads
     device = Device() if device is None else device
@@ -862,44 +780,49 @@ def linearized_friction(params=None, device=None, road=None, *, tol=1e-10, max_i
                              "asymmetry)")
     check_positive("tol", tol)
     max_iterations = check_count("max_iterations", max_iterations, 1)
-    car = as_car("series")
-    values = car.resolve(check_mapping("params", params))
-    net = parallel(Spring("k"), series(parallel(Inerter("b"), Damper("ce")), Damper("c")))
-    fixed = {k: float(values[k]) for k in ("ms", "mu", "kt", "k", "b", "c")}
+    params = check_mapping("params", params)
+    car = as_car(layout)
     if device.friction == 0 and device.friction_viscous == 0:    # nothing to linearize
-        sigma = strut_loads("series", fixed, road)["b"].velocity
-        return LinearizedFriction(0.0, float(sigma), h2_rms("series", fixed, road), 0)
-    # the start: the ideal device's inerter velocity
-    sigma = strut_loads("series", fixed, road)["b"].velocity
-    ce = device.friction_viscous + device.friction * math.sqrt(2 / math.pi) / sigma
-    for it in range(1, max_iterations + 1):
-        p = {**fixed, "ce": ce}
-        sigma = strut_loads(net, p, road)["b"].velocity
-        new = device.friction_viscous + device.friction * math.sqrt(2 / math.pi) / sigma
-        done = abs(new - ce) <= tol * max(new, 1e-300)
-        ce = 0.5 * (ce + new)                               # damped: the map overshoots
-        if done:
-            break
-    rms = h2_rms(net, {**fixed, "ce": ce}, road)
-    return LinearizedFriction(float(ce), float(sigma), rms, it)
+        loads = strut_loads(car, params, road)
+        sig = [float(loads[k].velocity) for k in loads if loads[k].kind == "inerter"]
+        if not sig:
+            raise ParameterError("layout", car.name, "has no inerter: nothing rubs")
+        return LinearizedFriction(0.0, sig[0], h2_rms(car, params, road), 0,
+                                  tuple((0.0, v) for v in sig))
+    F, cf = device.friction, device.friction_viscous
+
+    def closed_form(sigma):
+        return cf + F * math.sqrt(2 / math.pi) / sigma
+
+    # the start: the ideal device's inerter velocities
+    ideal = strut_loads(car, params, road)
+    start = [closed_form(float(ideal[k].velocity)) for k in ideal if ideal[k].kind == "inerter"]
+    ce, loads, rms, it = _linearized(
+        car, params, road, lambda el, name: parallel(el, Damper(name)), start,
+        lambda lds, _: [closed_form(float(ld.velocity)) for ld in lds], tol, max_iterations)
+    per = tuple((float(c), float(ld.velocity)) for c, ld in zip(ce, loads))
+    return LinearizedFriction(per[0][0], per[0][1], rms, it, per)
 
 
 @dataclass(frozen=True)
 class LinearizedBacklash:
-    """The statistical linearization of the backlash in the inerter's coupling.
+    """The statistical linearization of the backlash in the inerters' coupling.
 
     Attributes
     ----------
     equivalent_stiffness : float
-        k_eq [N/m] of the linear coupling spring that replaces the dead band:
-        ``k_c P(|x| > δ_b/2)`` = k_c erfc(δ_b / (2 sqrt(2) σ_x)) for a Gaussian relative
-        displacement x of RMS σ_x across it (the dead band's describing function for
-        random input, the smoothing neglected).
+        k_eq [N/m] of the linear coupling spring that replaces the dead band (of the first
+        inerter): ``k_c P(|x| > δ_b/2)`` = k_c erfc(δ_b / (2 sqrt(2) σ_x)) for a Gaussian
+        relative displacement x of RMS σ_x across it (the dead band's describing function
+        for random input, the smoothing neglected).
     deflection : float
         σ_x [m] at the fixed point.
     rms : RMSResult
-        The equivalent linear car's exact RMS values (the network k ∥ (b — k_eq — c)).
+        The equivalent linear car's exact RMS values (each inerter b replaced by
+        b — k_eq: for the series strut k ∥ (b — k_eq — c)).
     iterations : int
+    per_inerter : tuple of (float, float)
+        (k_eq, σ_x) of each inerter of the strut, in the order of its elements.
 
     Examples
     --------
@@ -912,21 +835,25 @@ class LinearizedBacklash:
     deflection: float
     rms: object
     iterations: int
+    per_inerter: tuple = ()
 
 
-def linearized_backlash(params=None, device=None, road=None, *, tol=1e-10, max_iterations=200):
-    """An "analytic" RMS for the series strut whose inerter has backlash across its coupling:
-    statistical linearization of the dead band, k_eq = k_c erfc(δ_b / (2 sqrt(2) σ_x)),
-    solved by fixed-point iteration with the exact H2 route (the network k ∥ (b — k_eq — c),
-    σ_x the coupling spring's RMS deflection: its RMS force over k_eq).
+def linearized_backlash(params=None, device=None, road=None, *, layout="series", tol=1e-10,
+                        max_iterations=200):
+    """An "analytic" RMS for a strut whose inerters have backlash across their coupling:
+    statistical linearization of the dead band, k_eq = k_c erfc(δ_b / (2 sqrt(2) σ_x)) for
+    each inerter, solved by fixed-point iteration with the exact H2 route (each inerter b
+    replaced by b — k_eq, σ_x the coupling spring's RMS deflection: its RMS force over k_eq).
 
     Parameters
     ----------
     params : mapping, optional
-        The series layout's values (scalars).
+        The layout's values (scalars).
     device : Device
-        Its ``backlash`` and ``coupling`` (the rest ideal).
+        Its ``backlash`` and ``coupling`` (the rest ideal), on every inerter.
     road : RoadModel, optional
+    layout : str, Network or QuarterCar
+        The strut (default the paper's series strut).
     tol : float
     max_iterations : int
 
@@ -940,9 +867,7 @@ def linearized_backlash(params=None, device=None, road=None, *, tol=1e-10, max_i
     >>> lin.equivalent_stiffness
     2000000.0
     """
-    from ..models.network import Damper, Inerter, Spring, parallel, series
-    from .h2 import h2_rms
-    from .loads import strut_loads
+    from ..models.network import Spring, series
     device = Device() if device is None else device
     if not isinstance(device, Device):
         raise ParameterTypeError("device", device, "must be a Device")
@@ -954,19 +879,15 @@ def linearized_backlash(params=None, device=None, road=None, *, tol=1e-10, max_i
                              "asymmetry)")
     check_positive("tol", tol)
     max_iterations = check_count("max_iterations", max_iterations, 1)
-    values = as_car("series").resolve(check_mapping("params", params))
-    net = parallel(Spring("k"), series(Inerter("b"), Spring("kc"), Damper("c")))
-    fixed = {k: float(values[k]) for k in ("ms", "mu", "kt", "k", "b", "c")}
     kc, h = device.coupling, 0.5 * device.backlash
-    keq = kc
-    sigma = float("nan")
-    it = 0
-    for it in range(1, max_iterations + 1):
-        loads = strut_loads(net, {**fixed, "kc": keq}, road)
-        sigma = loads["kc"].force / keq                       # the spring's RMS deflection
-        new = kc * math.erfc(h / (math.sqrt(2) * sigma)) if h > 0 else kc
-        done = abs(new - keq) <= tol * keq
-        keq = 0.5 * (keq + new)
-        if done or h == 0:
-            break
-    return LinearizedBacklash(float(keq), float(sigma), h2_rms(net, {**fixed, "kc": keq}, road), it)
+
+    def update(lds, keq):
+        sig = [float(ld.force) / k for ld, k in zip(lds, keq)]   # the spring's RMS deflection
+        return [kc * math.erfc(h / (math.sqrt(2) * x)) if h > 0 else kc for x in sig]
+
+    n_inerters = sum(isinstance(e, Inerter) for e in as_car(layout).strut.elements())
+    keq, loads, rms, it = _linearized(
+        layout, params, road, lambda el, name: series(el, Spring(name)), [kc] * n_inerters,
+        update, tol, 1 if h == 0 else max_iterations)
+    per = tuple((float(k), float(ld.force) / k) for k, ld in zip(keq, loads))
+    return LinearizedBacklash(per[0][0], per[0][1], rms, it, per)
