@@ -359,10 +359,10 @@ def _cmd_nonlinear(args):
                                control=control)
     ideal = h2_rms(args.layout, params, road)
     lin = None
-    if control is None and args.layout == "series" and device.friction and device.backlash == 0 and \
+    if control is None and device.friction and device.backlash == 0 and \
             math.isinf(device.coupling) and math.isinf(device.stop_travel) and \
             device.rebound_ratio == 1.0 and math.isinf(device.clutch_force):
-        lin = linearized_friction(params, device, road)
+        lin = linearized_friction(params, device, road, layout=args.layout)
     rows = {k: {"ideal_h2": getattr(ideal, k), "monte_carlo": float(getattr(mc, k)[0]),
                 "standard_error": float(mc.standard_error[k][0]),
                 "linearized": None if lin is None else getattr(lin.rms, k)}

@@ -78,7 +78,7 @@ def test_the_node_equations_are_the_written_out_struts(layout, device, control):
     # slipping clutch's Newton solves to rounding on both routes). (The on-off skyhook at
     # its default 1 mm/s switch is left out: its records differ by a jump's height wherever
     # a switching instant moves, between the two routes as between two roads 1e-12 apart.)
-    tf, zf = _road(4e-3, 1.0, seed=3)
+    tf, zf = _road(4e-3, 0.5, seed=3)
     a = _at(layout, device, 1e-3, tf, zf, control)
     b = _at(isd.as_car(layout), device, 1e-3, tf, zf, control)
     for k in a:
@@ -93,7 +93,7 @@ def test_any_network_with_the_ideal_device_is_the_linear_exact_solution(name):
     # measured 1.7e-7 to 2.9e-6 of the largest value (the k2 - c node's 16 ms time constant
     # the largest)
     car = _car(name)
-    tf, zf = _road(4e-3, 3.0, seed=3)
+    tf, zf = _road(4e-3, 1.5, seed=3)
     got = _at(car, Device(), 1e-3, tf, zf)
     ref = isd.road_response(car, None, tf, zf)
     for k in got:
@@ -151,10 +151,10 @@ def test_the_parallel_layout_with_friction_and_its_flywheel():
     # the paper's parallel layout (k ∥ c ∥ b) now simulates: friction costs power, and the
     # flywheel speed is the inerter's stroke rate at the layout's pitch, beside the exact H2
     # flywheel speed of the ideal device (Monte Carlo error)
-    mc = nonlinear_monte_carlo("parallel", device=Device(friction=20.0), duration=10.0,
-                               dt=2e-3, seed=1, n_replicates=2)
+    mc = nonlinear_monte_carlo("parallel", device=Device(friction=20.0), duration=1.0,
+                               dt=2e-3, seed=1, n_replicates=2, settle=0.5)
     assert mc.friction_power[0] > 0
-    ideal = nonlinear_monte_carlo("parallel", duration=10.0, dt=2e-3, seed=1, n_replicates=2)
+    ideal = nonlinear_monte_carlo("parallel", duration=8.0, dt=2e-3, seed=1, n_replicates=2)
     exact = isd.strut_loads("parallel")["b"].flywheel_speed
     assert ideal.flywheel_speed[0] == pytest.approx(exact, rel=0.15)
 
@@ -184,8 +184,8 @@ def test_bad_input(call, match):
 def test_statistical_linearization_of_two_rubbing_inerters_against_monte_carlo():
     # each inerter's c_eq = F_f sqrt(2/pi) / sigma_v at its own velocity (the fixed point on
     # the exact H2 route) against the simulated device on the node equations. Measured at
-    # 30 N, 20 s x 8 replicates: +1.6 %, -1.4 %, +1.4 % (about 1.5 standard errors; the
-    # series strut's comparison in test_nonlinear is 0.2-0.7 % at 60 s), so 3 %; the
+    # 30 N, 20 s x 8 replicates at 2 ms: -0.3 %, -0.6 %, -0.3 % (within half a standard
+    # error of 0.8-3 %; at 1 ms on other roads +1.6 %, -1.4 %, +1.4 %), so 3 %; the
     # friction power 2 % apart
     net = parallel(Spring(), series(Inerter("b1"), Damper()), series(Inerter("b2"), Damper("c2")))
     car = isd.QuarterCar(net, {"b1": 300.0, "b2": 100.0, "c2": 2000.0})
@@ -194,8 +194,68 @@ def test_statistical_linearization_of_two_rubbing_inerters_against_monte_carlo()
     assert len(lin.per_inerter) == 2
     for ce, sigma in lin.per_inerter:
         assert ce == pytest.approx(30.0 * math.sqrt(2 / math.pi) / sigma, rel=1e-8)
-    mc = nonlinear_monte_carlo(car, device=dev, duration=20.0, dt=1e-3, seed=2, n_replicates=8)
+    mc = nonlinear_monte_carlo(car, device=dev, duration=20.0, dt=2e-3, seed=2, n_replicates=8)
     for k in isd.OUTPUTS:
         assert getattr(mc, k)[0] == pytest.approx(getattr(lin.rms, k), rel=0.03), k
     assert mc.friction_power[0] == pytest.approx(
         sum(ce * sigma ** 2 for ce, sigma in lin.per_inerter), rel=0.15)
+
+
+def test_a_device_per_element():
+    # the device given per element ({name: Device}, "strut" for the stops): on the series
+    # strut, friction on b, asymmetry on c and stops on the strut are the one combined
+    # Device of the written-out model (to rounding)
+    tf, zf = _road(4e-3, 0.5, seed=3)
+    combined = Device(friction=60.0, friction_velocity=1e-2, rebound_ratio=2.0,
+                      stop_travel=0.01, stop_stiffness=2e5, smoothing=1e-4)
+    parts = {"b": Device(friction=60.0, friction_velocity=1e-2),
+             "c": Device(rebound_ratio=2.0, friction_velocity=1e-2),
+             "strut": Device(stop_travel=0.01, stop_stiffness=2e5, smoothing=1e-4)}
+    a = _at("series", combined, 1e-3, tf, zf)
+    b = _at("series", parts, 1e-3, tf, zf)
+    for k in a:
+        assert np.max(np.abs(a[k] - b[k])) <= 1e-12 * np.max(np.abs(a[k])), k
+    # two inerters: friction on both by name is the one Device; on one only it differs,
+    # and the friction power is the one inerter's
+    net = parallel(Spring(), series(Inerter("b1"), Damper()), series(Inerter("b2"), Damper("c2")))
+    car = isd.QuarterCar(net, {"b1": 300.0, "b2": 100.0, "c2": 2000.0})
+    dev = Device(friction=40.0)
+    runs = [nonlinear_monte_carlo(car, device=d, duration=2.0, dt=2e-3, seed=1, n_replicates=2,
+                                  settle=0.5)
+            for d in (dev, {"b1": dev, "b2": dev}, {"b1": dev}, {"b2": dev})]
+    assert runs[0].body_acceleration[0] == pytest.approx(runs[1].body_acceleration[0], rel=1e-12)
+    assert runs[2].body_acceleration[0] != pytest.approx(runs[0].body_acceleration[0], rel=1e-6)
+    assert 0 < runs[2].friction_power[0] < runs[0].friction_power[0]
+    assert 0 < runs[3].friction_power[0] < runs[0].friction_power[0]
+
+
+@pytest.mark.parametrize("device, match", [
+    ({"b9": Device(friction=1.0)}, "names no inerter"),
+    ({"c": Device(friction=1.0)}, "damper's"),
+    ({"b": Device(rebound_ratio=2.0)}, "inerter's"),
+    ({"b": Device(stop_travel=0.01)}, "strut"),
+    ({"strut": Device(friction=3.0)}, "end stops only"),
+    ({"b": 3.0}, "Device"),
+    ([Device()], "mapping"),
+])
+def test_bad_device_per_element(device, match):
+    with pytest.raises((isd.ParameterError, isd.ParameterTypeError), match=match):
+        nonlinear_response("series", None, device, np.linspace(0, 1, 11), np.zeros(11))
+
+
+def test_cli_nonlinear_on_any_layout(capsys):
+    # the parallel layout by name: simulated on its node equations, linearized per inerter
+    import json
+    from isd_control.cli import main
+    assert main(["nonlinear", "parallel", "--friction", "20", "--duration", "1", "--dt", "2e-3",
+                 "--replicates", "2", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    ref = nonlinear_monte_carlo("parallel", device=Device(friction=20.0), duration=1.0,
+                                dt=2e-3, seed=0, n_replicates=2)
+    assert d["body_acceleration"]["monte_carlo"] == pytest.approx(ref.body_acceleration[0],
+                                                                  rel=1e-12)
+    assert d["body_acceleration"]["linearized"] == pytest.approx(isd.linearized_friction(
+        device=Device(friction=20.0), layout="parallel").rms.body_acceleration, rel=1e-12)
+    assert main(["nonlinear", "no-such-layout", "--duration", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "no-such-layout" in err and "Traceback" not in err

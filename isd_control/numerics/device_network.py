@@ -33,10 +33,11 @@ import math
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import ParameterError, ParameterTypeError
 from ..models.network import Bridge, Damper, Inerter, Parallel, Series, Spring
+from .devices import Device
 
-__all__ = ["NetworkDeviceModel", "network_graph", "NEWTON_ITERATIONS"]
+__all__ = ["NetworkDeviceModel", "network_graph", "element_devices", "NEWTON_ITERATIONS"]
 
 #: Newton steps (at most) for the velocities of massless nodes held by a nonlinear damper;
 #: each step halves its length until the residual falls (a monotone system: the
@@ -93,6 +94,80 @@ def network_graph(network):
     return edges, count[0]
 
 
+def element_devices(network, device):
+    """Which device acts on which element.
+
+    Parameters
+    ----------
+    network : Network
+    device : Device or mapping
+        One :class:`~isd_control.numerics.devices.Device` for the whole strut (on every
+        inerter and damper, its end stops across the strut), or a mapping from the name
+        (the parameter) of an inerter or damper to that element's device, with the key
+        ``"strut"`` for the end stops; elements not named are ideal.
+
+    Returns
+    -------
+    strut : Device
+        The device whose end stops act across the strut.
+    own : callable
+        Element -> its Device.
+
+    Examples
+    --------
+    >>> from isd_control import Spring, Damper, Inerter, parallel, series
+    >>> net = parallel(Spring(), series(Inerter("b1"), Damper()), Inerter("b2"))
+    >>> strut, own = element_devices(net, {"b1": Device(friction=30.0)})
+    >>> own(Inerter("b1")).friction, own(Inerter("b2")).friction
+    (30.0, 0.0)
+    """
+    from collections.abc import Mapping
+    if isinstance(device, Device):
+        inerters = [e for e in network.elements() if isinstance(e, Inerter)]
+        d = device
+        if not inerters and (d.friction or d.friction_viscous or d.backlash
+                             or not math.isinf(d.coupling) or not math.isinf(d.clutch_force)):
+            raise ParameterError("device", d, "the strut has no inerter: friction, backlash, "
+                                 "coupling and clutch are the inerter's")
+        return device, lambda el: device
+    if not isinstance(device, Mapping):
+        raise ParameterTypeError("device", device, "must be a Device or a mapping of element "
+                                 "names (and 'strut') to Devices")
+    kinds = {}
+    for el in network.elements():
+        if isinstance(el, (Inerter, Damper)) and el.symbol is not None:
+            kinds[el.symbol] = "inerter" if isinstance(el, Inerter) else "damper"
+    ideal = Device()
+    for key, d in device.items():
+        if not isinstance(d, Device):
+            raise ParameterTypeError(f"device[{key!r}]", d, "must be a Device")
+        if key == "strut":
+            other = [k for k, v in d.as_dict().items() if v != getattr(ideal, k)
+                     and k not in ("stop_travel", "stop_stiffness", "smoothing")]
+            if other:
+                raise ParameterError("device['strut']", d, "the strut's device has the end "
+                                     "stops only (stop_travel, stop_stiffness, smoothing); "
+                                     "the rest belongs to an inerter or damper by its name")
+            continue
+        if key not in kinds:
+            raise ParameterError("device", key, f"names no inerter or damper of the strut "
+                                 f"(named ones: {', '.join(sorted(kinds)) or 'none'}; "
+                                 "'strut' for the end stops)")
+        if not math.isinf(d.stop_travel):
+            raise ParameterError(f"device[{key!r}]", d, "end stops act across the strut: give "
+                                 "them under the key 'strut'")
+        if kinds[key] == "damper" and (d.friction or d.friction_viscous or d.backlash
+                                       or not math.isinf(d.coupling)
+                                       or not math.isinf(d.clutch_force)):
+            raise ParameterError(f"device[{key!r}]", d, "is a damper's: friction, backlash, "
+                                 "coupling and clutch are an inerter's")
+        if kinds[key] == "inerter" and d.rebound_ratio != 1.0:
+            raise ParameterError(f"device[{key!r}]", d, "is an inerter's: the asymmetry "
+                                 "(rebound_ratio) is a damper's")
+    strut = device.get("strut", ideal)
+    return strut, lambda el: device.get(el.symbol, ideal) if el.symbol is not None else ideal
+
+
 def _value(el, values):
     v = el.k if isinstance(el, Spring) else el.c if isinstance(el, Damper) else el.b
     return values[v] if isinstance(v, str) else float(v)
@@ -135,7 +210,8 @@ class NetworkDeviceModel:
     values : mapping
         ``ms, mu, kt`` and the network's parameters (scalars or arrays that broadcast: the
         batch), as :meth:`isd_control.QuarterCar.resolve` gives them.
-    device : Device
+    device : Device or mapping
+        One device for the whole strut, or per element (:func:`element_devices`).
     control : SemiActive, optional
         A damper law (``"skyhook"``, ``"groundhook"``: every damper of the network) or the
         ideal skyhook reference (an active force on the body).
@@ -151,22 +227,18 @@ class NetworkDeviceModel:
     """
 
     def __init__(self, network, values, device, control=None):
-        self.device, self.control = device, control
+        self.control = control
         self.ms, self.mu, self.kt = (np.asarray(values[k], dtype=float) for k in ("ms", "mu", "kt"))
         edges, n = network_graph(network)
-        d = device
+        self.device, own = element_devices(network, device)
         springs, dampers, inerters, laws = [], [], [], []
         has_damper = any(isinstance(e, Damper) for e, _, _ in edges)
         if control is not None and control.law in ("skyhook", "groundhook") and not has_damper:
             raise ParameterError("control", control.law, "a semi-active damper law needs a "
                                  "damper in the strut")
-        if not any(isinstance(e, Inerter) for e, _, _ in edges) and (
-                d.friction or d.friction_viscous or d.backlash or not math.isinf(d.coupling)
-                or not math.isinf(d.clutch_force)):
-            raise ParameterError("device", d, "the strut has no inerter: friction, backlash, "
-                                 "coupling and clutch are the inerter's")
         for el, i, j in edges:
             val = np.asarray(_value(el, values), dtype=float)
+            d = own(el)
             if isinstance(el, Spring):
                 springs.append((i, j, val))
             elif isinstance(el, Damper):
@@ -175,9 +247,9 @@ class NetworkDeviceModel:
                                      + 0 * val, "damper"))
                 elif d.rebound_ratio != 1.0:
                     laws.append(_Law("damper", i, j,
-                                     lambda v, v0, v1, c=val: d.damper_force(c, v),
+                                     lambda v, v0, v1, c=val, d=d: d.damper_force(c, v),
                                      d.damper_slope_max(val), "damper",
-                                     lambda v, v0, v1, c=val: d.damper_slope(c, v), val))
+                                     lambda v, v0, v1, c=val, d=d: d.damper_slope(c, v), val))
                 else:
                     dampers.append((i, j, val))
             else:
@@ -193,7 +265,8 @@ class NetworkDeviceModel:
                     m = n
                     n += 1
                     if d.backlash:
-                        laws.append(_Law("spring", a, m, lambda x, v0, v1: d.coupling_force(x),
+                        laws.append(_Law("spring", a, m,
+                                         lambda x, v0, v1, d=d: d.coupling_force(x),
                                          d.coupling, "coupling"))
                     else:
                         springs.append((a, m, np.asarray(d.coupling)))
@@ -201,15 +274,16 @@ class NetworkDeviceModel:
                 elif not math.isinf(d.clutch_force):
                     m = n
                     n += 1
-                    laws.append(_Law("damper", a, m, lambda u, v0, v1: d.slip_force(u),
+                    laws.append(_Law("damper", a, m, lambda u, v0, v1, d=d: d.slip_force(u),
                                      d.clutch_force / d.friction_velocity, "clutch",
-                                     lambda u, v0, v1: d.slip_slope(u)))
+                                     lambda u, v0, v1, d=d: d.slip_slope(u)))
                     a = m
                 inerters.append((a, j, val))
                 if d.friction or d.friction_viscous:
-                    laws.append(_Law("damper", a, j, lambda v, v0, v1: d.friction_force(v),
+                    laws.append(_Law("damper", a, j, lambda v, v0, v1, d=d: d.friction_force(v),
                                      d.friction_viscous + d.friction / d.friction_velocity,
-                                     "friction", lambda v, v0, v1: d.friction_slope(v)))
+                                     "friction", lambda v, v0, v1, d=d: d.friction_slope(v)))
+        d = self.device
         if not math.isinf(d.stop_travel):
             laws.append(_Law("spring", 0, 1, lambda x, v0, v1: d.stop_force(x),
                              d.stop_stiffness, "stop"))
@@ -392,7 +466,7 @@ class NetworkDeviceModel:
                     if w.derivative is not None:
                         s = w.derivative(u, v[..., 0], v[..., 1])
                     else:
-                        h = 1e-6 * (np.abs(u) + self.device.friction_velocity)
+                        h = 1e-6 * (np.abs(u) + self.control.velocity)   # (semi-active)
                         s = (w.force(u + h, v[..., 0], v[..., 1])
                              - w.force(u - h, v[..., 0], v[..., 1])) / (2 * h)
                     J = J + s[..., None, None] * np.outer(e, e)

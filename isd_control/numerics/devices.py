@@ -12,7 +12,7 @@ per design and step in a batch):
   function), c_reb/c_comp the ``rebound_ratio`` about the mean c.
 
 The models that use them: :mod:`isd_control.numerics.nonlinear` (the passive and the paper's
-series strut, written out) and :mod:`isd_control.numerics.device_network` (any strut network).
+series strut, written out) and ``isd_control.numerics.device_network`` (any strut network).
 """
 
 from dataclasses import dataclass, fields

@@ -34,8 +34,8 @@ flywheel's equivalent stroke y,
   ``rebound_ratio`` about the mean c (σ the logistic function).
 
 Any other strut network runs through its node equations
-(:class:`isd_control.numerics.device_network.NetworkDeviceModel`), the device's laws
-(:mod:`isd_control.numerics.devices`) on each of its inerters (friction, coupling and
+(``isd_control.numerics.device_network.NetworkDeviceModel``), the device's laws
+(``isd_control.numerics.devices``) on each of its inerters (friction, coupling and
 backlash or clutch) and dampers (asymmetry, semi-active law), the end stops across it; for
 the passive and series struts the two routes agree to rounding (tested).
 
@@ -325,12 +325,14 @@ class _Model:
 
 
 def _model(layout, params, device, control=None):
-    if not isinstance(device, Device):
-        raise ParameterTypeError("device", device, "must be a Device")
+    from collections.abc import Mapping
+    if not isinstance(device, (Device, Mapping)):
+        raise ParameterTypeError("device", device, "must be a Device (or a mapping of the "
+                                 "strut's element names to Devices)")
     if control is not None and not isinstance(control, SemiActive):
         raise ParameterTypeError("control", control, "must be a SemiActive law or None")
     name = layout if isinstance(layout, str) else None
-    if name not in ("passive", "series"):
+    if name not in ("passive", "series") or not isinstance(device, Device):
         # any other strut: its node equations (device_network), the same device and laws
         car = as_car(layout)
         return NetworkDeviceModel(car.strut, car.resolve(params), device, control)
@@ -425,12 +427,15 @@ def nonlinear_response(layout, params=None, device=None, t=None, zr=None, *, con
     layout : str, Network or QuarterCar
         Any strut: ``"passive"`` and ``"series"`` (by name) run their written-out models,
         every other layout, network or car its node equations
-        (:mod:`isd_control.numerics.device_network`), with the device on each of its
+        (``isd_control.numerics.device_network``), with the device on each of its
         inerters and dampers.
     params : mapping, optional
         The quarter car's and the strut's values (scalars).
-    device : Device, optional
-        Default the ideal device (the linear model).
+    device : Device or mapping, optional
+        Default the ideal device (the linear model); one device on every inerter and damper,
+        or per element: the name of an inerter or damper -> its device, ``"strut"`` -> the
+        end stops
+        (``isd_control.numerics.device_network.element_devices``).
     t : array_like
         Equally spaced sample times [s]; the step is their spacing.
     zr : array_like
@@ -554,11 +559,13 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
     layout : str, Network or QuarterCar
         Any strut: ``"passive"`` and ``"series"`` (by name) run their written-out models,
         every other layout, network or car its node equations
-        (:mod:`isd_control.numerics.device_network`), with the device on each of its
+        (``isd_control.numerics.device_network``), with the device on each of its
         inerters and dampers.
     params : mapping, optional
         Scalars or 1-D arrays (designs) of the quarter car's and the strut's values.
-    device : Device, optional
+    device : Device or mapping, optional
+        One device on every inerter and damper, or per element (as for
+        :func:`nonlinear_response`).
     road : RoadModel, optional
     duration : float
         Recorded time per replicate after settling [s].
@@ -613,7 +620,7 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
     power = np.zeros((n_d, reps))
     speed = np.zeros((n_d, reps))
     static = (np.asarray(model.ms) + np.asarray(model.mu)) * GRAVITY
-    travel = device.stop_travel
+    travel = model.device.stop_travel
     entries = {"lift": np.zeros((n_d, reps)), "stop": np.zeros((n_d, reps))}
     state = {"lift": np.zeros((n_d, reps), bool), "stop": np.zeros((n_d, reps), bool)}
 
