@@ -9,7 +9,9 @@ Usage (from the repository root, after ``pip install .``)::
 The baseline is the linear streaming Monte Carlo of the quarter car
 (:func:`isd_control.monte_carlo_rms`: the exact Van Loan recursion filtered in compiled code),
 at the same step and the same replicates; the nonlinear route steps a Python loop over time,
-each step vectorized over the batch, so its rate grows with the batch.
+each step vectorized over the batch, so its rate grows with the batch. The series strut runs
+its written-out model by name, and as a car object its node equations (the route of every
+other strut network: the cost of the generality).
 """
 
 import os
@@ -47,15 +49,20 @@ def main(argv=None):
         print("| route | designs x replicates | samples per second | vs linear streaming |")
         print("|---|---:|---:|---:|")
         print(f"| linear streaming Monte Carlo (baseline) | 1 x {reps} | {rate_lin:.3g} | 1x |")
-        for n_designs, device, label in ((1, isd.Device(), "ideal device"),
-                                         (1, isd.Device(friction=75.0), "friction 75 N"),
-                                         (16, isd.Device(friction=75.0), "friction 75 N"),
-                                         (16, isd.Device(backlash=5e-4, coupling=2e6,
-                                                         smoothing=1e-4), "backlash 0.5 mm")):
+        network = isd.as_car("series")           # the same strut by its node equations
+        for layout, n_designs, device, label in (
+                ("series", 1, isd.Device(), "ideal device"),
+                ("series", 1, isd.Device(friction=75.0), "friction 75 N"),
+                ("series", 16, isd.Device(friction=75.0), "friction 75 N"),
+                ("series", 16, isd.Device(backlash=5e-4, coupling=2e6, smoothing=1e-4),
+                 "backlash 0.5 mm"),
+                (network, 16, isd.Device(friction=75.0), "node equations, friction 75 N"),
+                (network, 16, isd.Device(clutch_force=300.0, friction_velocity=1e-2),
+                 "node equations, clutch 300 N (Newton)")):
             c = np.linspace(1000.0, 1600.0, n_designs)
             t0 = time.perf_counter()
             nl = 1.0 if args.quick else duration          # (the smoke run: short records)
-            isd.nonlinear_monte_carlo("series", {"c": c}, device, duration=nl, dt=dt,
+            isd.nonlinear_monte_carlo(layout, {"c": c}, device, duration=nl, dt=dt,
                                       seed=0, n_replicates=reps, settle=0.0)
             wall = time.perf_counter() - t0
             rate = n_designs * reps * (int(round(nl / dt)) + 1) / wall

@@ -288,6 +288,7 @@ class NetworkDeviceModel:
             laws.append(_Law("spring", 0, 1, lambda x, v0, v1: d.stop_force(x),
                              d.stop_stiffness, "stop"))
         self.n_nodes = n
+        self._warm = None
         self._laws = laws
         self._inerters = inerters
         self._build(springs, dampers, inerters, laws)
@@ -443,9 +444,14 @@ class NetworkDeviceModel:
 
     def _newton_velocities(self, vU, f_spring):
         W1, tol = self.W1, 1e-13
-        # start: the laws linear at their slopes at rest (the stuck clutch)
-        L = self._L0
-        beta = self._mv(self._J0inv, (f_spring - self._mv(L, vU)) @ W1)
+        # start: the last solution where the batch is the same (the integrator's previous
+        # stage: the velocities move little), else the laws linear at their slopes at rest
+        # (the stuck clutch)
+        shape = vU.shape[:-1] + (W1.shape[1],)
+        if self._warm is not None and self._warm.shape == shape:
+            beta = self._warm
+        else:
+            beta = self._mv(self._J0inv, (f_spring - self._mv(self._L0, vU)) @ W1)
         scale = tol * (np.max(np.abs(f_spring), axis=-1, keepdims=True) + 1e-300)
 
         def residual(b):
@@ -485,6 +491,7 @@ class NetworkDeviceModel:
             beta, v, R = beta + t * step, nv, nR
             if stalled:                                  # at rounding
                 break
+        self._warm = beta
         return v
 
     def rhs(self, x, zr):
