@@ -233,7 +233,10 @@ def erosion_plot(study, axes=None):
             ax.set_xscale("log")
     axes[0].set_ylabel("RMS ratio to passive")
     axes[0].legend(fontsize=7)
-    axes[0].set_title(f"friction (benefit gone at {study.vanishing_friction:.0f} N)", fontsize=9)
+    axes[0].set_title("friction (no body-acceleration benefit to lose)"
+                      if study.vanishing_friction == 0 else
+                      f"friction (benefit gone at {study.vanishing_friction:.0f} N)", fontsize=9)
+    fig.suptitle(study.layout, fontsize=9)
     fig.tight_layout()
     return fig, axes
 
