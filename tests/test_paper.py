@@ -375,3 +375,24 @@ def test_vehicle_rows_by_a_second_lyapunov_solver_and_the_standards_factors():
                 0.63 * w.roll_acceleration) ** 2 + (0.40 * w.pitch_acceleration) ** 2), rel=1e-8)
     series = rows[4]
     assert series["roll_vs_passive_percent"] > 0 > series["seat_a_v_vs_passive_percent"]
+
+
+@pytest.mark.slow
+def test_the_report_section_on_the_atlas_strut_with_a_real_device():
+    # the full report's erosion of the atlas's best strut of three elements (left out of a
+    # quick run): its ideal row is that strut's own H2, found again by its name among the
+    # enumerated networks; the section renders its rows
+    from types import SimpleNamespace
+    from isd_control.paper import report
+    st = report.atlas_erosion(monte_carlo=False)
+    s = next(x for x in isd.enumerate_networks(3) if x.name == st.layout)
+    params = {k: st.params[k] for k in s.parameters}
+    ideal = isd.h2_rms(isd.QuarterCar(s.strut, params)).as_dict()
+    f0 = st.table("friction")[0]
+    assert f0["value"] == 0.0
+    for k in isd.OUTPUTS:
+        assert f0[f"ratio_{k}"] * st.passive[k] == pytest.approx(ideal[k], rel=1e-12)
+    lines = "\n".join(report._atlas_erosion_section(SimpleNamespace(erosion_atlas=st),
+                                                    {"erosion_atlas": "erosion_atlas.png"}))
+    assert st.layout in lines and "erosion_atlas.png" in lines
+    assert lines.count("| friction |") == len(st.table("friction"))

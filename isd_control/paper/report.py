@@ -34,7 +34,8 @@ from .tables import (design_inertance, design_objective, design_vector, paper_ob
                      peak_deficits, table4_comparison, table5_comparison)
 
 __all__ = ["PaperStudy", "compute_study", "write_report", "reproduce", "check_report_folder",
-           "MANIFEST", "comfort_rows", "load_rows", "vehicle_rows", "COMFORT_EXPOSURE"]
+           "MANIFEST", "comfort_rows", "load_rows", "vehicle_rows", "COMFORT_EXPOSURE",
+           "atlas_erosion"]
 
 _LAYOUTS = ("series", "parallel")
 
@@ -79,6 +80,9 @@ class PaperStudy:
     erosion : ErosionStudy or None
         Beyond the paper: the series optimum with a real device
         (:func:`isd_control.erosion_study`; simulated rows unless quick).
+    erosion_atlas : ErosionStudy or None
+        The same for the atlas's best strut of three elements (:func:`atlas_erosion`; left
+        out of a quick run).
 
     Examples
     --------
@@ -102,6 +106,7 @@ class PaperStudy:
     loads: list = ()
     vehicles: list = ()
     erosion: object = None
+    erosion_atlas: object = None
 
 
 def compute_study(*, quick=False, seed=0, progress=False):
@@ -197,8 +202,10 @@ def compute_study(*, quick=False, seed=0, progress=False):
     bar.log("beyond the paper: real devices (the erosion study)")
     from ..app.erosion import erosion_study
     erosion = erosion_study(monte_carlo=not quick, seed=seed)
+    erosion_atlas = None if quick else atlas_erosion(seed=seed)
     return PaperStudy(settings, table4, float(eq10), results, opt_rows, table5, mc_rows, findings,
-                      sweeps, sim, fronts, comfort_rows(), load_rows(), vehicles, erosion)
+                      sweeps, sim, fronts, comfort_rows(), load_rows(), vehicles, erosion,
+                      erosion_atlas)
 
 
 #: Exposure of the vibration dose in the report [s].
@@ -370,6 +377,10 @@ def _render(study, F, version):
         F.table("erosion", list(study.erosion.rows))
         from ..app.erosion import erosion_plot
         figs["erosion"] = F.figure("erosion", erosion_plot(study.erosion)[0])
+    if study.erosion_atlas is not None:
+        F.table("erosion_atlas", list(study.erosion_atlas.rows))
+        from ..app.erosion import erosion_plot
+        figs["erosion_atlas"] = F.figure("erosion_atlas", erosion_plot(study.erosion_atlas)[0])
     if study.comfort:
         F.table("comfort_iso2631", list(study.comfort))
         from ..app.plotting import weighting_plot
@@ -509,7 +520,58 @@ def _erosion_section(study, figs):
                      {"value": ".4g", "ratio_body_acceleration": ".4f",
                       "ratio_suspension_working_space": ".4f",
                       "ratio_dynamic_tire_load": ".4f"}), "",
-            f"![The erosion study]({figs['erosion']})", ""]
+            f"![The erosion study]({figs['erosion']})", ""] + _atlas_erosion_section(study, figs)
+
+
+def _atlas_erosion_section(study, figs):
+    st = study.erosion_atlas
+    if st is None:
+        return ["The same study of the atlas's best strut of three elements is left out of a "
+                "quick run (it runs the atlas).", ""]
+    benefit = ("it has no body-acceleration benefit to lose (its optimum sits at the passive "
+               "car's body acceleration and wins eq. (11) by working space and tire load)"
+               if st.vanishing_friction == 0 else
+               f"its body-acceleration benefit is gone at {st.vanishing_friction:.0f} N")
+    return ["### The atlas's best strut of three elements with a real device", "",
+            f"The atlas's best strut of up to three elements for eq. (11), `{st.layout}` "
+            f"({', '.join(f'{k} = {v:.4g}' for k, v in st.params.items() if k not in ('ms', 'mu', 'kt'))}),"
+            " with the device on its inerter (friction linearized, the coupling exact, the "
+            f"rest simulated on its node equations): {benefit}.", "",
+            md_table([dict(r) for r in st.rows],
+                     ["parameter", "value", "route", "ratio_body_acceleration",
+                      "ratio_suspension_working_space", "ratio_dynamic_tire_load"],
+                     {"value": ".4g", "ratio_body_acceleration": ".4f",
+                      "ratio_suspension_working_space": ".4f",
+                      "ratio_dynamic_tire_load": ".4f"}), "",
+            f"![The erosion study of the atlas's strut]({figs['erosion_atlas']})", ""]
+
+
+def atlas_erosion(*, seed=0, monte_carlo=True):
+    """The erosion study of the atlas's best strut of up to three elements for eq. (11).
+
+    Parameters
+    ----------
+    seed : int
+        Of the atlas and the simulations.
+    monte_carlo : bool
+        Also simulate (:func:`isd_control.erosion_study`).
+
+    Returns
+    -------
+    ErosionStudy
+
+    Examples
+    --------
+    >>> st = atlas_erosion(monte_carlo=False)             # doctest: +SKIP
+    >>> st.layout                                         # doctest: +SKIP
+    'k ∥ (b — (c ∥ k1))'
+    """
+    from ..app.erosion import erosion_study
+    from ..models.quarter_car import QuarterCar
+    from ..optimization.atlas import atlas
+    best = atlas(3, seed=seed).entries[0]
+    car = QuarterCar(best.structure.strut, best.params, best.name)
+    return erosion_study(layout=car, monte_carlo=monte_carlo, seed=seed)
 
 
 def _vehicles_section(study):
