@@ -81,7 +81,7 @@ class PaperStudy:
         Beyond the paper: the series optimum with a real device
         (:func:`isd_control.erosion_study`; simulated rows unless quick).
     erosion_atlas : ErosionStudy or None
-        The same for the atlas's best strut of three elements (:func:`atlas_erosion`; left
+        The same for the atlas's best strut of three elements (``atlas_erosion``; left
         out of a quick run).
 
     Examples
