@@ -259,3 +259,24 @@ def test_cli_nonlinear_on_any_layout(capsys):
     assert main(["nonlinear", "no-such-layout", "--duration", "1"]) == 2
     err = capsys.readouterr().err
     assert "no-such-layout" in err and "Traceback" not in err
+
+
+def test_the_linearization_with_friction_on_one_inerter():
+    # friction named on b1 only: the fixed point is the network with b1 beside its c_eq and
+    # b2 ideal, built here by hand; c_eq is the closed form at b1's own RMS velocity in it
+    net = parallel(Spring(), series(Inerter("b1"), Damper()), series(Inerter("b2"), Damper("c2")))
+    car = isd.QuarterCar(net, {"b1": 300.0, "b2": 100.0, "c2": 2000.0})
+    lin = isd.linearized_friction(device={"b1": Device(friction=40.0)}, layout=car)
+    (ce1, s1), (ce2, s2) = lin.per_inerter
+    assert ce2 == 0.0
+    hand = isd.QuarterCar(parallel(Spring(), series(parallel(Inerter("b1"), Damper("ce")), Damper()),
+                                   series(Inerter("b2"), Damper("c2"))),
+                          {"b1": 300.0, "b2": 100.0, "c2": 2000.0, "ce": ce1})
+    loads = isd.strut_loads(hand)
+    assert ce1 == pytest.approx(40.0 * math.sqrt(2 / math.pi) / loads["b1"].velocity, rel=1e-8)
+    assert (s1, s2) == pytest.approx((loads["b1"].velocity, loads["b2"].velocity), rel=1e-12)
+    want = isd.h2_rms(hand)
+    for k in isd.OUTPUTS:
+        assert getattr(lin.rms, k) == pytest.approx(getattr(want, k), rel=1e-12)
+    with pytest.raises(isd.ParameterError, match="names no inerter"):
+        isd.linearized_friction(device={"b7": Device(friction=40.0)}, layout=car)

@@ -54,7 +54,7 @@ from ..errors import (ParameterError, ParameterTypeError, check_count, check_fin
 from ..models.layouts import as_car
 from ..models.network import Inerter
 from ..models.road import RoadModel
-from .device_network import NetworkDeviceModel, network_graph
+from .device_network import NetworkDeviceModel, element_devices, network_graph
 from .devices import Device, SemiActive, real_number
 
 __all__ = ["NonlinearRMS", "nonlinear_monte_carlo", "nonlinear_response",
@@ -663,35 +663,45 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
                         fly, (n - 1) * dt, dt, reps)
 
 
-def _inerters_replaced(network, make, names):
-    """The network with each inerter replaced by make(inerter, name), the names (one per
-    inerter, in order of appearance) appended to `names`."""
+def _inerters_replaced(network, make, names, select=None):
+    """The network with each inerter (each with select[i] true, i counting the inerters in
+    order of appearance) replaced by make(inerter, name), the names appended to `names`."""
     from ..models.network import Bridge, Parallel, Series, bridge, parallel, series
-    if isinstance(network, Inerter):
-        names.append(f"device_{len(names)}")
-        return make(network, names[-1])
-    if isinstance(network, Parallel):
-        return parallel(*(_inerters_replaced(p, make, names) for p in network.parts))
-    if isinstance(network, Series):
-        return series(*(_inerters_replaced(p, make, names) for p in network.parts))
-    if isinstance(network, Bridge):
-        return bridge(*(_inerters_replaced(p, make, names) for p in network.parts))
-    return network
+    count = [0]
+
+    def walk(net):
+        if isinstance(net, Inerter):
+            i = count[0]
+            count[0] += 1
+            if select is not None and not select[i]:
+                return net
+            names.append(f"device_{i}")
+            return make(net, names[-1])
+        if isinstance(net, Parallel):
+            return parallel(*(walk(p) for p in net.parts))
+        if isinstance(net, Series):
+            return series(*(walk(p) for p in net.parts))
+        if isinstance(net, Bridge):
+            return bridge(*(walk(p) for p in net.parts))
+        return net
+
+    return walk(network)
 
 
-def _linearized(layout, params, road, make, start, update, tol, max_iterations):
-    """The fixed point of a statistical linearization applied to every inerter of the strut:
-    make(inerter, name) its equivalent linear network (the element `name` carrying the
-    equivalent value), start the values at the ideal device, update(loads of the elements
-    `name`, values) the next values; damped (the map overshoots). Returns (the values per
-    inerter, the loads at the fixed point, the exact RMS, iterations)."""
+def _linearized(layout, params, road, make, start, update, tol, max_iterations, select=None):
+    """The fixed point of a statistical linearization applied to the strut's inerters (those
+    with select[i] true; default all): make(inerter, name) its equivalent linear network (the
+    element `name` carrying the equivalent value), start the values at the ideal device,
+    update(loads of the elements `name`, values) the next values; damped (the map
+    overshoots). Returns (the values, their elements' loads, the exact RMS, iterations, the
+    equivalent strut's StrutLoads)."""
     from ..models.quarter_car import QuarterCar
     from .h2 import h2_rms
     from .loads import strut_loads
     car = as_car(layout)
     values = car.resolve(check_mapping("params", params), scalar=True)
     names = []
-    net = _inerters_replaced(car.strut, make, names)
+    net = _inerters_replaced(car.strut, make, names, select)
     if not names:
         raise ParameterError("layout", getattr(car, "name", layout), "has no inerter: the "
                              "device's friction, coupling and backlash are the inerter's")
@@ -707,7 +717,8 @@ def _linearized(layout, params, road, make, start, update, tol, max_iterations):
         loads = strut_loads(lin, {**fixed, **eq}, road)
         if done:
             break
-    return [eq[n] for n in names], [loads[n] for n in names], h2_rms(lin, {**fixed, **eq}, road), it
+    return ([eq[n] for n in names], [loads[n] for n in names], h2_rms(lin, {**fixed, **eq}, road),
+            it, loads)
 
 
 @dataclass(frozen=True)
@@ -753,8 +764,10 @@ def linearized_friction(params=None, device=None, road=None, *, layout="series",
     ----------
     params : mapping, optional
         The layout's values (scalars).
-    device : Device
-        Its ``friction`` and ``friction_viscous`` (the rest must be ideal), on every inerter.
+    device : Device or mapping
+        Its ``friction`` and ``friction_viscous`` (the rest must be ideal), on every inerter;
+        or per inerter by its name (as for :func:`nonlinear_monte_carlo`: inerters not named
+        are ideal).
     road : RoadModel, optional
     layout : str, Network or QuarterCar
         The strut (default the paper's series strut).
@@ -778,36 +791,57 @@ def linearized_friction(params=None, device=None, road=None, *, layout="series",
     from .h2 import h2_rms
     from .loads import strut_loads
     device = Device() if device is None else device
-    if not isinstance(device, Device):
-        raise ParameterTypeError("device", device, "must be a Device")
-    if device.backlash or not math.isinf(device.coupling) or not math.isinf(device.stop_travel) \
-            or device.rebound_ratio != 1.0 or not math.isinf(device.clutch_force):
-        raise ParameterError("device", device, "the linearization here is of the inerter's "
-                             "friction alone (no backlash, coupling, stops, clutch or "
-                             "asymmetry)")
     check_positive("tol", tol)
     max_iterations = check_count("max_iterations", max_iterations, 1)
     params = check_mapping("params", params)
     car = as_car(layout)
-    if device.friction == 0 and device.friction_viscous == 0:    # nothing to linearize
+    from collections.abc import Mapping
+    if not isinstance(device, (Device, Mapping)):
+        raise ParameterTypeError("device", device, "must be a Device (or a mapping of the "
+                                 "strut's inerter names to Devices)")
+    strut, own = element_devices(car.strut, device)
+    inerters = [e for e in car.strut.elements() if isinstance(e, Inerter)]
+    devices = [own(e) for e in inerters] + [strut]
+    for d in devices:
+        if d.backlash or not math.isinf(d.coupling) or not math.isinf(d.stop_travel) \
+                or d.rebound_ratio != 1.0 or not math.isinf(d.clutch_force):
+            raise ParameterError("device", device, "the linearization here is of the "
+                                 "inerter's friction alone (no backlash, coupling, stops, "
+                                 "clutch or asymmetry)")
+    rub = [(d.friction, d.friction_viscous) for d in devices[:-1]]
+    if not any(F or cf for F, cf in rub):                        # nothing to linearize
         loads = strut_loads(car, params, road)
         sig = [float(loads[k].velocity) for k in loads if loads[k].kind == "inerter"]
         if not sig:
             raise ParameterError("layout", car.name, "has no inerter: nothing rubs")
         return LinearizedFriction(0.0, sig[0], h2_rms(car, params, road), 0,
                                   tuple((0.0, v) for v in sig))
-    F, cf = device.friction, device.friction_viscous
 
-    def closed_form(sigma):
-        return cf + F * math.sqrt(2 / math.pi) / sigma
+    rubbing = [bool(F or cf) for F, cf in rub]
+    rub = [r for r, yes in zip(rub, rubbing) if yes]
 
-    # the start: the ideal device's inerter velocities
+    def closed_form(sigmas):
+        return [cf + F * math.sqrt(2 / math.pi) / sg for (F, cf), sg in zip(rub, sigmas)]
+
+    # the start: the ideal device's rubbing inerters' velocities
     ideal = strut_loads(car, params, road)
-    start = [closed_form(float(ideal[k].velocity)) for k in ideal if ideal[k].kind == "inerter"]
-    ce, loads, rms, it = _linearized(
+    start = closed_form([float(ideal[k].velocity) for k, yes in zip(
+        [k for k in ideal if ideal[k].kind == "inerter"], rubbing) if yes])
+    ce, loads, rms, it, every = _linearized(
         car, params, road, lambda el, name: parallel(el, Damper(name)), start,
-        lambda lds, _: [closed_form(float(ld.velocity)) for ld in lds], tol, max_iterations)
-    per = tuple((float(c), float(ld.velocity)) for c, ld in zip(ce, loads))
+        lambda lds, _: closed_form([float(ld.velocity) for ld in lds]), tol, max_iterations,
+        rubbing)
+    per, found = [], iter(zip(ce, loads))
+    for el, yes in zip(inerters, rubbing):
+        if yes:
+            c, ld = next(found)
+            per.append((float(c), float(ld.velocity)))
+        else:                                   # an ideal inerter: its own velocity
+            try:
+                per.append((0.0, float(every[el.symbol].velocity)))
+            except KeyError:
+                per.append((0.0, math.nan))
+    per = tuple(per)
     return LinearizedFriction(per[0][0], per[0][1], rms, it, per)
 
 
@@ -893,7 +927,7 @@ def linearized_backlash(params=None, device=None, road=None, *, layout="series",
         return [kc * math.erfc(h / (math.sqrt(2) * x)) if h > 0 else kc for x in sig]
 
     n_inerters = sum(isinstance(e, Inerter) for e in as_car(layout).strut.elements())
-    keq, loads, rms, it = _linearized(
+    keq, loads, rms, it, _ = _linearized(
         layout, params, road, lambda el, name: series(el, Spring(name)), [kc] * n_inerters,
         update, tol, 1 if h == 0 else max_iterations)
     per = tuple((float(k), float(ld.force) / k) for k, ld in zip(keq, loads))
