@@ -174,6 +174,9 @@ def test_the_parallel_layout_with_friction_and_its_flywheel():
                                                {"b": 100.0, "k2": 1e4}), None, Device(),
                                 np.linspace(0, 1, 11), np.zeros(11),
                                 control=SemiActive("skyhook")), "needs a damper"),
+    (lambda: nonlinear_response("parallel", None, Device(rebound_ratio=2.0),
+                                np.linspace(0, 1, 11), np.zeros(11),
+                                control=SemiActive("skyhook")), "symmetric"),
 ])
 def test_bad_input(call, match):
     with pytest.raises((isd.ParameterError, isd.ParameterTypeError), match=match):

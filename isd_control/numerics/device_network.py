@@ -243,6 +243,10 @@ class NetworkDeviceModel:
                 springs.append((i, j, val))
             elif isinstance(el, Damper):
                 if control is not None and control.law in ("skyhook", "groundhook"):
+                    if d.rebound_ratio != 1.0:
+                        raise ParameterError("control", control.law, "a semi-active law sets "
+                                             "the damper's coefficient: its device must be "
+                                             "symmetric (rebound_ratio 1)")
                     laws.append(_Law("damper", i, j, self._semi_active, control.c_max
                                      + 0 * val, "damper"))
                 elif d.rebound_ratio != 1.0:
