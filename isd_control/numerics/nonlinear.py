@@ -54,7 +54,7 @@ from ..errors import (ParameterError, ParameterTypeError, check_count, check_fin
 from ..models.layouts import as_car
 from ..models.network import Inerter
 from ..models.road import RoadModel
-from .device_network import NetworkDeviceModel, element_devices, network_graph
+from .device_network import NetworkDeviceModel, element_devices
 from .devices import Device, SemiActive, real_number
 
 __all__ = ["NonlinearRMS", "nonlinear_monte_carlo", "nonlinear_response",
@@ -363,7 +363,7 @@ def _model(layout, params, device, control=None):
 def _flywheel_pitch(car, params, n_d):
     """The pitch p [m] of the strut's one eccentric inerter given by its geometry (NaN
     where the inertance is given, or the strut has no or several inerters)."""
-    inerters = [e for e, _, _ in network_graph(car.strut)[0] if isinstance(e, Inerter)]
+    inerters = [e for e in car.strut.elements() if isinstance(e, Inerter)]
     nan = np.full(n_d, np.nan)
     if len(inerters) != 1 or not isinstance(inerters[0].b, str):
         return nan
