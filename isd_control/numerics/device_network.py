@@ -292,7 +292,7 @@ class NetworkDeviceModel:
             laws.append(_Law("spring", 0, 1, lambda x, v0, v1: d.stop_force(x),
                              d.stop_stiffness, "stop"))
         self.n_nodes = n
-        self._warm = None
+        self._warm = self._last = None
         self._laws = laws
         self._inerters = inerters
         self._build(springs, dampers, inerters, laws)
@@ -367,8 +367,11 @@ class NetworkDeviceModel:
             # q -> q - W2 S^-1 W2^T K q: the displacements of the spring-held groups at balance
             self.P = np.eye(n) - self.W2 @ np.linalg.solve(S, self.W2.T @ self.K)
         # the damper laws across the damper-held groups (their velocities then need Newton)
-        self._newton = any(w.kind == "damper" and np.any(self.W1[w.i] != self.W1[w.j])
-                           for w in laws)
+        # each such law with the outer product of its direction in the groups' coordinates
+        self._across = [(w, np.outer(self.W1[w.i] - self.W1[w.j], self.W1[w.i] - self.W1[w.j]))
+                        for w in laws if w.kind == "damper"
+                        and np.any(self.W1[w.i] != self.W1[w.j])]
+        self._newton = bool(self._across)
         if w1:
             self.S1 = self.W1.T @ self.C @ self.W1
             J0 = self.W1.T @ self._stiffest_dampers() @ self.W1
@@ -467,19 +470,15 @@ class NetworkDeviceModel:
             if np.all(np.abs(R) <= scale):
                 break
             J = self.S1 + np.zeros(beta.shape[:-1] + self.S1.shape[-2:])
-            for w in self._laws:
-                if w.kind == "damper":
-                    e = W1[w.i] - W1[w.j]
-                    if not np.any(e):
-                        continue
-                    u = v[..., w.i] - v[..., w.j]
-                    if w.derivative is not None:
-                        s = w.derivative(u, v[..., 0], v[..., 1])
-                    else:
-                        h = 1e-6 * (np.abs(u) + self.control.velocity)   # (semi-active)
-                        s = (w.force(u + h, v[..., 0], v[..., 1])
-                             - w.force(u - h, v[..., 0], v[..., 1])) / (2 * h)
-                    J = J + s[..., None, None] * np.outer(e, e)
+            for w, ee in self._across:
+                u = v[..., w.i] - v[..., w.j]
+                if w.derivative is not None:
+                    s = w.derivative(u, v[..., 0], v[..., 1])
+                else:
+                    h = 1e-6 * (np.abs(u) + self.control.velocity)   # (semi-active)
+                    s = (w.force(u + h, v[..., 0], v[..., 1])
+                         - w.force(u - h, v[..., 0], v[..., 1])) / (2 * h)
+                J = J + s[..., None, None] * ee
             step = R / J[..., 0] if J.shape[-1] == 1 else (np.linalg.inv(J) @ R[..., None])[..., 0]
             # the step halved until the residual falls (per batch element)
             t = np.ones(beta.shape[:-1] + (1,))
@@ -505,6 +504,7 @@ class NetworkDeviceModel:
         q = x[..., :n] if self.P is None else self._mv(self.P, x[..., :n])
         f_spring = self._spring_forces(q, zr)
         v = self.velocities(x, zr, f_spring)
+        self._last = (x, v)                  # friction_terms reads the same state's velocities
         f = f_spring + self._damper_forces(v)
         dalpha = self._mv(self.Minv, f @ self.U)
         dx = np.concatenate([v, dalpha], axis=-1)
@@ -526,7 +526,8 @@ class NetworkDeviceModel:
         strut has one inerter, else None)."""
         if not self._inerters:
             return None, None
-        v = self.velocities(x, zr)
+        last = self._last
+        v = last[1] if last is not None and last[0] is x else self.velocities(x, zr)
         power = 0.0
         for w in self._laws:
             if w.role == "friction":

@@ -184,7 +184,7 @@ class Device:
     def stop_force(self, delta):
         """The end stops' force k_stop D(δ; x_max) [N] at the deflection δ [m] (0 without)."""
         if math.isinf(self.stop_travel):
-            return 0.0 * delta
+            return 0.0
         return self.stop_stiffness * deadband(delta, self.stop_travel, self.smoothing)
 
     def coupling_force(self, x):
