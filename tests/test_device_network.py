@@ -12,9 +12,8 @@ import isd_control as isd
 from isd_control import Damper, Inerter, Spring, bridge, parallel, series
 from isd_control.numerics.device_network import NetworkDeviceModel, network_graph
 from isd_control.numerics.devices import Device, SemiActive
-from isd_control.numerics.nonlinear import nonlinear_monte_carlo, nonlinear_response, road_samples
-
-ROAD = isd.RoadModel()
+from isd_control.numerics.nonlinear import nonlinear_monte_carlo, nonlinear_response
+from records import response_at, road
 
 #: Networks with inner nodes of each kind the node equations treat: inertial (an inerter to a
 #: mass), held by a damper (k2 - c), held by springs alone (k - k2, the common mode of
@@ -37,16 +36,6 @@ def _car(name):
     return isd.QuarterCar(net, defaults, name)
 
 
-def _road(dt_road, seconds, seed):
-    n = int(round(seconds / dt_road)) + 1
-    return np.arange(n) * dt_road, road_samples(ROAD, dt_road, n, (1, 1), seed)[0, 0]
-
-
-def _at(layout, device, dt, tf, zf, control=None):
-    t = np.arange(0, tf[-1] + dt / 2, dt)
-    y = nonlinear_response(layout, None, device, t, np.interp(t, tf, zf), control=control)
-    step = int(round((tf[1] - tf[0]) / dt))
-    return {k: v[::step] for k, v in y.items()}
 
 
 def test_the_graph_of_a_bridge():
@@ -78,9 +67,9 @@ def test_the_node_equations_are_the_written_out_struts(layout, device, control):
     # slipping clutch's Newton solves to rounding on both routes). (The on-off skyhook at
     # its default 1 mm/s switch is left out: its records differ by a jump's height wherever
     # a switching instant moves, between the two routes as between two roads 1e-12 apart.)
-    tf, zf = _road(4e-3, 0.5, seed=3)
-    a = _at(layout, device, 1e-3, tf, zf, control)
-    b = _at(isd.as_car(layout), device, 1e-3, tf, zf, control)
+    tf, zf = road(4e-3, 0.5, seed=3)
+    a = response_at(layout, device, 1e-3, tf, zf, control)
+    b = response_at(isd.as_car(layout), device, 1e-3, tf, zf, control)
     for k in a:
         assert np.max(np.abs(a[k] - b[k])) <= 1e-12 * np.max(np.abs(a[k])), k
 
@@ -93,8 +82,8 @@ def test_any_network_with_the_ideal_device_is_the_linear_exact_solution(name):
     # measured 1.7e-7 to 2.9e-6 of the largest value (the k2 - c node's 16 ms time constant
     # the largest)
     car = _car(name)
-    tf, zf = _road(4e-3, 1.5, seed=3)
-    got = _at(car, Device(), 1e-3, tf, zf)
+    tf, zf = road(4e-3, 1.5, seed=3)
+    got = response_at(car, Device(), 1e-3, tf, zf)
     ref = isd.road_response(car, None, tf, zf)
     for k in got:
         r = np.ravel(ref[k])
@@ -112,8 +101,8 @@ def test_step_halving_on_networks_shows_the_fourth_order(name, device):
     # as for the written-out struts (test_nonlinear): against the finest of h, h/2, h/4 the
     # differences of a fourth-order method stand in the ratio 17 (log2 4.09); measured log2
     # 4.09, 4.28, 4.09 (steps of 1, 0.5 and 0.25 ms)
-    tf, zf = _road(1e-3, 0.3, seed=5)
-    runs = [_at(_car(name), device, dt, tf, zf)["body_acceleration"]
+    tf, zf = road(1e-3, 0.3, seed=5)
+    runs = [response_at(_car(name), device, dt, tf, zf)["body_acceleration"]
             for dt in (1e-3, 5e-4, 2.5e-4)]
     errs = [np.max(np.abs(r - runs[-1])) for r in runs[:-1]]
     assert math.log2(errs[0] / errs[1]) > 3.5, errs
@@ -208,14 +197,14 @@ def test_a_device_per_element():
     # the device given per element ({name: Device}, "strut" for the stops): on the series
     # strut, friction on b, asymmetry on c and stops on the strut are the one combined
     # Device of the written-out model (to rounding)
-    tf, zf = _road(4e-3, 0.5, seed=3)
+    tf, zf = road(4e-3, 0.5, seed=3)
     combined = Device(friction=60.0, friction_velocity=1e-2, rebound_ratio=2.0,
                       stop_travel=0.01, stop_stiffness=2e5, smoothing=1e-4)
     parts = {"b": Device(friction=60.0, friction_velocity=1e-2),
              "c": Device(rebound_ratio=2.0, friction_velocity=1e-2),
              "strut": Device(stop_travel=0.01, stop_stiffness=2e5, smoothing=1e-4)}
-    a = _at("series", combined, 1e-3, tf, zf)
-    b = _at("series", parts, 1e-3, tf, zf)
+    a = response_at("series", combined, 1e-3, tf, zf)
+    b = response_at("series", parts, 1e-3, tf, zf)
     for k in a:
         assert np.max(np.abs(a[k] - b[k])) <= 1e-12 * np.max(np.abs(a[k])), k
     # two inerters: friction on both by name is the one Device; on one only it differs,

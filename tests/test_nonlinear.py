@@ -9,24 +9,10 @@ import pytest
 import isd_control as isd
 from isd_control.numerics import nonlinear
 from isd_control.numerics.devices import Device, SemiActive
-from isd_control.numerics.nonlinear import (linearized_friction, nonlinear_monte_carlo,
-                                            nonlinear_response, road_samples, skyhook_h2)
-
-ROAD = isd.RoadModel()
+from isd_control.numerics.nonlinear import linearized_friction, nonlinear_monte_carlo, skyhook_h2
+from records import response_at, road
 
 
-def _road(dt_road=4e-3, seconds=5.0, seed=3):
-    n = int(round(seconds / dt_road)) + 1
-    return np.arange(n) * dt_road, road_samples(ROAD, dt_road, n, (1, 1), seed)[0, 0]
-
-
-def _at(layout, device, dt, tf, zf):
-    """The response at the road's samples, integrated at step dt (the same piecewise-linear
-    road: dt divides the road's step)."""
-    t = np.arange(0, tf[-1] + dt / 2, dt)
-    y = nonlinear_response(layout, None, device, t, np.interp(t, tf, zf))
-    step = int(round((tf[1] - tf[0]) / dt))
-    return {k: v[::step] for k, v in y.items()}
 
 
 @pytest.mark.parametrize("layout", ["passive", "series"])
@@ -34,8 +20,8 @@ def test_the_ideal_device_is_the_linear_exact_solution(layout):
     # every nonlinear parameter at zero: the first-order-hold road's exact discretization
     # (road_response, python-control's c2d) against RK4 at four steps per road sample: the
     # integrator's error, measured 3e-8
-    tf, zf = _road()
-    got = _at(layout, Device(), 1e-3, tf, zf)
+    tf, zf = road()
+    got = response_at(layout, Device(), 1e-3, tf, zf)
     ref = isd.road_response(layout, None, tf, zf)
     for k in got:
         r = np.ravel(ref[k])
@@ -54,9 +40,9 @@ def test_step_halving_shows_the_fourth_order(layout, device):
     # against the finest of three steps h, h/2, h/4 the differences of a p-th order method
     # stand in the ratio (1 - 4^-p) / (2^-p - 4^-p): 17 (log2 4.09) for p = 4 (measured
     # 4.0 to 6.5 in log2 over four steps; 3.5 leaves room)
-    tf, zf = _road(1e-3, 1.0, seed=5)
+    tf, zf = road(1e-3, 1.0, seed=5)
     steps = (5e-4, 2.5e-4, 1.25e-4)
-    runs = [_at(layout, device, dt, tf, zf)["body_acceleration"] for dt in steps]
+    runs = [response_at(layout, device, dt, tf, zf)["body_acceleration"] for dt in steps]
     errs = [np.max(np.abs(r - runs[-1])) for r in runs[:-1]]
     order = math.log2(errs[0] / errs[1])
     assert order > 3.5, (errs, order)
@@ -227,13 +213,13 @@ def test_the_slipping_clutch(monkeypatch):
     weak = nonlinear_monte_carlo("series", device=Device(clutch_force=50.0), **kw)
     assert weak.flywheel_speed[0] < 0.6 * ideal.flywheel_speed[0]
     assert weak.body_acceleration[0] > 1.2 * ideal.body_acceleration[0]
-    tf, zf = _road(1e-3, 1.0, seed=5)
-    rigid = _at("series", Device(), 1e-3, tf, zf)["body_acceleration"]
-    strong = _at("series", Device(clutch_force=1e6), 1e-3, tf, zf)["body_acceleration"]
+    tf, zf = road(1e-3, 1.0, seed=5)
+    rigid = response_at("series", Device(), 1e-3, tf, zf)["body_acceleration"]
+    strong = response_at("series", Device(clutch_force=1e6), 1e-3, tf, zf)["body_acceleration"]
     assert np.max(np.abs(strong - rigid)) <= 1e-5 * np.max(np.abs(rigid))
-    slip = _at("series", Device(clutch_force=50.0), 1e-3, tf, zf)["body_acceleration"]
+    slip = response_at("series", Device(clutch_force=50.0), 1e-3, tf, zf)["body_acceleration"]
     monkeypatch.setattr(nonlinear, "CLUTCH_NEWTON", 16)
-    finer = _at("series", Device(clutch_force=50.0), 1e-3, tf, zf)["body_acceleration"]
+    finer = response_at("series", Device(clutch_force=50.0), 1e-3, tf, zf)["body_acceleration"]
     assert np.max(np.abs(finer - slip)) <= 1e-10 * np.max(np.abs(slip))
     with pytest.raises(isd.ParameterError, match="clutch"):
         Device(clutch_force=100.0, coupling=1e5)
