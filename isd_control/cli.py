@@ -1,6 +1,7 @@
 """The ``isd-control`` command line.
 
-Subcommands: ``reproduce`` (the whole paper study into a report folder),
+Subcommands: ``reproduce`` (the whole paper study into a report folder), ``verify`` (a
+report folder checked against its manifest),
 ``rms``, ``halfcar``, ``fullcar``, ``mc`` (Monte Carlo beside the analytic value), ``comfort``
 (ISO 2631-1 a_w, reaction bands, vibration dose), ``loads``, ``peaks``, ``optimize``,
 ``sweep``, ``atlas``, ``bound`` (the positive-real bound, realized) and ``realize``. ``--json`` prints strict JSON on
@@ -184,7 +185,7 @@ def _check_output_folder(path, what):
 
 def _add_design(p):
     p.add_argument("layout", help="layout name: passive, series, parallel")
-    p.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
+    p.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE",
                    help="parameters in the paper's symbols (SI units), e.g. e=0.046 c=1317; "
                         "each key once")
 
@@ -321,23 +322,28 @@ def _cmd_mc(args):
     mc = monte_carlo_rms(args.layout, params, road, duration=args.duration, dt=args.dt,
                          seed=args.seed, n_replicates=args.replicates, weighting=args.weighting)
     exact = h2_rms(args.layout, params, road, weighting=args.weighting)
+    from .numerics.mc_stats import Z_NOTE
     z = dict(zip(OUTPUT_UNITS, np.asarray(mc.z_scores(exact), dtype=float).tolist()))
+    pz = dict(zip(OUTPUT_UNITS, np.asarray(mc.p_values(exact), dtype=float).tolist()))
     rows = {}
     for k in OUTPUT_UNITS:
         rows[k] = {"analytic": getattr(exact, k), "monte_carlo": getattr(mc, k),
-                   "standard_error": getattr(mc.standard_error, k), "z": z[k]}
+                   "standard_error": getattr(mc.standard_error, k), "z": z[k],
+                   "p_two_sided": pz[k]}
     rows = _labelled(rows, args.weighting)
     if args.json:
         print(to_json({"layout": args.layout, "weighting": args.weighting,
                        "duration_s": args.duration, "dt_s": args.dt,
-                       "replicates": args.replicates, "seed": args.seed, **rows}))
+                       "replicates": args.replicates, "seed": args.seed, **rows,
+                       "note": Z_NOTE}))
         return
     print(f"{args.layout}: Monte Carlo, {args.replicates} replicates of {args.duration:g} s "
           f"(dt {args.dt:g} s, seed {args.seed}) beside the exact H2 value")
     for k, v in rows.items():
         print(f"  {_label(k, args.weighting):34s} H2 {_num(v['analytic'])}  "
               f"MC {_num(v['monte_carlo'], 5)} ± {_num(v['standard_error'], 2)} "
-              f"{OUTPUT_UNITS[_raw(k)]}  z = {v['z']:+.2f}")
+              f"{OUTPUT_UNITS[_raw(k)]}  z = {v['z']:+.2f} (p = {v['p_two_sided']:.2g})")
+    print(f"  {Z_NOTE}")
 
 
 def _cmd_nonlinear(args):
@@ -552,6 +558,18 @@ def _cmd_reproduce(args):
         print(f"report written to {out}")
 
 
+def _cmd_verify(args):
+    from .app.verify import verify_report
+    check = verify_report(args.folder)
+    if args.json:
+        print(to_json({"folder": check.folder, "ok": check.ok, "problems": list(check.problems),
+                       "files": len(check.files), "tables": check.tables,
+                       "figures": check.figures}))
+    else:
+        print(check.summary())
+    return 0 if check.ok else 1
+
+
 def _cmd_atlas(args):
     from .app.atlas_report import atlas_report
     extra = {}
@@ -626,7 +644,7 @@ def _cmd_bound(args):
                                  params=_parse_set(args.set), road=_road(args), b_max=args.b_max,
                                  seed=args.seed, starts=args.starts, progress=not args.no_progress,
                                  weighting=args.weighting)
-    real = realize(res.Z)
+    real = realize(res.admittance)          # the whole strut, its spring k/s included
     num, den = (np.asarray(x[0][0], float).tolist() for x in (res.admittance.num, res.admittance.den))
     if args.json:
         print(to_json({"degree": res.degree, "objective_kind": args.objective,
@@ -636,9 +654,11 @@ def _cmd_bound(args):
                        "admittance": {"num": num, "den": den},
                        "poles": [[float(p.real), float(p.imag)] for p in res.poles],
                        "zeros": [[float(z.real), float(z.imag)] for z in res.zeros],
-                       "certificate": {"starts": res.starts, "gap": res.gap},
+                       "certificate": {"starts": res.starts, "gap": res.gap,
+                                       "gap_means": _GAP_MEANS},
                        "realization": {"network": str(real.network), "n_elements": real.n_elements,
                                        "method": real.method, "error": real.error,
+                                       "rounding": real.rounding,
                                        "elements": _network_rows(real.network)}}))
         return
     state = "feasible" if res.feasible else "infeasible"
@@ -647,8 +667,15 @@ def _cmd_bound(args):
         print(f"  {_label(k if not args.weighting or k != 'body_acceleration' else 'a_w', args.weighting, True):34s}"
               f" ratio to passive {v:.6g}")
     print(f"  Y(s) = ({_poly_text(num)}) / ({_poly_text(den)})   [N s/m]")
-    print(f"  certificate: {res.starts} local starts, gap {res.gap:.3g}")
-    print(f"  realized ({real.method}, {real.n_elements} elements besides k): k ∥ {real.network}")
+    print(f"  local starts: {res.starts}, gap {res.gap:.3g} ({_GAP_MEANS})")
+    print(f"  realized ({real.method}, {real.n_elements} elements, the spring k included): "
+          f"{real.network}")
+
+
+#: What the bound's gap is, printed beside it.
+_GAP_MEANS = ("the global search's polished J minus the best J of the local starts: > 0 "
+              "means a start found a better design than the global search did, 0 that none "
+              "did; the result is the best of all, a best-found value, not a proven optimum")
 
 
 def _objective(text):
@@ -733,6 +760,11 @@ def build_parser():
     r.add_argument("--seed", type=_seed, default=0, help="seed of the GA and simulations (default 0)")
     _add_progress(r)
     _add_json(r)
+    s = command("verify", _cmd_verify, "check a report folder against its manifest: every "
+                "file there with its checksum, nothing foreign, tables with rows, figures, no "
+                "NaN (exit 0: sound, 1: a problem named)")
+    s.add_argument("folder", help="the report folder (of reproduce or atlas)")
+    _add_json(s)
     s = command("rms", _cmd_rms, "RMS body acceleration, working space, tire load of one design")
     _add_design(s)
     _add_road(s)
@@ -746,7 +778,7 @@ def build_parser():
                 "loads of a half car (the rear road the front one, delayed)")
     s.add_argument("front", help="front strut layout: passive, series, parallel")
     s.add_argument("rear", help="rear strut layout")
-    s.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
+    s.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE",
                    help="body ms, iy, lf, lr, muf, mur, ktf, ktr; struts front_c=..., rear_b=...; "
                         "a strut name without prefix sets both axles")
     _add_road(s)
@@ -759,7 +791,7 @@ def build_parser():
                 "tire loads of a full car on a two-track road (the rear wheels delayed)")
     s.add_argument("front", help="front strut layout: passive, series, parallel")
     s.add_argument("rear", help="rear strut layout")
-    s.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
+    s.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE",
                    help="body ms, ix, iy, lf, lr, tf, tr, muf, mur, ktf, ktr, karf, karr (and the "
                         "seat's); struts by corner fl_c=..., by axle front_b=..., or bare for "
                         "all four corners")
@@ -793,7 +825,7 @@ def build_parser():
                 "device's exact H2")
     s.add_argument("layout", help="a registered layout (passive, series, parallel, ...): "
                    "passive and series written out, any other by its node equations")
-    s.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
+    s.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE",
                    help="vehicle and strut parameters (SI units)")
     _add_road(s)
     s.add_argument("--friction", type=float, default=0.0, help="Coulomb friction [N]")
@@ -880,7 +912,7 @@ def build_parser():
                 "degree (a bound no network of that degree beats), realized as a network")
     s.add_argument("layout", nargs="?", default="passive",
                    help="layout whose car carries the strut (its strut is replaced; default passive)")
-    s.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
+    s.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE",
                    help="vehicle parameters ms, mu, k, kt (SI units)")
     s.add_argument("--degree", type=_positive_int, default=2,
                    help="McMillan degree of the strut beyond its static spring (default 2)")
@@ -934,7 +966,7 @@ def main(argv=None):
     try:
         with warnings.catch_warnings():        # restored on return (main may be called again)
             warnings.showwarning = _one_line_warning
-            args.func(args)
+            status = args.func(args)
     except (ParameterError, ParameterTypeError) as err:
         sys.stderr.write(f"isd-control: error: {_error_text(err, args.options)}\n")
         return 2
@@ -951,7 +983,7 @@ def main(argv=None):
         sys.stderr.write(f"isd-control: internal error: {type(err).__name__}: {err} "
                          "(rerun with --traceback for details, and please report it)\n")
         return 1
-    return 0
+    return status or 0
 
 
 if __name__ == "__main__":

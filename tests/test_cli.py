@@ -448,3 +448,27 @@ def test_bound_json_is_the_api_result(run):
     assert data["realization"]["error"] <= 1e-10 and data["inertance_at_infinity"] == 0.0
     r = run("bound", "--degree", "0")
     assert r.returncode == 2 and "--degree" in r.stderr
+
+
+def test_set_with_no_pairs_is_a_usage_error(capsys):
+    # issue 38: "--set" with nothing after it was accepted as no parameters
+    with pytest.raises(SystemExit) as err:
+        main(["rms", "series", "--set"])
+    assert err.value.code == 2 and "--set" in capsys.readouterr().err
+
+
+def test_a_broadcast_error_names_the_keys_given(capsys):
+    # the user passed e (and c); the message named the b they make
+    assert main(["sweep", "series", "--axis", "e=0:0.1:3", "--no-progress"]) == 0
+    capsys.readouterr()
+    with pytest.raises(isd.ParameterError) as err:
+        isd.h2_rms("series", {"e": [0.01, 0.02], "c": [1000.0, 1100.0, 1200.0]})
+    assert "'e': (2,)" in str(err.value) and "'b'" not in str(err.value)
+
+
+def test_realize_names_what_was_typed(capsys):
+    assert main(["realize", "1400 s^2"]) == 2
+    err = capsys.readouterr().err
+    assert "'1400 s^2'" in err and "((" not in err
+    assert main(["realize", "22000/s + 1/(1/(540*s) + 1/1400)"]) == 0
+    assert "Inerter(540.0)" in capsys.readouterr().out

@@ -80,20 +80,35 @@ class ReportFolder:
     """
 
     def __init__(self, path):
-        self.path, self.files = path, {}
+        self.path, self.files, self.units = path, {}, {}
 
     def write(self, name, data):
         """Write bytes `data` as file `name` (atomically) and record its SHA-256."""
         atomic_write_bytes(os.path.join(self.path, name), data)
         self.files[name] = hashlib.sha256(data).hexdigest()
 
-    def table(self, name, rows):
-        """Write `rows` (dicts with the same keys) as ``name.csv`` and ``name.json``."""
+    def table(self, name, rows, units=None):
+        """Write `rows` (dicts) as ``name.csv`` and ``name.json``; `units` (column -> unit)
+        head the CSV columns (``spring_force [N]``) and are listed in the manifest.
+
+        The columns are every key of any row, in the order they first appear (rows of
+        different kinds, such as simulated rows with standard errors beside linearized
+        ones, keep all their columns); a row without a column has an empty CSV cell and
+        a JSON null there. A table without rows is refused (a report never has an empty
+        table).
+        """
         rows = [{k: plain(v) for k, v in r.items()} for r in rows]
+        if not rows:
+            raise ValueError(f"table {name!r} has no rows")
+        columns = list(dict.fromkeys(k for r in rows for k in r))
+        rows = [{k: r.get(k) for k in columns} for r in rows]
+        units = {k: u for k, u in (units or {}).items() if k in columns}
+        if units:
+            self.units[name] = units
         buf = io.StringIO()
-        w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
-        w.writeheader()
-        w.writerows(rows)
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow([f"{k} [{units[k]}]" if k in units else k for k in columns])
+        w.writerows(["" if r[k] is None else r[k] for k in columns] for r in rows)
         self.write(f"{name}.csv", buf.getvalue().encode())
         self.write(f"{name}.json", (json.dumps(rows, indent=1) + "\n").encode())
 
@@ -109,6 +124,7 @@ class ReportFolder:
     def manifest(self, content):
         """Write :data:`MANIFEST`: `content` plus the checksums of every file written."""
         data = {"format": REPORT_FORMAT, "format_version": REPORT_FORMAT_VERSION, **content,
+                **({"units": dict(sorted(self.units.items()))} if self.units else {}),
                 "files": dict(sorted(self.files.items()))}
         atomic_write_text(os.path.join(self.path, MANIFEST), json.dumps(data, indent=1) + "\n")
 
