@@ -24,6 +24,7 @@ from ..errors import (ParameterError, ParameterTypeError, check_choice, check_co
 from ..models.comfort import weighting_coefficients
 from ..models.quarter_car import simo_statespace
 from ..models.vehicle import Output, Vehicle, process_realizations, statespace
+from .mc_stats import two_sided_p
 from .streaming import Simulation, check_samples, stream_outputs
 from .workers import map_chunks, resolve_workers
 
@@ -595,6 +596,8 @@ class HalfCarMonteCarlo:
         Output -> standard error (same units), from the spread of the replicates.
     duration, dt : float
         [s]; dt divides the delay τ exactly.
+    n_replicates : int
+        Independent replicates behind each standard error.
 
     Examples
     --------
@@ -609,11 +612,18 @@ class HalfCarMonteCarlo:
     standard_error: dict
     duration: float
     dt: float
+    n_replicates: int = 20
 
     def z_scores(self, reference):
         """(estimate - reference) / standard error per output, against a :class:`HalfCarRMS`."""
         return {k: (getattr(self.rms, k) - getattr(reference, k)) / self.standard_error[k]
                 for k in self.standard_error}
+
+    def p_values(self, reference):
+        """The two-sided probability of each z-score if the simulation is unbiased
+        (Student's t with ``n_replicates - 1`` degrees of freedom; the outputs share one
+        road, so they are correlated)."""
+        return {k: two_sided_p(z, self.n_replicates) for k, z in self.z_scores(reference).items()}
 
 
 def half_car_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_per_delay=130,
@@ -687,7 +697,8 @@ def half_car_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_p
     est = np.sqrt(ms_rep.mean(axis=1))
     se = ms_rep.std(axis=1, ddof=1) / np.sqrt(reps) / (2 * est)
     rms = car.result_type(*[float(x) for x in est], delay=float(tau), method="monte carlo")
-    return HalfCarMonteCarlo(rms, dict(zip(car.outputs, map(float, se))), duration, dt)
+    return HalfCarMonteCarlo(rms, dict(zip(car.outputs, map(float, se))), duration, dt,
+                             reps)
 
 
 def _delayed_mean_squares(A, B, C, k, m, dt, n_t, reps, seed):

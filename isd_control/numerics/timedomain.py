@@ -24,6 +24,7 @@ from ..models.comfort import check_weighting
 from ..models.layouts import as_car, as_vehicle, design_list
 from ..models.quarter_car import OUTPUTS, RMSResult
 from ..models.road import RoadModel
+from .mc_stats import two_sided_p
 from .streaming import Simulation, check_samples, stream_outputs
 
 __all__ = ["simulate", "road_response", "monte_carlo_rms", "MonteCarloRMS"]
@@ -318,6 +319,23 @@ class MonteCarloRMS:
             For example :func:`isd_control.h2_rms` of the same design.
         """
         return (self.as_array() - reference.as_array()) / self.standard_error.as_array()
+
+    def p_values(self, reference):
+        """The two-sided probability of each z-score (:meth:`z_scores`) if the simulation
+        is unbiased: Student's t with ``n_replicates - 1`` degrees of freedom
+        (``isd_control.numerics.mc_stats.two_sided_p``). The three outputs share one
+        road, so their z-scores, and these probabilities, are correlated.
+
+        Parameters
+        ----------
+        reference : RMSResult
+
+        Returns
+        -------
+        numpy.ndarray
+            One probability per output, in :data:`isd_control.OUTPUTS` order.
+        """
+        return np.atleast_1d(two_sided_p(self.z_scores(reference), self.n_replicates))
 
 
 def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, seed=None,
