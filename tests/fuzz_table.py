@@ -10,6 +10,7 @@ import numpy as np
 import isd_control as isd
 
 HALF = isd.HalfCar("passive", "passive")
+_TF = __import__("control").tf([1000.0, 22000.0], [1.0, 0.0])          # c + k/s
 OBJECTIVE = isd.UnifiedObjective("series")
 
 
@@ -103,7 +104,7 @@ TABLE = {
     "erosion_study": (lambda **kw: isd.erosion_study(
         **{"friction": (0.0, 50.0), "coupling": (1e5,), "monte_carlo": False, **kw}),
         ["params", "road", "friction", "coupling", "backlash", "stop_travel", "monte_carlo",
-         "duration", "dt", "seed", "n_replicates"], True),
+         "duration", "dt", "seed", "n_replicates", "progress", "workers"], True),
     "design_for_friction": (lambda **kw: isd.design_for_friction(
         **{"friction": 30.0, "bounds": {"b": (400.0, 600.0), "c": (1200.0, 1400.0)}, "n_grid": 2,
            **kw}), ["friction", "params", "road", "bounds", "n_grid"], True),
@@ -132,9 +133,13 @@ TABLE = {
                                                 "road", "seed", "progress", "weighting",
                                                 "limits"], True),
     "positive_real": (lambda **kw: isd.positive_real(**{"Y": ([1.0, 1.0], [1.0, 2.0]), **kw}),
-                      ["Y", "values"], False),
+                      ["Y", "values", "rtol"], False),
     "realize": (lambda **kw: isd.realize(**{"Y": ([1.0, 1.0], [1.0, 2.0]), **kw}),
-                ["Y", "values"], False),
+                ["Y", "values", "form", "rtol"], False),
+    "admittance_car": (lambda **kw: isd.admittance_car(**{"Y": _TF, **kw}), ["Y", "rtol"], False),
+    "clean_rounding": (lambda **kw: isd.clean_rounding(**{"num": [1.0, 1.0], "den": [1.0, 2.0],
+                                                          **kw}), ["num", "den", "rtol"], False),
+    "verify_report": (lambda **kw: isd.verify_report(**{"folder": ".", **kw}), ["folder"], False),
     "simplest_realization": (lambda **kw: isd.simplest_realization(**{
         "Y": "1000 + 22000/s", "max_elements": 2, "starts": 1, **kw}),
         ["Y", "values", "max_elements", "max_inerters", "seed", "starts", "rtol"], True),

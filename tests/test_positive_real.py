@@ -9,7 +9,7 @@ import pytest
 
 import isd_control as isd
 from isd_control import _rational as rq
-from isd_control.models.positive_real import PositiveRealTest, positive_real
+from isd_control.models.positive_real import COEFFICIENT_RTOL, PositiveRealTest, positive_real
 from isd_control.models.structures import enumerate_networks
 
 
@@ -152,13 +152,20 @@ def test_a_network_a_transfer_function_and_coefficients_give_the_same_verdict():
     exact = positive_real(net, values)
     assert exact and exact.num == (1400.0, 22000.0, 61600.0) and exact.den == (1.0, 2.8, 0.0)
     # the float coefficients of the same admittance: k c / b and c / b rounded separately,
-    # so the spring's pole at 0 no longer has a purely imaginary share: exactly not PR, by
-    # a real part at rounding level, which the verdict says
-    for given in (Y, (Y.num[0][0], Y.den[0][0])):
-        got = positive_real(given)
-        assert got.num == exact.num and got.den == exact.den
-        assert not got and got.condition == "negative real part" and "rounding" in got.detail
-        assert -1e-12 < got.margin < 0
+    # so the spring's pole at 0 no longer has a purely imaginary share. Given as coefficient
+    # sequences they are taken exactly: not PR, by a real part at rounding level, which the
+    # verdict says
+    got = positive_real((Y.num[0][0], Y.den[0][0]))
+    assert got.num == exact.num and got.den == exact.den
+    assert not got and got.condition == "negative real part" and "rounding" in got.detail
+    assert -1e-12 < got.margin < 0
+    # given as the python-control TransferFunction they came from, they stand for the
+    # network's admittance: PR, with the rounding undone reported (a cancellation in the
+    # real part's x coefficient, at COEFFICIENT_RTOL or below)
+    got = positive_real(Y)
+    assert got and got.num == exact.num and got.den == exact.den
+    assert 0 < got.rounding <= COEFFICIENT_RTOL
+    assert positive_real(Y, rtol=0.0) and positive_real(control.ss(Y))
     # a clearly passive transfer function passes as such; -Y fails, not at rounding level
     assert positive_real(control.tf([1000.0, 22000.0], [1.0, 0.0]))
     assert "rounding" not in positive_real(-Y).detail

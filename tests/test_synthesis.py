@@ -292,3 +292,50 @@ def test_a_canonical_form_of_a_mixed_admittance_is_a_named_error():
             realize(Y, form=form)
     with pytest.raises(isd.ParameterError, match="'form'"):
         realize(Y, form="brune")
+
+
+@pytest.mark.parametrize("c", [300, 0.5, 1200.5, 7.25, 1e3])
+def test_natural_decimals_are_taken_exactly(c):
+    # issue 38/40: "300 + 1/(1/(0.3*s) + s/15000)" was multiplied out in float64 and refused
+    # ("Re Y(jω) = 300 N s/m < 0"), as 75 of 150 such combinations were. A decimal typed is
+    # a rational: each combination is realized, and its network's admittance is the
+    # expression's own value, evaluated in complex floats (an independent route), to 1e-12
+    for b in (0.3, 2.7, 150.25):
+        for k in (15000, 1e4, 2.2e4, 3.3e5, 0.7):
+            text = f"{c} + 1/(1/({b}*s) + s/{k})"
+            net = isd.realize(text).network
+            Y = net.admittance()
+            for w in (0.1, 3.0, 40.0, 900.0):
+                s = 1j * w
+                assert complex(Y(s)) == pytest.approx(c + 1 / (1 / (b * s) + s / k), rel=1e-12)
+
+
+def test_the_printed_polynomials_parse_back():
+    # realize prints Y as "1400 s^2 + 22000 s + 57037"; that form (a number before s) parses
+    from isd_control.cli import _poly_text
+    from isd_control.models.positive_real import parse_admittance
+    r = isd.realize("22000/s + 1/(1/(540*s) + 1/1400)")
+    num, den = parse_admittance(f"({_poly_text(r.num)}) / ({_poly_text(r.den)})")
+    np.testing.assert_allclose(num, r.num, rtol=5e-6)          # 6 significant digits shown
+    np.testing.assert_allclose(den, r.den, rtol=5e-6)
+    assert parse_admittance("2s + 3")[0].tolist() == [2.0, 3.0]
+
+
+@pytest.mark.parametrize("text, match", [
+    ("(s**20)**20/((s+1)**20)**20", "degree"),            # was 60 s of exact work, silent
+    ("1/" + "(s+1)*" * 70 + "1", "degree"),
+    ("s" + " + s" * 6000, "characters"),
+    ("1/(s - s)", "divides by zero"),
+])
+def test_a_parsed_admittance_is_bounded_before_work(text, match):
+    import time
+    t0 = time.perf_counter()
+    with pytest.raises(isd.ParameterError, match=match):
+        isd.realize(text)
+    assert time.perf_counter() - t0 < 5
+
+
+def test_an_error_names_what_was_typed():
+    with pytest.raises(isd.ParameterError) as err:
+        isd.realize("1400 s^2")
+    assert "'1400 s^2'" in str(err.value) and "pole of order 2 at infinity" in str(err.value)

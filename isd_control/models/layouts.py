@@ -22,6 +22,7 @@ from .quarter_car import QuarterCar
 from .vehicle import Vehicle
 
 __all__ = ["LAYOUTS", "register_layout", "unregister_layout", "get_layout", "as_car", "strut_car", "as_vehicle",
+           "admittance_car",
            "design_list"]
 
 LAYOUTS = {}
@@ -141,9 +142,59 @@ def strut_car(name, value):
     >>> strut_car("front", "series").name
     'series'
     """
-    if not isinstance(value, (str, Network, QuarterCar)):
-        raise ParameterTypeError(name, value, "must be a layout name, a Network or a QuarterCar")
+    from .positive_real import is_control_system
+    if not isinstance(value, (str, Network, QuarterCar)) and not is_control_system(value):
+        raise ParameterTypeError(name, value, "must be a layout name, a Network, a QuarterCar "
+                                 "or a python-control TransferFunction/StateSpace (the strut's "
+                                 "admittance)")
     return as_car(value)
+
+
+def admittance_car(Y, *, rtol=None):
+    """A quarter car whose strut is the admittance `Y`, given as a python-control system.
+
+    The strut is Y's network of springs, dampers and inerters
+    (:func:`isd_control.realize`: every analysis of a network applies, its elements' loads
+    included), its float coefficients' rounding undone within `rtol`
+    (:func:`isd_control.clean_rounding`). Y is the whole strut's
+    force over relative velocity [N s/m], its static spring k/s included.
+
+    Parameters
+    ----------
+    Y : control.TransferFunction or control.StateSpace
+        SISO, continuous-time, positive real (a passive strut).
+    rtol : float, optional
+        Default :data:`isd_control.ROUNDING_RTOL`.
+
+    Returns
+    -------
+    QuarterCar
+        Named after the realized network; its ``description`` states the realization's
+        agreement with Y and the rounding undone.
+
+    Raises
+    ------
+    ParameterError
+        Y is not positive real (no passive strut has it), or not SISO continuous-time.
+
+    Examples
+    --------
+    >>> import control
+    >>> s = control.tf("s")
+    >>> car = admittance_car(22000 / s + 1 / (1 / (540 * s) + 1 / 1400))
+    >>> car.name
+    'k=22000 ∥ (b=540 — c=1400)'
+    """
+    from .structures import compact_name
+    from .synthesis import realize
+    r = realize(Y, rtol=rtol)
+    if r.network is None:
+        raise ParameterError("strut", Y, "is Y = 0 (no connection): the car's body would "
+                             "rest on nothing")
+    return QuarterCar(r.network, name=compact_name(r.network),
+                      description=f"the admittance given, realized ({r.method}, {r.n_elements} "
+                                  f"elements, error {r.error:.1e}, rounding undone "
+                                  f"{r.rounding:.1e})")
 
 
 def as_car(layout):
@@ -151,8 +202,9 @@ def as_car(layout):
 
     Parameters
     ----------
-    layout : str, Network or QuarterCar
-        A registered name, a strut network (no eccentric inerter declared) or a car.
+    layout : str, Network, QuarterCar, control.TransferFunction or control.StateSpace
+        A registered name, a strut network (no eccentric inerter declared), a car, or the
+        strut's admittance as a python-control system (:func:`admittance_car`).
 
     Returns
     -------
@@ -172,12 +224,17 @@ def as_car(layout):
         return QuarterCar(layout)
     if isinstance(layout, str):
         return get_layout(layout)
+    from .positive_real import is_control_system
+    if is_control_system(layout):
+        return admittance_car(layout)
     if isinstance(layout, Vehicle):
         raise ParameterTypeError("layout", layout, f"is a {layout.kind}; this function takes a "
                                  "quarter car (the half and full car: h2_rms, sweep, optimize, "
                                  "atlas(vehicle=), strut_loads, simulate, monte_carlo_rms, "
                                  "half_car_frequency_response, half_car_monte_carlo)")
-    raise ParameterTypeError("layout", layout, "must be a layout name, a Network or a QuarterCar")
+    raise ParameterTypeError("layout", layout, "must be a layout name, a Network, a QuarterCar or "
+                             "a python-control TransferFunction/StateSpace (the strut's "
+                             "admittance)")
 
 
 def as_vehicle(layout):

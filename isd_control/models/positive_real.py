@@ -34,7 +34,159 @@ from ..errors import ParameterError, ParameterTypeError
 from .network import Bridge, Damper, Inerter, Network, Parallel, Series, Spring
 
 __all__ = ["PositiveRealTest", "positive_real", "admittance_coefficients", "exact_admittance",
-           "minimum_real_part", "parse_admittance"]
+           "minimum_real_part", "parse_admittance", "clean_rounding", "ROUNDING_RTOL", "COEFFICIENT_RTOL",
+           "is_control_system", "MAX_PARSED_DEGREE", "MAX_EXPRESSION_LENGTH"]
+
+#: The relative tolerance within which the float coefficients of a python-control
+#: TransferFunction or StateSpace are taken to mean an exact admittance
+#: (:func:`clean_rounding`): python-control's arithmetic and ``ss2tf`` leave roots that
+#: should coincide (a pole and a zero of ``1/(1/(b s) + 1/c)`` combined with others, the
+#: pole at 0 of a spring, a lossless pair on the imaginary axis) apart by a few ulps of
+#: float64, and a double root by about the square root of that (1.5e-8 relative); 1e-7
+#: covers both and is far below any element's meaningful precision.
+ROUNDING_RTOL = 1e-7
+#: For the same systems: a coefficient of the even part's numerator P(ω²) (the real-part
+#: condition), and in synthesis a residue or real part, that is below this fraction of the
+#: terms it sums is their rounding's residue, a zero (python-control's arithmetic leaves
+#: about 1e-14 of an exact cancellation such as Re Y(0) = 0 of ``k ∥ (b — c)``).
+COEFFICIENT_RTOL = 1e-10
+
+
+def is_control_system(Y):
+    """Whether `Y` is a python-control LTI system (a TransferFunction or a StateSpace)."""
+    import control
+    return isinstance(Y, (control.TransferFunction, control.StateSpace))
+
+
+def _control_coefficients(Y):
+    """num, den of a SISO continuous-time TransferFunction or StateSpace (its ``ss2tf``)."""
+    import control
+    if Y.ninputs != 1 or Y.noutputs != 1:
+        raise ParameterError("Y", Y, "must be a single-input single-output system (force over "
+                             f"velocity); it has {Y.ninputs} inputs and {Y.noutputs} outputs")
+    if Y.dt not in (0, None):
+        raise ParameterError("Y", Y, f"must be continuous-time (dt = {Y.dt}); a strut's "
+                             "admittance is a function of s")
+    if isinstance(Y, control.StateSpace):
+        if Y.nstates == 0:
+            return _coefficients("num", np.ravel(Y.D)), np.array([1.0])
+        Y = control.ss2tf(Y)
+    return _coefficients("num", Y.num[0][0]), _coefficients("den", Y.den[0][0])
+
+
+def _rtol(rtol):
+    if isinstance(rtol, bool) or not isinstance(rtol, numbers.Real) or not 0 <= rtol < 1e-2:
+        raise ParameterError("rtol", rtol, "must be a number in [0, 0.01)")
+    return float(rtol)
+
+
+def clean_rounding(num, den, rtol=ROUNDING_RTOL):
+    """The admittance that float coefficients stand for, their rounding undone.
+
+    The roots of N and D are compared: the m smallest roots of N (or of D) within
+    ``COEFFICIENT_RTOL ** (1/m)`` of zero (relative to the largest root) are an m-fold
+    root at zero (a multiple root is split by the m-th root of its coefficients' error,
+    so at that precision they cannot be told apart from it); a zero and a pole within
+    ``rtol`` (relative to their size) are one common factor and cancel; a root within
+    ``rtol`` of the imaginary axis (relative to its size) is put on it, one within
+    ``rtol`` of zero (relative to the largest root) at zero, an imaginary part within
+    ``rtol`` of zero dropped. N and D are rebuilt from the roots kept (D monic, N with Y's gain). Exact
+    input is left alone: this is for coefficients formed in floats, such as
+    python-control's arithmetic on transfer functions.
+
+    Parameters
+    ----------
+    num, den : array_like
+        Coefficients, highest power first.
+    rtol : float
+        The tolerance (:data:`ROUNDING_RTOL`).
+
+    Returns
+    -------
+    num, den : ndarray
+        The cleaned coefficients (coprime at the tolerance).
+    moved : float
+        The largest move of a root, relative to its size (or to the largest root, for a
+        root moved to zero): 0 when nothing was within the tolerance.
+
+    Examples
+    --------
+    >>> import control
+    >>> s = control.tf("s")
+    >>> Y = 22000 / s + 1 / (1 / (540 * s) + 1 / 1400)      # k ∥ (b — c) in python-control
+    >>> num, den, moved = clean_rounding(Y.num[0][0], Y.den[0][0])
+    >>> len(num), len(den), moved <= ROUNDING_RTOL
+    (3, 3, True)
+    """
+    num = np.trim_zeros(_coefficients("num", num), "f")
+    den = np.trim_zeros(_coefficients("den", den), "f")
+    rtol = _rtol(rtol)
+    if den.size == 0:
+        raise ParameterError("den", den.tolist(), "must not be zero")
+    if num.size == 0:
+        return np.zeros(1), den, 0.0
+    gain = num[0] / den[0]
+    zeros, poles = list(np.roots(num)), list(np.roots(den))
+    size = max([abs(r) for r in zeros + poles] + [0.0])
+    moved = 0.0
+
+    def at_zero(roots):
+        # a root of multiplicity m at 0 is split by a relative coefficient error δ into m
+        # roots of size δ^(1/m) (times the roots' scale): the m smallest roots within
+        # COEFFICIENT_RTOL^(1/m) of zero cannot be told from an m-fold root there
+        nonlocal moved
+        order = sorted(range(len(roots)), key=lambda i: abs(roots[i]))
+        m = 0
+        for j in range(1, len(order) + 1):
+            if all(abs(roots[i]) <= COEFFICIENT_RTOL ** (1.0 / j) * size for i in order[:j]):
+                m = j
+        for i in order[:m]:
+            moved = max(moved, abs(roots[i]) / size)
+            roots[i] = 0j
+        return roots
+
+    if size > 0:
+        zeros, poles = at_zero(zeros), at_zero(poles)
+    kept = []
+    for z in zeros:                        # a zero and a pole within rtol: one common factor
+        if poles:
+            d = [abs(z - p) / max(abs(z), abs(p), rtol * size, 1e-300) for p in poles]
+            j = int(np.argmin(d))
+            if d[j] <= rtol:
+                moved = max(moved, d[j])
+                poles.pop(j)
+                continue
+        kept.append(z)
+
+    def snapped(r):
+        nonlocal moved
+        if abs(r) <= rtol * size:                            # at zero
+            moved = max(moved, abs(r) / size if size else 0.0)
+            return 0j
+        re, im = r.real, r.imag
+        if im != 0 and abs(re) <= rtol * abs(r):             # on the imaginary axis
+            moved, re = max(moved, abs(re) / abs(r)), 0.0
+        if im != 0 and abs(im) <= rtol * abs(r):             # real
+            moved, im = max(moved, abs(im) / abs(r)), 0.0
+        return complex(re, im)
+
+    def rebuilt(roots, lead):
+        roots = [snapped(r) for r in roots]
+        c = np.array([1.0 + 0j])
+        # pair each root with its conjugate (the coefficients are real): a pair (s - r)(s - r*)
+        # is s² - 2 Re r s + |r|², exactly 0 in the middle for a root on the axis
+        rest = sorted(roots, key=lambda r: (r.real, abs(r.imag)))
+        while rest:
+            r = rest.pop(0)
+            if r.imag == 0:
+                c = np.polymul(c, [1.0, -r.real])
+                continue
+            k = int(np.argmin([abs(q - r.conjugate()) for q in rest]))
+            rest.pop(k)
+            c = np.polymul(c, [1.0, -2.0 * r.real, r.real * r.real + r.imag * r.imag])
+        return lead * np.real(c)
+
+    return rebuilt(kept, gain), rebuilt(poles, 1.0), float(moved)
 
 
 @dataclass(frozen=True)
@@ -47,6 +199,11 @@ class PositiveRealTest:
         Whether Y is positive real (also the truth value of the test).
     num, den : tuple of float
         The coprime numerator and denominator tested (highest power first, den monic).
+    rounding : float
+        For a python-control system, the largest relative move of a root made to undo
+        the floats' rounding (:func:`clean_rounding`; at most its ``rtol``): the verdict
+        is on the admittance the coefficients stand for. 0 for exact input (a network, a
+        string, coefficient sequences), which is tested exactly as given.
 
     Examples
     --------
@@ -58,9 +215,16 @@ class PositiveRealTest:
     positive_real: bool
     num: tuple
     den: tuple
+    rounding: float = 0.0
 
     def __bool__(self):
         return self.positive_real
+
+    @property
+    def exact_polynomials(self):
+        """(N, D): the coprime numerator and denominator tested, exactly (lists of
+        ``fractions.Fraction``, highest power first, D monic)."""
+        return self._exact()
 
     def _exact(self):
         # the exact polynomials tested (set by positive_real), else the floats' rationals
@@ -132,8 +296,20 @@ _EXPRESSION = ("a rational expression in s: numbers, s, + - * /, ^ or ** with an
                "exponent, and parentheses, e.g. '1000 + 22000/s + 1/(s/5e4 + 1/1100)'")
 
 
+#: Largest degree of a parsed admittance's numerator or denominator (the exact tests and the
+#: synthesis take time that grows fast with the degree; the atlas's struts have degree <= 6).
+MAX_PARSED_DEGREE = 60
+#: Longest expression parsed [characters].
+MAX_EXPRESSION_LENGTH = 10_000
+
+
 def parse_admittance(text):
     """An admittance written as a rational expression in s, as (num, den) coefficients.
+
+    The expression is multiplied out exactly: every number is the decimal (or integer) as
+    typed, a rational, so ``"300 + 1/(1/(0.3*s) + s/15000)"`` is the admittance it says,
+    not its float rounding (:func:`isd_control.positive_real` and :func:`isd_control.realize` take the
+    string and use these exact coefficients).
 
     Parameters
     ----------
@@ -143,37 +319,77 @@ def parse_admittance(text):
     Returns
     -------
     num, den : ndarray
-        Highest power first (not reduced).
+        Highest power first (not reduced), the exact coefficients rounded to float.
 
     Raises
     ------
     ParameterError
-        Anything else: names, calls, attributes, a non-integer exponent, division by zero.
+        Anything else: names, calls, attributes, a non-integer exponent, division by zero,
+        a degree above ``MAX_PARSED_DEGREE``, a text longer than
+        ``MAX_EXPRESSION_LENGTH``.
 
     Examples
     --------
     >>> num, den = parse_admittance("1000 + 22000/s")
     >>> num.tolist(), den.tolist()
     ([1000.0, 22000.0], [1.0, 0.0])
+    >>> num, den = parse_admittance("1400 s^2")       # a number before s multiplies it
+    >>> num.tolist(), den.tolist()
+    ([1400.0, 0.0, 0.0], [1.0])
     """
+    N, D = _parse_exact(text)
+    return (np.array([float(c) for c in N]) if N else np.zeros(1)), np.array([float(c) for c in D])
+
+
+_IMPLICIT = None
+
+
+def _parse_exact(text):
+    """(N, D) of exact Fractions (highest power first; N trimmed, [] for zero) of `text`."""
     import ast
+    import re
+    global _IMPLICIT
     if not isinstance(text, str):
         raise ParameterTypeError("admittance", text, "must be a string: " + _EXPRESSION)
+    if len(text) > MAX_EXPRESSION_LENGTH:
+        raise ParameterError("admittance", text[:60] + "...", f"is {len(text)} characters "
+                             f"long; at most {MAX_EXPRESSION_LENGTH} are parsed")
+    if _IMPLICIT is None:                  # "1400 s^2", "2s": a number written before s
+        _IMPLICIT = re.compile(r"(\d|\.)\s*(?=s\b)")
+    source = _IMPLICIT.sub(lambda m: m.group(1) + "*", text.replace("^", "**"))
     try:
-        tree = ast.parse(text.replace("^", "**"), mode="eval")
-    except SyntaxError:
+        tree = ast.parse(source, mode="eval")
+    except (SyntaxError, ValueError, MemoryError, RecursionError):
         raise ParameterError("admittance", text, "must be " + _EXPRESSION) from None
+    one, zero = Fraction(1), Fraction(0)
 
-    def walk(node):                                   # a rational function as (num, den)
+    def number(node):
+        if type(node.value) is int:
+            return Fraction(node.value)
+        piece = ast.get_source_segment(source, node)       # the decimal as typed, exactly
+        try:
+            return Fraction(piece.replace("_", "")) if piece else Fraction(node.value)
+        except (ValueError, ZeroDivisionError):
+            return Fraction(node.value)
+
+    def checked(n, d):
+        if max(len(n), len(d)) - 1 > MAX_PARSED_DEGREE:
+            raise ParameterError("admittance", text, f"multiplies out to degree "
+                                 f"{max(len(n), len(d)) - 1}; at most {MAX_PARSED_DEGREE}")
+        return n, d
+
+    def walk(node):                                   # a rational function as (N, D)
         if isinstance(node, ast.Expression):
             return walk(node.body)
         if isinstance(node, ast.Constant) and type(node.value) in (int, float):
-            return np.array([float(node.value)]), np.array([1.0])
+            if type(node.value) is float and not math.isfinite(node.value):
+                raise ParameterError("admittance", text, "numbers must be finite")
+            return rq.poly([number(node)]), [one]
         if isinstance(node, ast.Name) and node.id == "s":
-            return np.array([1.0, 0.0]), np.array([1.0])
+            return [one, zero], [one]
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.UAdd, ast.USub)):
             n, d = walk(node.operand)
-            return (n if isinstance(node.op, ast.UAdd) else -n), d
+            return (n if isinstance(node.op, ast.UAdd) else rq.scale(n, -1)), d
         if isinstance(node, ast.BinOp):
             (an, ad) = walk(node.left)
             if isinstance(node.op, ast.Pow):
@@ -184,23 +400,36 @@ def parse_admittance(text):
                     raise ParameterError("admittance", text, "exponents must be integers (at most "
                                          "20 in size): " + _EXPRESSION)
                 e = -r.value if neg else r.value
-                n, d = np.array([1.0]), np.array([1.0])
+                if max(len(an), len(ad)) - 1 > 0 and \
+                        (max(len(an), len(ad)) - 1) * abs(e) > MAX_PARSED_DEGREE:
+                    raise ParameterError("admittance", text, "multiplies out to a degree "
+                                         f"above {MAX_PARSED_DEGREE}")
+                n, d = [one], [one]
                 for _ in range(abs(e)):
-                    n, d = np.polymul(n, an), np.polymul(d, ad)
-                return (n, d) if e >= 0 else (d, n)
+                    n, d = rq.mul(n, an), rq.mul(d, ad)
+                if e < 0 and not n:
+                    raise ParameterError("admittance", text, "divides by zero")
+                return checked(*((n, d) if e >= 0 else (d, n)))
             (bn, bd) = walk(node.right)
             if isinstance(node.op, (ast.Add, ast.Sub)):
-                sign = 1.0 if isinstance(node.op, ast.Add) else -1.0
-                return np.polyadd(np.polymul(an, bd), sign * np.polymul(bn, ad)), np.polymul(ad, bd)
+                right = rq.mul(bn, ad) if isinstance(node.op, ast.Add) else \
+                    rq.scale(rq.mul(bn, ad), -1)
+                return checked(rq.add(rq.mul(an, bd), right), rq.mul(ad, bd))
             if isinstance(node.op, ast.Mult):
-                return np.polymul(an, bn), np.polymul(ad, bd)
+                return checked(rq.mul(an, bn), rq.mul(ad, bd))
             if isinstance(node.op, ast.Div):
-                if not np.any(bn):
+                if not bn:
                     raise ParameterError("admittance", text, "divides by zero")
-                return np.polymul(an, bd), np.polymul(ad, bn)
+                return checked(rq.mul(an, bd), rq.mul(ad, bn))
         raise ParameterError("admittance", text, "must be " + _EXPRESSION)
-    num, den = walk(tree)
-    return np.trim_zeros(np.atleast_1d(num), "f") if np.any(num) else np.zeros(1), np.trim_zeros(den, "f")
+    try:
+        N, D = walk(tree)
+    except RecursionError:
+        raise ParameterError("admittance", text[:60] + ("..." if len(text) > 60 else ""),
+                             "is nested too deeply to parse") from None
+    if not D:
+        raise ParameterError("admittance", text, "divides by zero")
+    return rq.trim(N), rq.trim(D)
 
 
 def admittance_coefficients(Y, values=None):
@@ -208,9 +437,9 @@ def admittance_coefficients(Y, values=None):
 
     Parameters
     ----------
-    Y : Network, control.TransferFunction, (num, den) or str
+    Y : Network, control.TransferFunction, control.StateSpace, (num, den) or str
         A strut network (its parameters from `values` or its own numeric elements), a
-        SISO transfer function, two coefficient sequences (highest power first) or a
+        SISO system (a state space through ``ss2tf``; as given, not cleaned), two coefficient sequences (highest power first) or a
         rational expression in s (:func:`~isd_control.models.positive_real.parse_admittance`) [N s/m].
     values : mapping, optional
         Parameter values of a network.
@@ -223,12 +452,8 @@ def admittance_coefficients(Y, values=None):
     if isinstance(Y, Network):
         tf = Y.admittance(values)
         return _coefficients("num", tf.num[0][0]), _coefficients("den", tf.den[0][0])
-    if isinstance(Y, control.TransferFunction):
-        if Y.ninputs != 1 or Y.noutputs != 1:
-            raise ParameterError("Y", Y, "must be a single-input single-output transfer function")
-        if Y.dt not in (0, None):
-            raise ParameterError("Y", Y, "must be a continuous-time transfer function")
-        return _coefficients("num", Y.num[0][0]), _coefficients("den", Y.den[0][0])
+    if isinstance(Y, (control.TransferFunction, control.StateSpace)):
+        return _control_coefficients(Y)
     if isinstance(Y, (tuple, list)) and len(Y) == 2:
         num, den = _coefficients("num", Y[0]), _coefficients("den", Y[1])
         if not np.any(den != 0):
@@ -240,7 +465,8 @@ def admittance_coefficients(Y, values=None):
         raise ParameterTypeError("Y", Y, "must be a Network, a control.TransferFunction or "
                                          "(num, den) coefficient sequences")
     raise ParameterTypeError("Y", Y, "must be a Network, a control.TransferFunction or "
-                                     "(num, den) coefficient sequences")
+                                     "StateSpace, (num, den) coefficient sequences or a "
+                                     "rational expression in s")
 
 
 def _reduced(N, D):
@@ -324,6 +550,48 @@ def _even_numerator(N, D):
     """P with P(ω²) = Re[N(jω) D(-jω)] = Re Y(jω) |D(jω)|², exactly."""
     E = rq.add(rq.mul(N, rq.compose_neg(D)), rq.mul(rq.compose_neg(N), D))
     return rq.scale(rq.even_to_x(E), Fraction(1, 2))
+
+
+def _rounding_cleared(P, N, D):
+    """P with each coefficient that is below COEFFICIENT_RTOL of the terms it sums set to
+    zero, and the largest such fraction. P(ω²)'s coefficient of x^k is a signed sum of
+    n_i d_j over i + j = 2k; the same sum of |n_i| |d_j| is its scale."""
+    M = rq.mul([abs(c) for c in N], [abs(c) for c in D])
+    top = len(M) - 1
+    scale = {(top - i) // 2: c for i, c in enumerate(M) if (top - i) % 2 == 0}
+    out, worst = [], 0.0
+    deg = len(P) - 1
+    for i, p in enumerate(P):
+        a = scale.get(deg - i, Fraction(0))
+        if p and a and abs(p) <= Fraction(COEFFICIENT_RTOL) * a:
+            worst = max(worst, float(abs(p) / a))
+            p = Fraction(0)
+        out.append(p)
+    S = [scale.get(k, Fraction(0)) for k in range(max(scale), -1, -1)] if scale else []
+    return rq.trim(out), worst, S
+
+
+def _relative_dip(P, S):
+    """The largest -P(x)/S(x) over x >= 0 (0 if P >= 0 there), in floats: S(x) > 0 is the
+    sum of P's terms taken with their magnitudes, the size of P's rounding's reach. Checked
+    at P's and P''s positive roots, between them, at 0 and far out."""
+    p = np.array([float(c) for c in P]) if P else np.zeros(1)
+    q = np.array([float(c) for c in S]) if S else np.ones(1)
+    if p.size == 1:
+        return max(0.0, -p[0] / max(q[-1], 1e-300))
+    cand = [0.0]
+    for poly in (p, np.polyder(p)):
+        if poly.size > 1:
+            r = np.roots(poly)
+            cand += [x.real for x in r if abs(x.imag) <= 1e-6 * abs(x) and x.real > 0]
+    cand = sorted(set(cand))
+    cand += [(a + b) / 2 for a, b in zip(cand, cand[1:])] + [2 * cand[-1] + 1.0]
+    worst = 0.0
+    for x in cand:
+        sx = np.polyval(q, x)
+        if sx > 0:
+            worst = max(worst, -np.polyval(p, x) / sx)
+    return float(worst)
 
 
 def _margin(P, D):
@@ -445,7 +713,7 @@ def _diagnose(num, den):
     return None
 
 
-def positive_real(Y, values=None):
+def positive_real(Y, values=None, *, rtol=None):
     """Whether an admittance is positive real, decided exactly, and why not.
 
     Parameters
@@ -453,11 +721,18 @@ def positive_real(Y, values=None):
     Y : Network, control.TransferFunction, (num, den) or str
         The admittance [N s/m]: a strut network (with `values`, or numeric elements; its
         admittance formed in rational arithmetic, :func:`~isd_control.models.positive_real.exact_admittance`), a
-        python-control SISO transfer function, or numerator and denominator coefficients
+        python-control SISO TransferFunction or StateSpace (its float rounding undone
+        within `rtol`), or numerator and denominator coefficients
         (highest power first), taken as the exact rationals the floats are, or a
         rational expression in s (:func:`~isd_control.models.positive_real.parse_admittance`).
     values : mapping, optional
         Parameter values of a network.
+    rtol : float, optional
+        For a python-control TransferFunction or StateSpace (SISO, continuous), whose
+        coefficients were formed in floats: the tolerance within which roots are taken to
+        coincide, lie on the imaginary axis or at zero (:func:`clean_rounding`; default
+        :data:`ROUNDING_RTOL`); the move made is reported as ``.rounding``. Other input
+        is exact and takes no tolerance.
 
     Returns
     -------
@@ -490,21 +765,47 @@ def positive_real(Y, values=None):
     >>> positive_real(([1.0], [1.0, -1.0])).condition        # 1 / (s - 1)
     'right-half-plane pole'
     """
+    moved = 0.0
+    if rtol is not None and not is_control_system(Y):
+        raise ParameterError("rtol", rtol, "applies to a python-control TransferFunction or "
+                             "StateSpace only (other input is tested exactly as given)")
     if isinstance(Y, Network):
         N, D = exact_admittance(Y, values)
+    elif isinstance(Y, str):
+        N, D = _parse_exact(Y)
+    elif is_control_system(Y):
+        rtol = _rtol(ROUNDING_RTOL if rtol is None else rtol)
+        num_f, den_f, moved = clean_rounding(*_control_coefficients(Y), rtol)
+        if not np.any(den_f):
+            raise ParameterError("Y", Y, "has a zero denominator")
+        N, D = rq.poly(num_f), rq.poly(den_f)
     else:
         num_f, den_f = admittance_coefficients(Y, values)
         N, D = rq.poly(num_f), rq.poly(den_f)
         if not D:
             raise ParameterError("den", _floats(den_f), "must not be zero")
     if not N:                                       # Y = 0: the open circuit, passive
-        return PositiveRealTest(True, (0.0,), (1.0,))
+        return PositiveRealTest(True, (0.0,), (1.0,), moved)
     g = rq.gcd(N, D)
     if len(g) > 1:
         N, D = rq.divmod_(N, g)[0], rq.divmod_(D, g)[0]
     lead = D[0]
     N, D = [c / lead for c in N], [c / lead for c in D]
-    verdict = rq.strictly_hurwitz(rq.add(N, D)) and _real_part_ok(_even_numerator(N, D))
-    result = PositiveRealTest(verdict, _floats(N), _floats(D))
+    P = _even_numerator(N, D)
+    if is_control_system(Y):
+        P, residue, S = _rounding_cleared(P, N, D)
+        moved = max(moved, residue)
+        real_ok = _real_part_ok(P)
+        if not real_ok:
+            # a touching zero of Re Y(jω) (a double root of P, where a lossless pair meets
+            # the real part) split by the floats' rounding: P dips below zero by its
+            # rounding's size only
+            dip = _relative_dip(P, S)
+            if dip <= COEFFICIENT_RTOL:
+                real_ok, moved = True, max(moved, dip)
+        verdict = rq.strictly_hurwitz(rq.add(N, D)) and real_ok
+    else:
+        verdict = rq.strictly_hurwitz(rq.add(N, D)) and _real_part_ok(P)
+    result = PositiveRealTest(verdict, _floats(N), _floats(D), moved)
     result.__dict__["exact"] = (N, D)               # for the explanation, computed on demand
     return result

@@ -678,6 +678,19 @@ class QuarterCar(Vehicle):
                 return fast
         params = check_mapping("params", params)
         merged = self._merged(params)
+        # the arrays as given broadcast (checked on the user's keys: e and p, not the b
+        # they make); a value that is no array at all is named by the checks below
+        try:
+            given = {k: np.shape(v) for k, v in params.items() if not isinstance(v, (str, bytes))}
+        except (TypeError, ValueError):
+            given = {}
+        given = {k: sh for k, sh in given.items() if sh}
+        if len(set(given.values())) > 1:
+            try:
+                np.broadcast_shapes(*given.values())
+            except ValueError:
+                raise ParameterError("params", given, "arrays do not broadcast together "
+                                     "(numpy rules: trailing axes equal or 1)") from None
         values = self._completed(merged)
         values.update(self.strut.check_values(values))
         _check_range(values)

@@ -47,6 +47,8 @@ algebra in floats, equals Y (the coefficients of N_net D - N D_net vanish to 1e-
 relative); a realization that would need a negative element value is refused as a bug.
 """
 
+import contextlib
+import contextvars
 from dataclasses import dataclass
 import math
 
@@ -56,7 +58,8 @@ import numpy as np
 from ..errors import ParameterError
 from .network import Damper, Inerter, Network, Spring, bridge, parallel, series
 from .. import _poly
-from .positive_real import exact_admittance, positive_real
+from .positive_real import (COEFFICIENT_RTOL, ROUNDING_RTOL, exact_admittance, is_control_system,
+                            positive_real)
 from .structures import compact_name, enumerate_networks
 
 __all__ = ["Realization", "realize", "REALIZATION_RTOL", "StructureMatch", "simplest_realization",
@@ -76,6 +79,21 @@ _ZERO = mpmath.mpf("1e-30")
 _AXIS = mpmath.mpf("1e-20")
 
 _MAX_ELEMENTS = 400
+
+#: The recursion's (zero, axis) tolerances in force: exact input takes _ZERO and _AXIS; the
+#: float coefficients of a python-control system take what their rounding leaves
+#: (COEFFICIENT_RTOL, ROUNDING_RTOL), set by :func:`realize` for its call only.
+_TOLERANCES = contextvars.ContextVar("isd_control_synthesis_tolerances", default=None)
+
+
+def _zero():
+    t = _TOLERANCES.get()
+    return _ZERO if t is None else t[0]
+
+
+def _axis():
+    t = _TOLERANCES.get()
+    return _AXIS if t is None else t[1]
 
 
 @dataclass(frozen=True)
@@ -102,6 +120,9 @@ class Realization:
         they are equal, whatever common factors the network algebra leaves uncancelled).
     num, den : tuple of float
         Y's coprime numerator and denominator (highest power first, den monic).
+    rounding : float
+        For a python-control system, how far its float coefficients were moved to the
+        admittance they stand for (``PositiveRealTest.rounding``); 0 for exact input.
 
     Examples
     --------
@@ -116,6 +137,7 @@ class Realization:
     error: float
     num: tuple
     den: tuple
+    rounding: float = 0.0
 
 
 # -- polynomials of mpf, highest power first ------------------------------------------
@@ -128,7 +150,7 @@ def _trim(p):
     if scale == 0:
         return []
     i = 0
-    while abs(p[i]) <= _ZERO * scale:
+    while abs(p[i]) <= _zero() * scale:
         i += 1
     return p[i:]
 
@@ -276,7 +298,7 @@ def _axis_pair(D):
     if not any(r.imag > 0 and abs(r.real) <= 1e-6 * abs(r) for r in _float_roots(D)):
         return None
     for r in _roots(D):
-        if mpmath.im(r) > 0 and abs(mpmath.re(r)) <= _AXIS * abs(r):
+        if mpmath.im(r) > 0 and abs(mpmath.re(r)) <= _axis() * abs(r):
             return abs(mpmath.im(r))
     return None
 
@@ -338,8 +360,8 @@ class _Builder:
                 a, N, D = _pole_at_infinity(N, D)
                 parts.append(self.element(inf_el, a if side == "Y" else 1 / a))
                 continue
-            if len(D) > 1 and abs(D[-1]) <= _ZERO * _big(D):  # pole at zero: F ~ a/s
-                if abs(N[-1]) <= _ZERO * _big(N):            # s over s: cancel
+            if len(D) > 1 and abs(D[-1]) <= _zero() * _big(D):  # pole at zero: F ~ a/s
+                if abs(N[-1]) <= _zero() * _big(N):            # s over s: cancel
                     N, D = _trim(N[:-1]), D[:-1]
                     continue
                 a, N, D = _pole_at_zero(N, D)
@@ -368,18 +390,18 @@ class _Builder:
         if len(N) == 1 and len(D) == 1:                     # a constant: one damper
             c = N[0] / D[0]
             return self.element(Damper, c if side == "Y" else 1 / c)
-        if (len(D) == len(N) + 1 or (len(N) > 1 and abs(N[-1]) <= _ZERO * _big(N))
+        if (len(D) == len(N) + 1 or (len(N) > 1 and abs(N[-1]) <= _zero() * _big(N))
                 or _axis_pair(N) is not None):               # 1/F has imaginary-axis poles
             return other(D, N)
         m, w1 = _minimum_real_part(N, D)
         scale = _scale_of(N, D)
         if w1 != mpmath.inf and w1 > 0:
             jw = mpmath.mpc(0, w1)
-            if abs(_val(N, jw) / _val(D, jw)) <= _AXIS * scale:
+            if abs(_val(N, jw) / _val(D, jw)) <= _axis() * scale:
                 # F vanishes at jω1 to the working precision: a zero pair on the axis (its
                 # roots off by rounding only), removed as 1/F's pole pair
                 return other(D, N, pair=w1)
-        if m > _ZERO * max(scale, abs(m)):
+        if m > _zero() * max(scale, abs(m)):
             damper = self.element(Damper, m if side == "Y" else 1 / m)
             rest = _sub(N, _scale(D, m))
             if not rest:
@@ -387,6 +409,11 @@ class _Builder:
             if side == "Y":
                 return parallel(damper, self.admittance(rest, D))
             return series(damper, self.impedance(rest, D))
+        if w1 == 0 and len(N) > 1:
+            # Re F is least at ω = 0 and there F(0) = N(0)/D(0) vanishes to the working
+            # tolerance: F's zero at s = 0 (split from it by its coefficients' rounding) is
+            # 1/F's pole there
+            return other(D, N[:-1] + [mpmath.mpf(0)])
         jw = mpmath.mpc(0, w1)
         X = mpmath.im(_val(N, jw) / _val(D, jw))             # a minimum function: F(jω1) = jX
         if X < 0:                                            # 1/F(jω1) = j(-1/X), -1/X > 0:
@@ -465,7 +492,7 @@ class _Builder:
         jw = mpmath.mpc(0, w1)
         kC = mpmath.re(_val(C_num, jw) / (_val(C0, jw) * jw))
         rest = _div(_sub(C_num, _scale(C0 + [mpmath.mpf(0)], kC), trim=False), quad)  # C' = rest/C0
-        if not kC > 0 or not rest or max(abs(c) for c in rest) <= _ZERO * _big(C_num):
+        if not kC > 0 or not rest or max(abs(c) for c in rest) <= _zero() * _big(C_num):
             # y0/R is PR with the pole pair, and not lossless (else Y would be): a bug
             raise RuntimeError(f"realization bug: Bott-Duffin branch residue {kC}")
         beta = kC / y0
@@ -496,9 +523,9 @@ def _one_reactance_class(N, D):
     """'lossless' (springs and inerters), 's' (Y = a∞ s + a0 + Σ r s/(s + σ): inerters and
     dampers), '1/s' (Y = a0/s + a∞ + Σ r/(s + σ): springs and dampers), or None."""
     roots = _roots(N) + _roots(D)
-    if abs(len(N) - len(D)) == 1 and all(abs(mpmath.re(r)) <= _AXIS * abs(r) for r in roots):
+    if abs(len(N) - len(D)) == 1 and all(abs(mpmath.re(r)) <= _axis() * abs(r) for r in roots):
         return "lossless"                  # a reactance function: odd, degrees one apart
-    if not all(abs(mpmath.im(r)) <= _AXIS * abs(r) and mpmath.re(r) <= 0 for r in roots):
+    if not all(abs(mpmath.im(r)) <= _axis() * abs(r) and mpmath.re(r) <= 0 for r in roots):
         return None
     for shape in ("s", "1/s"):
         try:
@@ -514,13 +541,13 @@ def _real_fractions(N, D, shape):
     residue > 0 (ValueError if not: F is not of that class). The shape 's' is the shape
     '1/s' of F/s."""
     if shape == "s":
-        if abs(D[-1]) <= _ZERO * _big(D):
+        if abs(D[-1]) <= _zero() * _big(D):
             raise ValueError
         D = D + [mpmath.mpf(0)]
     if len(N) > len(D):
         raise ValueError
     a_inf = N[0] / D[0] if len(N) == len(D) else mpmath.mpf(0)
-    zero_pole = abs(D[-1]) <= _ZERO * _big(D)
+    zero_pole = abs(D[-1]) <= _zero() * _big(D)
     D0 = D[:-1] if zero_pole else D
     a0 = N[-1] / D0[-1] if zero_pole else mpmath.mpf(0)
     dD = [c * (len(D) - 1 - i) for i, c in enumerate(D[:-1])]
@@ -577,7 +604,7 @@ def _cauer(builder, N, D, side, shape, at):
     if at == "inf" and len(N) == len(D) + 1:               # pole at infinity: F ~ a s
         a, N, D = _pole_at_infinity(N, D)
         parts.append(el(inf_el, one(a)))
-    elif at == "0" and len(D) > 1 and abs(D[-1]) <= _ZERO * _big(D):   # pole at zero: F ~ a/s
+    elif at == "0" and len(D) > 1 and abs(D[-1]) <= _zero() * _big(D):   # pole at zero: F ~ a/s
         a, N, D = _pole_at_zero(N, D)
         parts.append(el(zero_el, one(a)))
     elif shape != "lossless" and ((at == "inf") == (shape == "1/s")):
@@ -586,7 +613,7 @@ def _cauer(builder, N, D, side, shape, at):
             parts.append(el(Damper, one(c)))
             rest = _sub(N, _scale(D, c), trim=False)
             rest[-1 if at == "0" else 0] = mpmath.mpf(0)       # F - F(point) vanishes there
-            N = [] if _big(rest) <= _ZERO * _big(N) else _trim(rest)
+            N = [] if _big(rest) <= _zero() * _big(N) else _trim(rest)
     if N:
         flipped = {"s": "1/s", "1/s": "s", "lossless": "lossless"}[shape]
         parts.append(_cauer(builder, D, N, "Z" if side == "Y" else "Y", flipped, at))
@@ -623,7 +650,7 @@ def _error(net, num, den):
     return float(np.max(np.abs(cross)) / scale)
 
 
-def realize(Y, values=None, *, form="auto"):
+def realize(Y, values=None, *, form="auto", rtol=None):
     """A network of springs, dampers and inerters whose admittance is Y.
 
     Parameters
@@ -644,11 +671,20 @@ def realize(Y, values=None, *, form="auto"):
         Each has the fewest energy-storing elements, n for Y of degree n, and at most
         2n + 1 elements in all.
 
+    rtol : float, optional
+        For a python-control TransferFunction or StateSpace: the tolerance of
+        :func:`~isd_control.clean_rounding` (default
+        :data:`~isd_control.ROUNDING_RTOL`); in the recursion a
+        coefficient, residue or real part below
+        :data:`~isd_control.COEFFICIENT_RTOL` of its scale is then a
+        zero (their rounding's level) instead of 1e-30 (exact input).
+
     Returns
     -------
     Realization
         The network (numeric element values), its element count, the method (the form
-        for a classical one) and the checked agreement of its admittance with Y.
+        for a classical one), the checked agreement of its admittance with Y and, for a
+        python-control system, the rounding undone.
 
     Raises
     ------
@@ -678,35 +714,70 @@ def realize(Y, values=None, *, form="auto"):
     """
     if form not in FORMS:
         raise ParameterError("form", form, f"must be one of {', '.join(FORMS)}")
-    test = positive_real(Y, values)
+    floats = is_control_system(Y)
+    test = positive_real(Y, values, rtol=rtol)
     if not test:
-        raise ParameterError("Y", (test.num, test.den), f"must be positive real: {test.detail}")
+        raise ParameterError("Y", _shown(Y, test), f"must be positive real: {test.detail}")
     num, den = np.array(test.num), np.array(test.den)
-    builder = _Builder(bridges=form != "bott-duffin")
-    with mpmath.workdps(DIGITS):
-        if isinstance(Y, Network):
-            N, D = exact_admittance(Y, values)
-            g = D[0]
-            N, D = [mpmath.mpf(c.numerator) / c.denominator / g for c in N], \
-                [mpmath.mpf(c.numerator) / c.denominator / g for c in D]
-            # the exact N/D may share a factor exact_admittance cancelled: it is coprime
-        else:
-            N, D = [mpmath.mpf(float(c)) for c in num], [mpmath.mpf(float(c)) for c in den]
-        if form in ("auto", "bott-duffin") or not N:
-            net = builder.admittance(N, D) if N else None
-        else:
-            shape = _one_reactance_class(N, D)
-            if shape is None:
-                raise ParameterError("form", form, "applies to the admittances of springs and "
-                                     "inerters, springs and dampers, or inerters and dampers "
-                                     f"alone; Y = {_describe(num, den)} is none of them "
-                                     "(form='auto' realizes any positive-real Y)")
-            dual = {"s": "1/s", "1/s": "s", "lossless": "lossless"}[shape]
-            net = {"foster1": lambda: _foster(builder, N, D, "Y", shape),
-                   "foster2": lambda: _foster(builder, D, N, "Z", dual),
-                   "cauer1": lambda: _cauer(builder, N, D, "Y", shape, "inf"),
-                   "cauer2": lambda: _cauer(builder, N, D, "Y", shape, "0")}[form]()
-    error = _error(net, num, den)
+
+    def build(scope):
+        builder = _Builder(bridges=form != "bott-duffin")
+        with mpmath.workdps(DIGITS), scope:
+            if isinstance(Y, Network):
+                N, D = exact_admittance(Y, values)
+                g = D[0]
+                N, D = [mpmath.mpf(c.numerator) / c.denominator / g for c in N], \
+                    [mpmath.mpf(c.numerator) / c.denominator / g for c in D]
+                # the exact N/D may share a factor exact_admittance cancelled: it is coprime
+            elif isinstance(Y, str):
+                # the expression multiplied out exactly (the decimals as typed), reduced
+                N, D = (_mpf_poly(p) for p in test.exact_polynomials)
+            else:
+                N, D = [mpmath.mpf(float(c)) for c in num], [mpmath.mpf(float(c)) for c in den]
+            if form in ("auto", "bott-duffin") or not N:
+                net = builder.admittance(N, D) if N else None
+            else:
+                shape = _one_reactance_class(N, D)
+                if shape is None:
+                    raise ParameterError("form", form, "applies to the admittances of springs "
+                                         "and inerters, springs and dampers, or inerters and "
+                                         f"dampers alone; Y = {_describe(num, den)} is none of "
+                                         "them (form='auto' realizes any positive-real Y)")
+                dual = {"s": "1/s", "1/s": "s", "lossless": "lossless"}[shape]
+                net = {"foster1": lambda: _foster(builder, N, D, "Y", shape),
+                       "foster2": lambda: _foster(builder, D, N, "Z", dual),
+                       "cauer1": lambda: _cauer(builder, N, D, "Y", shape, "inf"),
+                       "cauer2": lambda: _cauer(builder, N, D, "Y", shape, "0")}[form]()
+        return net, builder, _error(net, num, den)
+
+    net = None
+    if floats:
+        # float coefficients: a residue or real part at their rounding's level is a zero.
+        # Coefficients that carry more than rounding (a least-squares fit's 1e-8) can make
+        # that step meet a degenerate case; the exact recursion on the floats as given,
+        # which never takes a residue for a zero, is then the route
+        try:
+            net, builder, error = build(_tolerances(COEFFICIENT_RTOL,
+                                                    ROUNDING_RTOL if rtol is None else rtol))
+            if not error <= REALIZATION_RTOL:
+                net = None
+        except (ArithmeticError, RuntimeError, ValueError):
+            net = None
+    if net is None:
+        try:
+            net, builder, error = build(contextlib.nullcontext())
+        except (ArithmeticError, RecursionError) as err:
+            if not floats:
+                raise
+            raise ParameterError("Y", _shown(Y, test), "is positive real, but its float "
+                                 "coefficients carry more than rounding for the synthesis to "
+                                 f"realize it ({type(err).__name__} in a Bott-Duffin step); "
+                                 "give it as exact coefficients, an expression or a Network"
+                                 ) from None
+    if floats and not error <= REALIZATION_RTOL:
+        raise ParameterError("Y", _shown(Y, test), f"is positive real, but its network's "
+                             f"admittance differs from Y by {error:.3g} relative (more than "
+                             f"{REALIZATION_RTOL:g}): its coefficients carry more than rounding")
     if not error <= REALIZATION_RTOL:
         raise RuntimeError(f"realization bug: the network's admittance differs from Y by {error:.3g} "
                            "relative")
@@ -716,7 +787,30 @@ def realize(Y, values=None, *, form="auto"):
         method = "bridge"
     else:
         method = "bott-duffin" if builder.bott_duffin else ("ladder" if builder.dual else "foster")
-    return Realization(net, _count(net), method, error, test.num, test.den)
+    return Realization(net, _count(net), method, error, test.num, test.den, test.rounding)
+
+
+def _mpf_poly(p):
+    return [mpmath.mpf(c.numerator) / c.denominator for c in p]
+
+
+@contextlib.contextmanager
+def _tolerances(zero, axis):
+    token = _TOLERANCES.set((mpmath.mpf(zero), mpmath.mpf(axis)))
+    try:
+        yield
+    finally:
+        _TOLERANCES.reset(token)
+
+
+def _shown(Y, test):
+    """Y as the user gave it, for an error message: the text typed, a system's repr, else
+    the coefficients tested."""
+    if isinstance(Y, str):
+        return Y
+    if is_control_system(Y) or isinstance(Y, Network):
+        return str(Y).strip()
+    return (test.num, test.den)
 
 
 @dataclass(frozen=True)

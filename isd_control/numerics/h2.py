@@ -50,11 +50,14 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
 
     Parameters
     ----------
-    layout : str, Network, QuarterCar or HalfCar
+    layout : str, Network, QuarterCar, HalfCar, FullCar, control.TransferFunction or control.StateSpace
         A registered layout name (``"passive"``, ``"series"``, ``"parallel"``
-        or one added by :func:`register_layout`), a strut network, or a car; a
-        :class:`isd_control.HalfCar` gives a :class:`isd_control.HalfCarRMS`
-        (:func:`isd_control.half_car_h2`, the wheelbase delay exact).
+        or one added by :func:`register_layout`), a strut network, a strut's admittance
+        as a python-control system (realized, its rounding undone:
+        :func:`isd_control.admittance_car`), or a car; a
+        :class:`isd_control.HalfCar` gives a :class:`isd_control.HalfCarRMS`, a
+        :class:`isd_control.FullCar` a :class:`isd_control.FullCarRMS` (the rear road the
+        front one a wheelbase later, exactly).
     params : mapping, optional
         The paper's symbols: ``ms``, ``mu`` [kg], ``k``, ``kt`` [N/m],
         ``c`` [N s/m], and the inerter either as ``b`` [kg] or as its
@@ -62,8 +65,9 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
         that broadcast (the result then has the broadcast shape). Missing
         keys take the layout's defaults (Tables 2-3 for the ISD layouts,
         c = 1000 N s/m for the passive one, inferred) and Table 1.
-    road : RoadModel, optional
-        Road model; default ISO 8608 class C at 20 m/s with the ISO gain.
+    road : RoadModel or TwoTrackRoad, optional
+        Road model; default ISO 8608 class C at 20 m/s with the ISO gain (the full car:
+        its two tracks, :class:`isd_control.TwoTrackRoad`, isotropic).
     method : {"fast", "control", "exact"}
         ``"fast"``: batched numpy evaluation (Åström's recursion, the model compiled
         to straight-line code); a design for which float64 cannot vouch
@@ -76,11 +80,13 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
         one design at a time, slow.
     lyap_method : {None, "slycot", "scipy"}
         Lyapunov solver for ``method="control"``.
-    weighting : {None, "Wk", "Wd", "We"}
+    weighting : {None, "Wk", "Wd", "We", "iso"}
         Report the body acceleration frequency-weighted by ISO 2631-1
         (:func:`isd_control.weighting_filter`; Wk for vertical comfort), exactly: the
         filter appended to the model, on every method. The weighted acceleration is
         the body's at the strut (no seat model). The other outputs are unchanged.
+        ``"iso"`` (the half and full car): each acceleration with the standard's
+        weighting for its axis (vertical Wk, pitch and roll We), and a seat's a_v.
     workers : int, optional
         Threads for a batch of a vehicle with delayed road inputs (a
         :class:`isd_control.HalfCar` or :class:`isd_control.FullCar`: its eigenbasis
@@ -90,9 +96,33 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
 
     Returns
     -------
-    RMSResult
-        ``body_acceleration`` [m/s²], ``suspension_working_space`` [m],
-        ``dynamic_tire_load`` [N]; ``inf`` where the variance is unbounded.
+    RMSResult, HalfCarRMS or FullCarRMS
+        The quarter car: ``body_acceleration`` [m/s²], ``suspension_working_space`` [m],
+        ``dynamic_tire_load`` [N]; the half and full car: each of their outputs
+        (``as_dict()``, units in ``HALF_CAR_UNITS`` / ``FULL_CAR_UNITS``). ``inf`` where
+        the variance is unbounded (an undamped mode), never NaN; arrays of the
+        parameters' broadcast shape for a batch.
+
+    Raises
+    ------
+    ParameterError
+        A value out of its range or of the wrong shape (named, with what is allowed), an
+        unknown parameter, a method or weighting the vehicle does not have.
+    ParameterTypeError
+        A value of the wrong type (a string for a number, a layout of no known kind).
+
+    Warns
+    -----
+    AccuracyWarning
+        ``method="control"`` on a design python-control cannot solve accurately (the
+        exact value is returned).
+
+    See Also
+    --------
+    monte_carlo_rms : the same RMS values by simulation, with standard errors.
+    frequency_response : the gains behind them.
+    sweep : a grid of designs, in chunks, on Dask if asked.
+    optimize : the design that minimizes an objective of these values.
 
     Examples
     --------
