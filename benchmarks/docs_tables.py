@@ -31,6 +31,7 @@ SECTIONS = {
     "bound": "python benchmarks/bound.py",
     "atlas6": "python benchmarks/atlas.py --six",
     "ab": "python benchmarks/ab.py --baseline 317b15b --rounds 5",
+    "reproduce": "python benchmarks/reproduce.py --baseline e096f50",
 }
 
 

@@ -5,6 +5,7 @@ it prints plain lines, at most one per `interval` seconds plus the first and the
 last, so that a log never fills with carriage returns.
 """
 
+import contextlib
 import sys
 import time
 
@@ -46,6 +47,8 @@ class Progress:
         self.t0 = time.perf_counter()
         self._last = None
         self._width = 0
+        #: Seconds spent in each :meth:`section`, in the order they ran.
+        self.timings = {}
 
     @property
     def elapsed(self):
@@ -82,3 +85,37 @@ class Progress:
     def log(self, text):
         """A line that is always written (a step of a report, say)."""
         self.update(text, final=True)
+
+    @contextlib.contextmanager
+    def section(self, name):
+        """Time a named step of a long run: a line as it starts, one with its time as it
+        ends (:attr:`timings` keeps it, whether or not lines are written).
+
+        Examples
+        --------
+        >>> import io
+        >>> buf = io.StringIO()
+        >>> bar = Progress(True, "demo", stream=buf)
+        >>> with bar.section("step"):
+        ...     pass
+        >>> buf.getvalue().splitlines()[0], list(bar.timings)
+        ('demo: step ...', ['step'])
+        """
+        self.log(f"{name} ...")
+        t0 = time.perf_counter()
+        yield self
+        self.timings[name] = time.perf_counter() - t0
+        self.log(f"{name}: {self.timings[name]:.1f} s (elapsed {self.elapsed:.0f} s)")
+
+    def summary(self):
+        """One line: the time of each section and the total [s].
+
+        Examples
+        --------
+        >>> bar = Progress(False, "demo")
+        >>> bar.timings = {"a": 1.25, "b": 2.0}
+        >>> bar.summary()
+        'time per section: a 1.2 s, b 2.0 s; total 3.2 s'
+        """
+        parts = ", ".join(f"{k} {v:.1f} s" for k, v in self.timings.items())
+        return f"time per section: {parts}; total {sum(self.timings.values()):.1f} s"

@@ -1,5 +1,6 @@
 """The paper's study (isd_control.paper): its data, tables, statements and figures."""
 
+import csv
 import json
 import os
 
@@ -396,3 +397,34 @@ def test_the_report_section_on_the_atlas_strut_with_a_real_device():
                                                     {"erosion_atlas": "erosion_atlas.png"}))
     assert st.layout in lines and "erosion_atlas.png" in lines
     assert lines.count("| friction |") == len(st.table("friction"))
+
+
+@pytest.mark.slow
+def test_the_full_reports_every_table_is_written_and_verified(tmp_path, quick_study):
+    # issue 38: the full report died writing the erosion table (its simulated rows carry
+    # standard errors its first, linearized row lacks: csv took the columns from the first
+    # row); the quick run, which the tests ran, leaves those rows out. Here every section of
+    # the full report is rendered, its erosion studies with simulated rows (short records),
+    # and the folder verified by the verifier users run
+    import dataclasses
+    from isd_control.app.verify import verify_report
+    series = isd.erosion_study(friction=(0.0, 60.0), coupling=(1e5,), backlash=(1e-3,),
+                               stop_travel=(0.02,), duration=1.0, dt=1e-3, n_replicates=2)
+    # (the atlas strut's section renders the same kind of study: its rows reused, renamed)
+    atlas_strut = dataclasses.replace(series, layout="k ∥ (b — (c ∥ k1))")
+    study = dataclasses.replace(quick_study, erosion=series, erosion_atlas=atlas_strut)
+    path = paper.write_report(study, tmp_path / "full")
+    check = verify_report(os.path.dirname(path))
+    assert check.ok, check.problems
+    for name in ("erosion", "erosion_atlas"):
+        rows = list(csv.DictReader(open(tmp_path / "full" / f"{name}.csv")))
+        # every row keeps every column: the simulated ones their standard errors, the
+        # others empty cells there (and JSON nulls)
+        assert {r["route"] for r in rows} == {"linearized", "exact", "monte carlo"}
+        for r in rows:
+            assert (r["se_body_acceleration"] != "") == (r["route"] == "monte carlo")
+        js = json.loads((tmp_path / "full" / f"{name}.json").read_text())
+        assert all(("se_body_acceleration" in r) for r in js)
+    report = (tmp_path / "full" / "report.md").read_text()
+    assert "The atlas's best strut of three elements with a real device" in report
+    assert "p_two_sided" in report and "share one road" in report

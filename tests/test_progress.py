@@ -60,3 +60,24 @@ def test_long_runs_report_through_it(capsys):
 def test_optimize_names_the_bad_count(kwargs, name):
     with pytest.raises((isd.ParameterError, isd.ParameterTypeError), match=f"'{name}'"):
         isd.optimize("series", seed=0, certify_result=False, **kwargs)
+
+
+def test_sections_are_timed_and_summarized():
+    import io
+    import time
+    buf = io.StringIO()
+    bar = Progress(True, "run", stream=buf)
+    with bar.section("first"):
+        time.sleep(0.01)
+    with bar.section("second"):
+        pass
+    lines = buf.getvalue().splitlines()
+    assert lines[0] == "run: first ..." and lines[1].startswith("run: first: ")
+    assert list(bar.timings) == ["first", "second"] and bar.timings["first"] >= 0.01
+    import re
+    assert re.fullmatch(r"time per section: first \d+\.\d s, second \d+\.\d s; total \d+\.\d s",
+                        bar.summary())
+    quiet = Progress(False, "run", stream=buf)
+    with quiet.section("x"):
+        pass
+    assert "x" in quiet.timings and len(buf.getvalue().splitlines()) == 4

@@ -14,11 +14,14 @@ import math
 
 import numpy as np
 
-from ..errors import ParameterError, ParameterTypeError, check_count, check_mapping, check_seed
+from .._progress import Progress
+from ..errors import (ParameterError, ParameterTypeError, check_count, check_flag, check_mapping,
+                      check_seed)
 from ..models.layouts import as_car
 from ..models.quarter_car import OUTPUTS
 from ..numerics.h2 import h2_rms
 from ..numerics.devices import Device
+from ..numerics.workers import resolve_workers
 from ..numerics.nonlinear import linearized_backlash, linearized_friction, nonlinear_monte_carlo
 
 __all__ = ["ErosionStudy", "erosion_study", "erosion_plot", "EROSION_DEFAULTS", "DeviceDesign",
@@ -32,6 +35,7 @@ EROSION_DEFAULTS = {"friction": (0.0, 25.0, 50.0, 100.0, 150.0, 200.0),
                     "stop_travel": (0.03, 0.02, 0.015, 0.01)}
 
 _BACKLASH_COUPLING = 2e6
+_UNITS = {"friction": "N", "coupling": "N/m", "backlash": "m", "stop_travel": "m"}
 
 
 @dataclass(frozen=True)
@@ -42,7 +46,7 @@ class ErosionStudy:
     ----------
     rows : list of dict
         ``parameter`` (``"friction"``, ``"coupling"``, ``"backlash"``, ``"stop_travel"``),
-        ``value`` (SI), ``route`` (``"linearized"``, ``"exact"``, ``"monte carlo"``), the
+        ``value`` (SI) and its ``unit``, ``route`` (``"linearized"``, ``"exact"``, ``"monte carlo"``), the
         RMS ratio of each output to the passive car (``ratio_<output>``) and for Monte
         Carlo its standard error (``se_<output>``).
     passive : dict
@@ -82,7 +86,7 @@ def _ratios(rms, passive):
 
 def erosion_study(params=None, road=None, *, layout="series", friction=None, coupling=None,
                   backlash=None, stop_travel=None, monte_carlo=True, duration=20.0, dt=1e-3,
-                  seed=0, n_replicates=4):
+                  seed=0, n_replicates=4, progress=False, workers=1):
     """A strut's RMS ratios to passive as the device departs from the ideal.
 
     Parameters
@@ -103,6 +107,12 @@ def erosion_study(params=None, road=None, *, layout="series", friction=None, cou
         Of each simulation [s].
     seed : int
     n_replicates : int
+    progress : bool
+        Progress lines on stderr (a count of the simulations, the time so far).
+    workers : int or None
+        Processes the simulations run in (default 1: this one; None: the CPUs this
+        process may use, :func:`isd_control.get_workers`). Each simulation is seeded on
+        its own, so the rows are the same bit for bit for any number of workers.
 
     Returns
     -------
@@ -117,12 +127,17 @@ def erosion_study(params=None, road=None, *, layout="series", friction=None, cou
     39
     """
     params = dict(check_mapping("params", params))
+    bar = Progress(progress, "erosion")
+    monte_carlo = check_flag("monte_carlo", monte_carlo)     # ("no" is not a yes)
+    workers = None if workers is None else resolve_workers(workers)
     seed = check_seed("seed", seed)
     n_replicates = check_count("n_replicates", n_replicates, 2)
     ranges = {}
     for name, given in (("friction", friction), ("coupling", coupling), ("backlash", backlash),
                         ("stop_travel", stop_travel)):
         values = EROSION_DEFAULTS[name] if given is None else given
+        if isinstance(values, (str, bytes)):        # ("12" is not the frictions 1 and 2)
+            raise ParameterError(name, values, "must be a sequence of numbers, not a string")
         try:
             values = tuple(float(v) for v in values)
         except (TypeError, ValueError):
@@ -136,12 +151,12 @@ def erosion_study(params=None, road=None, *, layout="series", friction=None, cou
     rows = []
     for F in ranges["friction"]:
         lin = linearized_friction(params, Device(friction=F), road, layout=car)
-        rows.append({"parameter": "friction", "value": F, "route": "linearized",
+        rows.append({"parameter": "friction", "value": F, "unit": "N", "route": "linearized",
                      **_ratios(lin.rms, passive)})
     for kc in ranges["coupling"]:
         # a linear coupling in series with each inerter: exact (its linearization is itself)
         rms = linearized_backlash(params, Device(coupling=kc), road, layout=car).rms
-        rows.append({"parameter": "coupling", "value": kc, "route": "exact",
+        rows.append({"parameter": "coupling", "value": kc, "unit": "N/m", "route": "exact",
                      **_ratios(rms, passive)})
     if monte_carlo:
         runs = [("friction", F, Device(friction=F)) for F in ranges["friction"]]
@@ -149,16 +164,38 @@ def erosion_study(params=None, road=None, *, layout="series", friction=None, cou
                  for d in ranges["backlash"]]
         runs += [("stop_travel", x, Device(stop_travel=x, stop_stiffness=2e5, smoothing=1e-4))
                  for x in ranges["stop_travel"]]
-        for name, value, device in runs:
-            mc = nonlinear_monte_carlo(layout, params, device, road, duration=duration, dt=dt,
-                                       seed=seed, n_replicates=n_replicates)
-            row = {"parameter": name, "value": value, "route": "monte carlo",
+        tasks = [(layout, params, device, road, duration, dt, seed, n_replicates)
+                 for _, _, device in runs]
+        for i, ((name, value, _), mc) in enumerate(zip(runs, _simulations(tasks, workers))):
+            bar.update(f"simulation {i + 1}/{len(runs)} done ({name} {value:g}), "
+                       f"{bar.elapsed:.0f} s", final=i + 1 == len(runs))
+            row = {"parameter": name, "value": value, "unit": _UNITS[name], "route": "monte carlo",
                    **_ratios(mc, passive)}
             row.update({f"se_{k}": float(mc.standard_error[k][0]) / passive[k] for k in OUTPUTS})
             rows.append(row)
     vanish = _vanishing_friction(params, road, passive["body_acceleration"], car)
     return ErosionStudy(rows, passive, ideal.as_dict(), vanish,
                         {k: float(v) for k, v in values.items()}, car.name)
+
+
+def _simulate(task):
+    """One simulation of the study (a module-level function: it runs in a worker process)."""
+    layout, params, device, road, duration, dt, seed, n_replicates = task
+    return nonlinear_monte_carlo(layout, params, device, road, duration=duration, dt=dt,
+                                 seed=seed, n_replicates=n_replicates)
+
+
+def _simulations(tasks, workers):
+    """The results of `tasks`, in order, as they finish: here, or in `workers` processes
+    (spawned: no state of this process is shared, a thread of it included)."""
+    n = min(resolve_workers(workers), len(tasks))
+    if n <= 1:
+        yield from map(_simulate, tasks)
+        return
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+    with ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn")) as pool:
+        yield from pool.map(_simulate, tasks)
 
 
 def _vanishing_friction(params, road, passive_ba, car):
@@ -201,7 +238,9 @@ def erosion_plot(study, axes=None):
     if not isinstance(study, ErosionStudy):
         raise ParameterError("study", type(study).__name__, "must be an ErosionStudy")
     if axes is None:
-        fig, axes = plt.subplots(1, 4, figsize=(15, 3.6), sharey=True)
+        # each panel its own y range: the friction panel's few per cent (the finding) would
+        # be flattened by the end stops' tens of per cent on a shared axis
+        fig, axes = plt.subplots(1, 4, figsize=(15, 3.6))
     else:
         try:
             axes = list(np.ravel(np.asarray(axes, dtype=object)))
@@ -215,6 +254,15 @@ def erosion_plot(study, axes=None):
     colors = dict(zip(OUTPUTS, ("tab:green", "tab:purple", "tab:red")))
     for ax, name in zip(axes, units):
         label, scale = units[name]
+        if not study.table(name):
+            ax.text(0.5, 0.5, f"{name.replace('_', ' ')}: not studied\n(simulated only; "
+                    "monte_carlo=False)" if name in ("backlash", "stop_travel") else
+                    f"{name.replace('_', ' ')}: not studied", ha="center", va="center",
+                    transform=ax.transAxes, fontsize=8, color="0.35")
+            ax.set_xticks([])
+            ax.set_yticks([])
+            ax.set_xlabel(label)
+            continue
         for route, style in (("linearized", "-"), ("exact", "-"), ("monte carlo", "o")):
             rows = [r for r in study.table(name) if r["route"] == route]
             if not rows:
@@ -231,7 +279,9 @@ def erosion_plot(study, axes=None):
         ax.set_xlabel(label)
         if name == "coupling":
             ax.set_xscale("log")
-    axes[0].set_ylabel("RMS ratio to passive")
+    for ax in axes:
+        if ax.has_data():
+            ax.set_ylabel("RMS ratio to passive")
     axes[0].legend(fontsize=7)
     axes[0].set_title("friction (no body-acceleration benefit to lose)"
                       if study.vanishing_friction == 0 else

@@ -83,7 +83,7 @@ def pareto_front(layout, *, params=None, bounds=None, road=None, pop_size=100,
         def notify(self, algorithm):
             best = float(np.min(np.sum(algorithm.opt.get("F"), axis=1)))
             bar.update(f"generation {algorithm.n_gen}/{n_generations}, best sum of ratios "
-                       f"{best:.6g}", final=algorithm.n_gen >= n_generations)
+                       f"{best:.6g}, {bar.elapsed:.1f} s", final=algorithm.n_gen >= n_generations)
 
     res = minimize(pymoo_problem(objective, 3), NSGA2(pop_size=int(pop_size)),
                    ("n_gen", n_generations), seed=seed, callback=_Report(), verbose=False)

@@ -7,7 +7,11 @@ from ..numerics.h2 import h2_rms
 from ..optimization.objective import UnifiedObjective
 from ..paper_data import PAPER_BOUNDS, PAPER_DESIGNS
 
-__all__ = ["section5_study", "section5_findings"]
+__all__ = ["section5_study", "section5_findings", "CHANGE_RTOL"]
+
+#: A change along b counts (a rise, a fall) only beyond this fraction of the value: the
+#: exact H2 values are good to about 1e-11 relative, so anything larger is the model's.
+CHANGE_RTOL = 1e-9
 
 
 def section5_study(layout, n=201, *, store=None, client=None, progress=False):
@@ -62,23 +66,27 @@ def section5_findings():
                 "agrees": bool(200 <= b_min <= 1000),
                 "detail": f"minimum at b = {b_min:.0f} kg (c = {PAPER_DESIGNS['series']['c']:g} N s/m)"})
     for i, name in ((1, "working space"), (2, "tire load")):
-        d = np.diff(r[:, i])
-        turn = b[np.argmin(r[:, i])]
+        y = r[:, i]
+        rise = np.diff(y) / y[:-1]                            # relative change per step
+        falls = bool(np.all(rise < CHANGE_RTOL))
+        k = int(np.argmin(y))
         out.append({"statement": f"series: RMS {name} falls as b grows",
-                    "agrees": bool(np.all(d < 0)),
-                    "detail": ("falls over the whole range" if np.all(d < 0) else
-                               f"falls up to b = {turn:.0f} kg, then rises slightly "
-                               f"({r[np.argmin(r[:, i]), i]:.6g} -> {r[-1, i]:.6g})")
+                    "agrees": falls,
+                    "detail": ("falls over the whole range" if falls else
+                               f"falls up to b = {b[k]:.0f} kg, then rises by "
+                               f"{y[-1] / y[k] - 1:.1e} relative ({y[k]:.6g} -> {y[-1]:.6g}; "
+                               f"a change counts beyond {CHANGE_RTOL:g}, the values being "
+                               "exact to about 1e-11)")
                               + f", b in [{b_lo:.1f}, {b_hi:.0f}] kg"})
     rp = h2_rms("parallel", {"b": b, "c": PAPER_DESIGNS["parallel"]["c"]}).as_array()
     for i, name in ((0, "body acceleration"), (2, "tire load")):
         out.append({"statement": f"parallel: RMS {name} grows with b",
-                    "agrees": bool(np.all(np.diff(rp[:, i]) > 0)),
+                    "agrees": bool(np.all(np.diff(rp[:, i]) > CHANGE_RTOL * rp[:-1, i])),
                     "detail": f"{rp[0, i]:.4g} at b = {b_lo:.1f} kg to {rp[-1, i]:.4g} at "
                               f"b = {b_hi:.0f} kg"})
-    d = np.diff(rp[:, 1])
+    d = np.diff(rp[:, 1]) / rp[:-1, 1]
     out.append({"statement": "parallel: RMS working space declines as b grows, range below 0.01 m",
-                "agrees": bool(np.all(d < 0) and rp[:, 1].max() < 0.01),
-                "detail": f"{'grows' if np.all(d > 0) else 'varies'} from {rp[0, 1]:.5f} to "
+                "agrees": bool(np.all(d < -CHANGE_RTOL) and rp[:, 1].max() < 0.01),
+                "detail": f"{'grows' if np.all(d > CHANGE_RTOL) else 'varies'} from {rp[0, 1]:.5f} to "
                           f"{rp[-1, 1]:.5f} m (below 0.01 m: {bool(rp[:, 1].max() < 0.01)})"})
     return out

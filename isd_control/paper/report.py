@@ -9,6 +9,7 @@ intact and a finished one is never a mix of two runs. For a given seed the
 content is deterministic.
 """
 
+import dataclasses
 from dataclasses import dataclass
 import os
 
@@ -18,9 +19,10 @@ from .._progress import Progress
 from ..app._report import MANIFEST, check_report_folder, md_table, write_report_folder
 from ..errors import check_flag
 from ..models.comfort import comfort_reaction, vibration_dose
-from ..models.quarter_car import OUTPUTS
+from ..models.quarter_car import OUTPUT_UNITS, OUTPUTS
 from ..models.road import RoadModel
 from ..numerics.h2 import h2_rms
+from ..numerics.mc_stats import Z_NOTE
 from ..numerics.loads import element_spectra, strut_loads
 from ..numerics.timedomain import monte_carlo_rms
 from ..optimization.ga import optimize
@@ -83,6 +85,9 @@ class PaperStudy:
     erosion_atlas : ErosionStudy or None
         The same for the atlas's best strut of three elements (``atlas_erosion``; left
         out of a quick run).
+    timings : dict
+        Seconds spent in each section of :func:`compute_study` (not part of the report:
+        its content is deterministic, its time is not).
 
     Examples
     --------
@@ -107,9 +112,10 @@ class PaperStudy:
     vehicles: list = ()
     erosion: object = None
     erosion_atlas: object = None
+    timings: dict = dataclasses.field(default_factory=dict, compare=False)
 
 
-def compute_study(*, quick=False, seed=0, progress=False):
+def compute_study(*, quick=False, seed=0, progress=False, workers=None):
     """Compute the paper's study: Tables 2-5, Monte Carlo check, section 5, fronts.
 
     Parameters
@@ -120,6 +126,9 @@ def compute_study(*, quick=False, seed=0, progress=False):
         Seed of the GA, the Pareto fronts and the simulations.
     progress : bool
         Progress lines on stderr.
+    workers : int or None
+        Processes for the erosion studies' simulations (None: the CPUs this process may
+        use); the results are the same for any number.
 
     Returns
     -------
@@ -138,74 +147,116 @@ def compute_study(*, quick=False, seed=0, progress=False):
                 "mc_duration": 50.0 if quick else 200.0, "mc_replicates": 20,
                 "pareto_pop_size": 30 if quick else 100,
                 "pareto_generations": 10 if quick else 150, "time_duration": 10.0}
-    bar.log("Table 4: RMS values")
-    table4 = [{"layout": l, "response": n, "unit": u, "paper": p, "ours": o, "diff_percent": d}
-              for l, n, u, p, o, d in table4_comparison()]
-    eq10 = h2_rms("passive", road=RoadModel(gain="paper_eq10")).body_acceleration
+    with bar.section("Table 4: RMS values"):
+        table4 = [{"layout": l, "response": n, "unit": u, "paper": p, "ours": o,
+                   "diff_percent": d} for l, n, u, p, o, d in table4_comparison()]
+        eq10 = h2_rms("passive", road=RoadModel(gain="paper_eq10")).body_acceleration
 
-    bar.log("Tables 2-3: GA optimum and certification")
     results, opt_rows = {}, []
-    for layout in _LAYOUTS:
-        d = PAPER_DESIGNS[layout]
-        res = optimize(layout, seed=seed, stall_generations=settings["stall_generations"])
-        results[layout] = res
-        cert = res.certificate
-        J_paper, J_ours = paper_objective(layout), design_objective(layout)
-        opt_rows += [
-            {"layout": layout, "source": "paper (printed; J from its Table 4)", "e": d["e"],
-             "c": d["c"], "p": d["p"], "b": PAPER_INERTANCE[layout], "J": J_paper,
-             "feasible": J_paper < PUNISHMENT},
-            {"layout": layout, "source": "paper design in our model", "e": d["e"], "c": d["c"],
-             "p": d["p"], "b": design_inertance(layout), "J": J_ours,
-             "feasible": J_ours < PUNISHMENT},
-            {"layout": layout, "source": f"our GA (pymoo, seed {seed})", "e": res.x["e"],
-             "c": res.x["c"], "p": res.x["p"], "b": res.x["b"], "J": res.objective,
-             "feasible": res.feasible},
-            {"layout": layout, "source": "certified (multi-start local search)", "e": "",
-             "c": cert.params["c"], "p": "", "b": cert.params["b"], "J": cert.objective,
-             "feasible": cert.feasible},
-        ]
+    with bar.section("Tables 2-3: GA optimum and certification"):
+        for layout in _LAYOUTS:
+            res = optimize(layout, seed=seed, stall_generations=settings["stall_generations"],
+                           progress=progress)
+            results[layout] = res
+            opt_rows += _optimization_rows(layout, res, seed)
 
-    bar.log("Table 5: frequency-response peaks")
-    table5 = table5_comparison()
+    with bar.section("Table 5: frequency-response peaks"):
+        table5 = table5_comparison()
 
-    bar.log("analytic vs Monte Carlo")
     mc_rows = []
-    for layout in PAPER_TABLE4:
-        ref = h2_rms(layout)
-        mc = monte_carlo_rms(layout, duration=settings["mc_duration"], seed=seed,
-                             n_replicates=settings["mc_replicates"])
-        z = mc.z_scores(ref)
-        for i, n in enumerate(OUTPUTS):
-            mc_rows.append({"layout": layout, "response": n, "h2": ref.as_array()[i],
-                            "monte_carlo": mc.as_array()[i],
-                            "standard_error": mc.standard_error.as_array()[i], "z": z[i]})
+    with bar.section("analytic vs Monte Carlo"):
+        for layout in PAPER_TABLE4:
+            ref = h2_rms(layout)
+            mc = monte_carlo_rms(layout, duration=settings["mc_duration"], seed=seed,
+                                 n_replicates=settings["mc_replicates"])
+            z, pz = mc.z_scores(ref), mc.p_values(ref)
+            for i, n in enumerate(OUTPUTS):
+                mc_rows.append({"layout": layout, "response": n, "unit": OUTPUT_UNITS[n],
+                                "h2": ref.as_array()[i],
+                                "monte_carlo": mc.as_array()[i],
+                                "standard_error": mc.standard_error.as_array()[i], "z": z[i],
+                                "p_two_sided": pz[i]})
 
-    bar.log("section 5 sweeps and findings")
-    findings = section5_findings()
-    sweeps = {lay: section5_study(lay, n=settings["n_grid"]) for lay in _LAYOUTS}
-    sim = paper_time_simulation(duration=settings["time_duration"], seed=seed)
+    with bar.section("section 5 sweeps and findings"):
+        findings = section5_findings()
+        sweeps = {lay: section5_study(lay, n=settings["n_grid"]) for lay in _LAYOUTS}
+        sim = paper_time_simulation(duration=settings["time_duration"], seed=seed)
 
-    bar.log("Pareto fronts (NSGA-II)")
     fronts = {}
-    for layout in _LAYOUTS:
-        front = pareto_front(layout, pop_size=settings["pareto_pop_size"],
-                             n_generations=settings["pareto_generations"], seed=seed)
-        obj = UnifiedObjective(layout)
-        ga = results[layout]
-        ga_label = "our GA optimum" if ga.feasible else "our GA's best (infeasible)"
-        fronts[layout] = (front, {"paper design": obj.ratios(design_vector(layout)),
-                                  ga_label: np.array(list(ga.ratios.values()))})
-    bar.log("beyond the paper: ISO 2631-1 comfort")
-    bar.log("beyond the paper: the half and full car")
-    vehicles = vehicle_rows()
-    bar.log("beyond the paper: real devices (the erosion study)")
+    with bar.section("Pareto fronts (NSGA-II)"):
+        for layout in _LAYOUTS:
+            front = pareto_front(layout, pop_size=settings["pareto_pop_size"],
+                                 n_generations=settings["pareto_generations"], seed=seed,
+                                 progress=progress)
+            obj = UnifiedObjective(layout)
+            ga = results[layout]
+            ga_label = "our GA optimum" if ga.feasible else "our GA's best (infeasible)"
+            fronts[layout] = (front, {"paper design": obj.ratios(design_vector(layout)),
+                                      ga_label: np.array(list(ga.ratios.values()))})
+    with bar.section("beyond the paper: ISO 2631-1 comfort and device loads"):
+        comfort, loads = comfort_rows(), load_rows()
+    with bar.section("beyond the paper: the half and full car"):
+        vehicles = vehicle_rows()
     from ..app.erosion import erosion_study
-    erosion = erosion_study(monte_carlo=not quick, seed=seed)
-    erosion_atlas = None if quick else atlas_erosion(seed=seed)
+    with bar.section("beyond the paper: real devices (the erosion study)"):
+        erosion = erosion_study(monte_carlo=not quick, seed=seed, progress=progress,
+                                workers=workers)
+    erosion_atlas = None
+    if not quick:
+        with bar.section("beyond the paper: the atlas's best strut with a real device"):
+            erosion_atlas = atlas_erosion(seed=seed, progress=progress, workers=workers)
     return PaperStudy(settings, table4, float(eq10), results, opt_rows, table5, mc_rows, findings,
-                      sweeps, sim, fronts, comfort_rows(), load_rows(), vehicles, erosion,
-                      erosion_atlas)
+                      sweeps, sim, fronts, comfort, loads, vehicles, erosion, erosion_atlas,
+                      dict(bar.timings))
+
+
+def _optimization_rows(layout, res, seed):
+    """Tables 2-3's rows of one layout: the paper's, its design in our model, our GA, the
+    certificate."""
+    d = PAPER_DESIGNS[layout]
+    cert = res.certificate
+    J_paper, J_ours = paper_objective(layout), design_objective(layout)
+    return [
+        {"layout": layout, "source": "paper (printed; J from its Table 4)", "e": d["e"],
+         "c": d["c"], "p": d["p"], "b": PAPER_INERTANCE[layout], "J": J_paper,
+         "feasible": J_paper < PUNISHMENT},
+        {"layout": layout, "source": "paper design in our model", "e": d["e"], "c": d["c"],
+         "p": d["p"], "b": design_inertance(layout), "J": J_ours,
+         "feasible": J_ours < PUNISHMENT},
+        {"layout": layout, "source": f"our GA (pymoo, seed {seed})", "e": res.x["e"],
+         "c": res.x["c"], "p": res.x["p"], "b": res.x["b"], "J": res.objective,
+         "feasible": res.feasible},
+        {"layout": layout, "source": "certified (multi-start local search)", "e": "",
+         "c": cert.params["c"], "p": "", "b": cert.params["b"], "J": cert.objective,
+         "feasible": cert.feasible},
+    ]
+
+
+#: The units of the report's table columns (CSV headers, markdown headers, the manifest);
+#: a table whose rows mix units has a ``unit`` column instead.
+TABLE_UNITS = {
+    "tables2_3_optimum": {"e": "m", "c": "N s/m", "p": "m", "b": "kg"},
+    "table5_peaks": {"frequency_hz_passive": "Hz", "frequency_hz_series": "Hz",
+                     "improvement_paper": "%", "improvement_ours": "%"},
+    "device_loads": {"spring_force": "N", "damper_force": "N", "damper_velocity": "m/s",
+                     "inerter_force": "N", "inerter_velocity": "m/s", "flywheel_speed": "rad/s",
+                     "flywheel_speed_rpm": "rpm", "unbalance_force": "N"},
+    "comfort_iso2631": {"ba_rms": "m/s^2", "ba_vs_passive_percent": "%", "a_w_Wk": "m/s^2",
+                        "a_w_vs_passive_percent": "%", "vdv_1h_expected": "m/s^1.75",
+                        "vdv_1h_estimated": "m/s^1.75"},
+    "vehicles": {"heave": "m/s^2", "pitch": "rad/s^2", "roll": "rad/s^2",
+                 "front_tire_load": "N", "seat_a_w": "m/s^2", "seat_a_v": "m/s^2",
+                 **{f"{k}_vs_passive_percent": "%" for k in ("heave", "pitch", "roll",
+                                                             "front_tire_load", "seat_a_v")}},
+    "table4_rms": {"diff_percent": "%"},
+}
+
+
+def _headers(table, extra=None):
+    """Markdown headers with the units of `table`'s columns (and `extra` headers)."""
+    out = {k: f"{k} [{u}]" for k, u in TABLE_UNITS.get(table, {}).items()}
+    out.update(extra or {})
+    return out
 
 
 #: Exposure of the vibration dose in the report [s].
@@ -361,18 +412,18 @@ def _render(study, F, version):
         from ..app.plotting import pareto_plot
         pareto_files[layout] = F.figure(f"pareto_{layout}", pareto_plot(front, points)[0])
 
-    F.table("table4_rms", study.table4)
-    F.table("tables2_3_optimum", study.optimization_rows)
-    F.table("table5_peaks", study.table5)
+    F.table("table4_rms", study.table4, TABLE_UNITS.get("table4_rms"))
+    F.table("tables2_3_optimum", study.optimization_rows, TABLE_UNITS.get("tables2_3_optimum"))
+    F.table("table5_peaks", study.table5, TABLE_UNITS.get("table5_peaks"))
     F.table("monte_carlo_check", study.monte_carlo)
     F.table("section5_findings", study.findings)
     if study.loads:
-        F.table("device_loads", list(study.loads))
+        F.table("device_loads", list(study.loads), TABLE_UNITS["device_loads"])
         from ..app.plotting import load_spectrum_plot
         figs["loads"] = F.figure("device_force_spectra",
                                  load_spectrum_plot(element_spectra("series"))[0])
     if study.vehicles:
-        F.table("vehicles", list(study.vehicles))
+        F.table("vehicles", list(study.vehicles), TABLE_UNITS["vehicles"])
     if study.erosion is not None:
         F.table("erosion", list(study.erosion.rows))
         from ..app.erosion import erosion_plot
@@ -382,7 +433,7 @@ def _render(study, F, version):
         from ..app.erosion import erosion_plot
         figs["erosion_atlas"] = F.figure("erosion_atlas", erosion_plot(study.erosion_atlas)[0])
     if study.comfort:
-        F.table("comfort_iso2631", list(study.comfort))
+        F.table("comfort_iso2631", list(study.comfort), TABLE_UNITS["comfort_iso2631"])
         from ..app.plotting import weighting_plot
         figs["comfort"] = F.figure("comfort_wk_gain", weighting_plot(
             [("passive", "passive"), ("series", "series"), ("parallel", "parallel")])[0])
@@ -425,12 +476,12 @@ def _render(study, F, version):
               for f in study.findings) + ".",
           "", "## Table 4: RMS values", "",
           md_table(study.table4, ["layout", "response", "unit", "paper", "ours", "diff_percent"],
-                    {"diff_percent": "+.2f"}),
+                    {"diff_percent": "+.2f"}, _headers("table4_rms")),
           f"## Tables 2-3: optimum (eq. 11; lb = {list(lb)}, ub = {list(ub)})", "",
           md_table(study.optimization_rows, ["layout", "source", "e", "c", "p", "b", "J",
-                                              "feasible"]),
+                                              "feasible"], None, _headers("tables2_3_optimum")),
           "## Table 5: peak gains per unit road displacement", "",
-          md_table(study.table5, ["response", "peak", "frequency_hz_passive", "passive_paper",
+          md_table(study.table5, ["response", "peak", "unit", "frequency_hz_passive", "passive_paper",
                                    "passive_ours", "series_paper", "series_ours",
                                    "improvement_paper", "improvement_ours"],
                     {"frequency_hz_passive": ".3f", "improvement_ours": ".1f"},
@@ -440,8 +491,10 @@ def _render(study, F, version):
           "The paper's peaks are below our exact maxima at low frequency, likely read from a coarse "
           "or estimated response.", "",
           "## Analytic vs Monte Carlo", "",
-          md_table(study.monte_carlo, ["layout", "response", "h2", "monte_carlo",
-                                        "standard_error", "z"], {"z": "+.2f"}),
+          md_table(study.monte_carlo, ["layout", "response", "unit", "h2", "monte_carlo",
+                                        "standard_error", "z", "p_two_sided"],
+                   {"z": "+.2f", "p_two_sided": ".2g"}),
+          f"{Z_NOTE[0].upper()}{Z_NOTE[1:]}.", "",
           "## Section 5 statements", "",
           md_table(study.findings, ["statement", "agrees", "detail"]),
           ] + _comfort_section(study, figs) + ["## Figures", ""]
@@ -495,7 +548,7 @@ def _comfort_section(study, figs):
                                            "vdv_1h_estimated"],
                      {"ba_vs_passive_percent": "+.2f", "a_w_vs_passive_percent": "+.2f",
                       "ba_rms": ".4f", "a_w_Wk": ".4f", "vdv_1h_expected": ".3f",
-                      "vdv_1h_estimated": ".3f"}), "",
+                      "vdv_1h_estimated": ".3f"}, _headers("comfort_iso2631")), "",
             f"![Wk and the body-acceleration gains]({figs['comfort']})", ""] + _loads_section(
                 study, figs) + _vehicles_section(study) + _erosion_section(study, figs)
 
@@ -515,7 +568,7 @@ def _erosion_section(study, figs):
                "the ±2 standard errors drawn)" if simulated else "; the simulated rows "
                "(backlash, end stops) are left out of a quick run") + ". The body-acceleration "
             f"benefit is gone at {st.vanishing_friction:.0f} N of friction.", "",
-            md_table(rows, ["parameter", "value", "route", "ratio_body_acceleration",
+            md_table(rows, ["parameter", "value", "unit", "route", "ratio_body_acceleration",
                             "ratio_suspension_working_space", "ratio_dynamic_tire_load"],
                      {"value": ".4g", "ratio_body_acceleration": ".4f",
                       "ratio_suspension_working_space": ".4f",
@@ -538,7 +591,7 @@ def _atlas_erosion_section(study, figs):
             " with the device on its inerter (friction linearized, the coupling exact, the "
             f"rest simulated on its node equations): {benefit}.", "",
             md_table([dict(r) for r in st.rows],
-                     ["parameter", "value", "route", "ratio_body_acceleration",
+                     ["parameter", "value", "unit", "route", "ratio_body_acceleration",
                       "ratio_suspension_working_space", "ratio_dynamic_tire_load"],
                      {"value": ".4g", "ratio_body_acceleration": ".4f",
                       "ratio_suspension_working_space": ".4f",
@@ -546,7 +599,7 @@ def _atlas_erosion_section(study, figs):
             f"![The erosion study of the atlas's strut]({figs['erosion_atlas']})", ""]
 
 
-def atlas_erosion(*, seed=0, monte_carlo=True):
+def atlas_erosion(*, seed=0, monte_carlo=True, progress=False, workers=1):
     """The erosion study of the atlas's best strut of up to three elements for eq. (11).
 
     Parameters
@@ -555,6 +608,10 @@ def atlas_erosion(*, seed=0, monte_carlo=True):
         Of the atlas and the simulations.
     monte_carlo : bool
         Also simulate (:func:`isd_control.erosion_study`).
+    progress : bool
+        Progress lines on stderr (the atlas's structures, the simulations).
+    workers : int or None
+        Processes for the simulations (:func:`isd_control.erosion_study`).
 
     Returns
     -------
@@ -569,9 +626,10 @@ def atlas_erosion(*, seed=0, monte_carlo=True):
     from ..app.erosion import erosion_study
     from ..models.quarter_car import QuarterCar
     from ..optimization.atlas import atlas
-    best = atlas(3, seed=seed).entries[0]
+    best = atlas(3, seed=seed, progress=progress).entries[0]
     car = QuarterCar(best.structure.strut, best.params, best.name)
-    return erosion_study(layout=car, monte_carlo=monte_carlo, seed=seed)
+    return erosion_study(layout=car, monte_carlo=monte_carlo, seed=seed, progress=progress,
+                         workers=workers)
 
 
 def _vehicles_section(study):
@@ -600,7 +658,7 @@ def _vehicles_section(study):
                       "seat_a_w": ".4f", "seat_a_v": ".4f",
                       **{k: "+.2f" for k in ("heave_vs_passive_percent", "roll_vs_passive_percent",
                                              "front_tire_load_vs_passive_percent",
-                                             "seat_a_v_vs_passive_percent")}}), ""]
+                                             "seat_a_v_vs_passive_percent")}}, _headers("vehicles")), ""]
 
 
 def _loads_section(study, figs):
@@ -621,7 +679,7 @@ def _loads_section(study, figs):
                                          "unbalance_force"],
                      {"spring_force": ".1f", "damper_force": ".1f", "damper_velocity": ".4f",
                       "inerter_force": ".1f", "inerter_velocity": ".4f", "flywheel_speed": ".2f",
-                      "flywheel_speed_rpm": ".0f", "unbalance_force": ".2f"}), "",
+                      "flywheel_speed_rpm": ".0f", "unbalance_force": ".2f"}, _headers("device_loads")), "",
             f"![Force spectra of the series strut]({figs['loads']})", ""]
 
 
@@ -652,6 +710,10 @@ def reproduce(out, *, quick=False, seed=0, progress=False):
     quick = check_flag("quick", quick)
     check_report_folder(out)          # before hours of computing, not after
     study = compute_study(quick=quick, seed=seed, progress=progress)
-    path = write_report(study, out)
-    Progress(progress, "reproduce").log(f"done: {path}")
+    bar = Progress(progress, "reproduce")
+    bar.timings = dict(study.timings)
+    with bar.section("rendering the report"):
+        path = write_report(study, out)
+    bar.log(bar.summary())
+    bar.log(f"done: {path}")
     return path

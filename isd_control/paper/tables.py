@@ -9,7 +9,7 @@ import numpy as np
 
 from ..models.inerter import inertance
 from ..models.quarter_car import OUTPUT_UNITS, OUTPUTS
-from ..numerics.frequency import frequency_peaks
+from ..numerics.frequency import GAIN_UNITS, frequency_peaks
 from ..numerics.h2 import h2_rms
 from ..optimization.ga import optimize
 from ..optimization.objective import UnifiedObjective
@@ -126,7 +126,7 @@ def table5_comparison():
             p_ours = getattr(ours["passive"][name], which)
             s_ours = getattr(ours["series"][name], which)
             rows.append({
-                "response": name, "peak": which,
+                "response": name, "peak": which, "unit": GAIN_UNITS[name],
                 "frequency_hz_passive": p_ours.frequency_hz,
                 "frequency_hz_series": s_ours.frequency_hz,
                 "passive_paper": published["passive"][i], "passive_ours": p_ours.gain,
