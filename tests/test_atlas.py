@@ -9,7 +9,7 @@ import pytest
 
 import isd_control as isd
 from isd_control import UnifiedObjective
-from isd_control.optimization.atlas import optimize_structure
+from isd_control.optimization.atlas import SAME_J, optimize_structure
 from isd_control.cli import main
 from isd_control.models.structures import Structure
 
@@ -295,3 +295,29 @@ def test_vehicle_atlas_and_its_report(tmp_path):
     with pytest.raises(isd.ParameterError, match="bound_degrees"):
         isd.atlas_report(str(tmp_path / "b"), 1, vehicle=isd.HalfCar("passive", "passive"),
                          bound_degrees=(1,))
+
+
+def test_a_tie_at_the_certificates_accuracy_beats_nothing(atlas3):
+    # issue 38: the atlas report said "12 structure(s) beat the series layout ... 7
+    # distinct", two of them ties at dJ = -3e-13 and the series layout listed as beating
+    # itself (a structure reducing to it). A tie within SAME_J is no improvement.
+    import dataclasses
+    series = atlas3.paper_layouts["series"]
+    better = {e.name for e in atlas3.better_than(series.name)}
+    assert series.name not in better
+    for name in better:
+        e = atlas3[name]
+        assert e.objective < series.objective * (1 - SAME_J)
+        assert e.effective != series.name
+    # a made-up entry 3e-13 below the series optimum is a tie; 1e-4 below, an improvement
+    other = next(e for e in atlas3.entries if e.name not in better and e.name != series.name
+                 and e.feasible)
+    for dJ, counted in ((-3e-13, False), (-1e-4, True)):
+        fake = dataclasses.replace(other, objective=series.objective + dJ, reduces_to="",
+                                   group_leader="")
+        made = dataclasses.replace(atlas3, entries=tuple(
+            fake if e.name == other.name else e for e in atlas3.entries))
+        assert (other.name in {e.name for e in made.better_than(series.name)}) is counted
+    # and the report's count is the distinct improvements'
+    summ = isd.atlas_summary(atlas3)
+    assert len(summ["beats_series"]) == len(better)

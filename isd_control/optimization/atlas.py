@@ -285,9 +285,14 @@ class Atlas:
         return out
 
     def better_than(self, name):
-        """Entries with a lower J than structure `name` (feasible ones)."""
+        """Entries with a J lower than structure `name`'s by more than ``SAME_J``
+        relative (feasible ones; two optima that agree to the certificate's accuracy are a
+        tie, and a tie beats nothing), other than `name` itself and the structures whose
+        optimum is `name`'s (they reduce to it or are grouped under it)."""
         ref = self[name].objective
-        return [e for e in self.entries if e.feasible and e.objective < ref]
+        tol = SAME_J * abs(ref)
+        return [e for e in self.entries if e.feasible and e.objective < ref - tol
+                and e.name != name and e.effective != name]
 
 
 def _bounds(bounds, params):

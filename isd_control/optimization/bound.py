@@ -37,6 +37,7 @@ import numpy as np
 
 from .. import _poly
 from .. import _rational as rq
+from .._progress import Progress
 from ..errors import (ParameterError, ParameterTypeError, check_count, check_flag, check_mapping,
                       check_number, check_positive, check_seed)
 from ..models.comfort import check_weighting
@@ -570,6 +571,19 @@ class _Problem:
         return np.where(np.all(np.isfinite(R), axis=-1), base, 1e9)
 
 
+def _series_start(space, vehicle):
+    """The parameters of the series layout's X = b — c (its default values) in `space`,
+    clipped to its bounds; None where the class cannot hold it."""
+    from ..models.network import Damper, Inerter, series
+    try:
+        values = as_car("series").resolve({})
+        theta = space.parameters(series(Inerter(float(values["b"])), Damper(float(values["c"]))))
+    except (ParameterError, ValueError, ArithmeticError, KeyError, TypeError):
+        return None                    # (a series layout registered anew without b and c)
+    lo, hi = np.array(space.bounds).T
+    return np.clip(theta, lo, hi)
+
+
 def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11", params=None,
                            road=None, b_max=None, seed=0, maxiter=150, popsize=20, starts=32,
                            progress=False, weighting=None, limits=None):
@@ -640,12 +654,13 @@ def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11
     problem = _Problem(space, vehicle, road, goal, weighting)
     bounds = space.bounds
 
+    bar = Progress(progress, f"bound degree {degree}")
+
     def report(xk, convergence=None):
         report.gen += 1
         if progress and report.gen % 50 == 0:
-            import sys
-            print(f"bound degree {degree}: generation {report.gen}, J {problem.penalized(xk)[0]:.6g}",
-                  file=sys.stderr)
+            bar.update(f"global search, generation {report.gen}, J "
+                       f"{problem.penalized(xk)[0]:.6g}, {bar.elapsed:.0f} s")
     report.gen = 0
     de = scipy.optimize.differential_evolution(
         lambda X: problem.penalized(X.T), bounds, maxiter=check_count("maxiter", maxiter, 1),
@@ -698,17 +713,28 @@ def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11
     polished, f_pol = local(best_x)
     if f_pol < best_f:
         best_x, best_f = polished, f_pol
+    # a start at the class's image of the series strut's X = b — c (the registered series
+    # layout's defaults): the global search can stall in a local minimum above the plain
+    # inerter-damper (it did on some CPUs at small budgets); a descent from it cannot
+    x_series = _series_start(space, vehicle)
+    if x_series is not None:
+        x, f = local(x_series)
+        if f < best_f:
+            best_x, best_f = x, f
+        f_pol = min(f_pol, f)
     # the certificate: local searches from a Sobol sample of the box
     lo, hi = np.array(bounds).T
     starts = check_count("starts", starts, 0)
     m = max(0, math.ceil(math.log2(max(starts, 1))))
     sample = scipy.stats.qmc.Sobol(len(bounds), seed=seed).random_base2(m)[:starts]
     local_best = f_pol
-    for u in sample:
+    for i, u in enumerate(sample):
         x, f = local(lo + u * (hi - lo))
         local_best = min(local_best, f)
         if f < best_f:
             best_x, best_f = x, f
+        bar.update(f"local start {i + 1}/{len(sample)}, best J {best_f:.6g}, "
+                   f"{bar.elapsed:.0f} s", final=i + 1 == len(sample))
     R = problem.ratios(best_x)[0]
     rms = R * problem.passive
     numZ, den = space.polynomials(best_x)

@@ -98,6 +98,17 @@ class OptimizationResult:
     goal: str = ""
     algorithm: str = "ga"
 
+    def __repr__(self):
+        # one line (the history, the equivalent geometries and the certificate's designs
+        # are arrays of hundreds of numbers: the fields hold them, the repr names them)
+        x = ", ".join(f"{k}={v:.5g}" for k, v in self.x.items())
+        cert = "" if self.certificate is None else (
+            f", certified J={self.certificate.objective:.6g}" if self.certificate.feasible
+            else ", certified: none feasible")
+        return (f"OptimizationResult({self.layout!r}: J={self.objective:.6g}, "
+                f"{'feasible' if self.feasible else 'NOT feasible'}, {x}, "
+                f"{self.n_generations} generations{cert})")
+
     @property
     def gap(self):
         """float: J of the global search minus the certified J (None without a certificate)."""
