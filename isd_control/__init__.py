@@ -15,66 +15,81 @@ Examples
 ['body_acceleration', 'dynamic_tire_load', 'suspension_working_space']
 """
 
+import importlib
+
 from ._version import __version__
 from .errors import ParameterError, ParameterTypeError
-# the models
-from .models.network import (Bridge, Damper, Inerter, Network, Parallel, Series, Spring, bridge,
-                             parallel, series)
-from .models.inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, EccentricInerter, inertance
-from .models.road import ISO8608_CLASSES, ROAD_GAINS, RoadModel, TwoTrackRoad, isotropic_coherence
-from .models.comfort import (COMFORT_BANDS, WEIGHTINGS, RecordComfort, VibrationDose,
-                             comfort_reaction, record_comfort, vibration_dose,
-                             weighting_coefficients, weighting_filter)
-from .models.quarter_car import (CAR_KEYS, DEFAULT_VEHICLE, INERTER_KEYS, OUTPUT_UNITS, OUTPUTS,
-                                 PASSIVE_DAMPING, QuarterCar, RMSResult, car_polynomials,
-                                 geometry_keys)
-from .models.halfcar import HALF_CAR_DEFAULTS, HALF_CAR_OUTPUTS, HalfCar, HalfCarRMS
-from .models.fullcar import FULL_CAR_DEFAULTS, FULL_CAR_OUTPUTS, SEAT_DEFAULTS, SEAT_FACTORS, FullCar, FullCarRMS
-from .models.layouts import (LAYOUTS, as_car, design_list, get_layout, register_layout,
-                             unregister_layout)
-from .models.structures import Structure, compact_name, enumerate_networks
-from .models.positive_real import PositiveRealTest, positive_real
-from .models.synthesis import Realization, StructureMatch, realize, simplest_realization
-# the numerics
-from .numerics.h2 import h2_rms, h2_variance_polynomial, h2_variance_statespace
-from .numerics.delayed import (HalfCarMonteCarlo, half_car_frequency_response, half_car_h2,
-                               half_car_monte_carlo)
-from .numerics.loads import (ElementLoad, ElementSpectra, InerterLoad, StrutLoads,
-                             element_spectra, strut_loads)
-from .numerics.frequency import (GAIN_UNITS, FrequencyResponse, Peak, PeakPair, frequency_peaks,
-                                 frequency_response, natural_frequencies)
-from .numerics.streaming import Simulation
-from .numerics.workers import get_workers, set_workers
-from .numerics.timedomain import MonteCarloRMS, monte_carlo_rms, road_response, simulate
-from .numerics.devices import Device, SemiActive
-from .numerics.nonlinear import (LinearizedBacklash, LinearizedFriction, NonlinearRMS,
-                                 linearized_backlash, linearized_friction,
-                                 nonlinear_monte_carlo, nonlinear_response, skyhook_h2)
-# optimization
-from .optimization.design import DesignSpace, Variable
-from .optimization.bound import PositiveRealBound, PositiveRealClass, optimize_positive_real
-from .optimization.fit import AdmittanceFit, fit_admittance
-from .optimization.objective import Goal, UnifiedObjective, equivalent_geometries
-from .optimization.certificate import Certificate, certify
-from .optimization.ga import OptimizationResult, optimize
-from .optimization.pareto import ParetoFront, pareto_front
-from .optimization.atlas import Atlas, AtlasEntry, atlas
-# the application layer
-from .app.sweeps import ROAD_AXES, SweepResult, sweep
-from .app.atlas_report import atlas_report, atlas_summary, write_atlas_report
-from .app.erosion import (EROSION_DEFAULTS, DeviceDesign, ErosionStudy, design_for_friction,
-                          erosion_plot, erosion_study)
-from .app.schematic import network_layout, network_plot
-from .app.plotting import (atlas_plot, gain_plot, load_spectrum_plot, pareto_plot, sweep_plot,
-                           time_response_plot, weighting_plot)
-from .app.explore import Explorer, explore
+
+#: Where each public name lives: imported on first use (PEP 562), so that ``import
+#: isd_control`` (and every command line) loads only what it uses; the modules themselves
+#: import what they need.
+_MODULES = {
+    '.models.network': ('Bridge', 'Damper', 'Inerter', 'Network', 'Parallel', 'Series', 'Spring', 'bridge', 'parallel', 'series'),
+    '.models.inerter': ('FLYWHEEL_MASS', 'FLYWHEEL_RADIUS', 'EccentricInerter', 'inertance'),
+    '.models.road': ('ISO8608_CLASSES', 'ROAD_GAINS', 'RoadModel', 'TwoTrackRoad', 'isotropic_coherence'),
+    '.models.comfort': ('COMFORT_BANDS', 'WEIGHTINGS', 'RecordComfort', 'VibrationDose', 'comfort_reaction', 'record_comfort', 'vibration_dose', 'weighting_coefficients', 'weighting_filter'),
+    '.models.quarter_car': ('CAR_KEYS', 'DEFAULT_VEHICLE', 'INERTER_KEYS', 'OUTPUT_UNITS', 'OUTPUTS', 'PASSIVE_DAMPING', 'QuarterCar', 'RMSResult', 'car_polynomials', 'geometry_keys'),
+    '.models.halfcar': ('HALF_CAR_DEFAULTS', 'HALF_CAR_OUTPUTS', 'HalfCar', 'HalfCarRMS'),
+    '.models.fullcar': ('FULL_CAR_DEFAULTS', 'FULL_CAR_OUTPUTS', 'SEAT_DEFAULTS', 'SEAT_FACTORS', 'FullCar', 'FullCarRMS'),
+    '.models.layouts': ('LAYOUTS', 'admittance_car', 'as_car', 'design_list', 'get_layout', 'register_layout', 'unregister_layout'),
+    '.models.structures': ('Structure', 'compact_name', 'enumerate_networks'),
+    '.models.positive_real': ('COEFFICIENT_RTOL', 'ROUNDING_RTOL', 'PositiveRealTest', 'clean_rounding', 'positive_real'),
+    '.models.synthesis': ('Realization', 'StructureMatch', 'realize', 'simplest_realization'),
+    '.numerics.h2': ('h2_rms', 'h2_variance_polynomial', 'h2_variance_statespace'),
+    '.numerics.delayed': ('HalfCarMonteCarlo', 'half_car_frequency_response', 'half_car_h2', 'half_car_monte_carlo'),
+    '.numerics.loads': ('ElementLoad', 'ElementSpectra', 'InerterLoad', 'StrutLoads', 'element_spectra', 'strut_loads'),
+    '.numerics.frequency': ('GAIN_UNITS', 'FrequencyResponse', 'Peak', 'PeakPair', 'frequency_peaks', 'frequency_response', 'natural_frequencies'),
+    '.numerics.streaming': ('Simulation',),
+    '.numerics.workers': ('get_workers', 'set_workers'),
+    '.numerics.timedomain': ('MonteCarloRMS', 'monte_carlo_rms', 'road_response', 'simulate'),
+    '.numerics.devices': ('Device', 'SemiActive'),
+    '.numerics.nonlinear': ('LinearizedBacklash', 'LinearizedFriction', 'NonlinearRMS', 'linearized_backlash', 'linearized_friction', 'nonlinear_monte_carlo', 'nonlinear_response', 'skyhook_h2'),
+    '.optimization.design': ('DesignSpace', 'Variable'),
+    '.optimization.bound': ('PositiveRealBound', 'PositiveRealClass', 'optimize_positive_real'),
+    '.optimization.fit': ('AdmittanceFit', 'fit_admittance'),
+    '.optimization.objective': ('Goal', 'UnifiedObjective', 'equivalent_geometries'),
+    '.optimization.certificate': ('Certificate', 'certify'),
+    '.optimization.ga': ('OptimizationResult', 'optimize'),
+    '.optimization.pareto': ('ParetoFront', 'pareto_front'),
+    '.optimization.atlas': ('Atlas', 'AtlasEntry', 'atlas'),
+    '.app.sweeps': ('ROAD_AXES', 'SweepResult', 'sweep'),
+    '.app.atlas_report': ('atlas_report', 'atlas_summary', 'write_atlas_report'),
+    '.app.verify': ('ReportCheck', 'verify_report'),
+    '.app.erosion': ('EROSION_DEFAULTS', 'DeviceDesign', 'ErosionStudy', 'design_for_friction', 'erosion_plot', 'erosion_study'),
+    '.app.schematic': ('network_layout', 'network_plot'),
+    '.app.plotting': ('atlas_plot', 'gain_plot', 'load_spectrum_plot', 'pareto_plot', 'sweep_plot', 'time_response_plot', 'weighting_plot'),
+    '.app.explore': ('Explorer', 'explore'),
+}
+_WHERE = {name: module for module, names in _MODULES.items() for name in names}
+_SUBPACKAGES = ("models", "numerics", "optimization", "app", "paper")
+
+
+def __getattr__(name):
+    module = _WHERE.get(name)
+    if module is None and name in _SUBPACKAGES:
+        # a layer reached as an attribute (isd.numerics.pipeline): it and its modules, as
+        # an eager import of the namespace would have left them
+        for m in _MODULES:
+            if m.startswith(f".{name}."):
+                importlib.import_module(m, __name__)
+        return importlib.import_module(f".{name}", __name__)
+    if module is None:
+        raise AttributeError(f"module 'isd_control' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value                 # once imported, an ordinary attribute
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_WHERE))
 
 
 __all__ = [
     "ParameterError", "ParameterTypeError",
     "Network", "Spring", "Damper", "Inerter", "Series", "Parallel", "Bridge", "series", "parallel",
     "bridge",
-    "positive_real", "PositiveRealTest", "realize", "Realization", "simplest_realization",
+    "positive_real", "PositiveRealTest", "clean_rounding", "ROUNDING_RTOL", "COEFFICIENT_RTOL",
+    "realize", "Realization", "simplest_realization",
     "StructureMatch",
     "optimize_positive_real", "PositiveRealBound", "PositiveRealClass", "fit_admittance",
     "AdmittanceFit",
@@ -82,7 +97,8 @@ __all__ = [
     "RoadModel", "ISO8608_CLASSES", "ROAD_GAINS", "TwoTrackRoad", "isotropic_coherence",
     "QuarterCar", "car_polynomials", "geometry_keys", "OUTPUTS", "OUTPUT_UNITS",
     "DEFAULT_VEHICLE", "PASSIVE_DAMPING", "CAR_KEYS", "INERTER_KEYS",
-    "LAYOUTS", "register_layout", "unregister_layout", "get_layout", "as_car", "design_list",
+    "LAYOUTS", "register_layout", "unregister_layout", "get_layout", "as_car", "admittance_car",
+    "design_list",
     "RMSResult", "h2_rms", "h2_variance_polynomial", "h2_variance_statespace",
     "HalfCar", "HalfCarRMS", "HALF_CAR_OUTPUTS", "HALF_CAR_DEFAULTS", "half_car_h2",
     "FullCar", "FullCarRMS", "FULL_CAR_OUTPUTS", "FULL_CAR_DEFAULTS", "SEAT_DEFAULTS", "SEAT_FACTORS",
@@ -104,7 +120,7 @@ __all__ = [
     "design_for_friction",
     "SweepResult", "sweep", "ROAD_AXES",
     "Structure", "enumerate_networks", "compact_name", "Atlas", "AtlasEntry", "atlas",
-    "atlas_summary", "write_atlas_report", "atlas_report", "network_layout", "network_plot",
+    "atlas_summary", "write_atlas_report", "atlas_report", "verify_report", "ReportCheck", "network_layout", "network_plot",
     "gain_plot", "time_response_plot", "pareto_plot", "sweep_plot", "atlas_plot",
     "weighting_plot", "explore", "Explorer",
 ]
