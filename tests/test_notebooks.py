@@ -55,48 +55,26 @@ def test_committed_without_outputs(name):
             assert not cell.outputs and cell.execution_count is None, name
 
 
-#: Executes one notebook in a fresh kernel and prints its error outputs as JSON. The kernel
-#: talks over IPC sockets under the test's own folder: with TCP, two xdist workers starting
-#: kernels at once can be handed the same free ports between choosing and binding them.
-_EXECUTE = r"""
-import json, os, sys
-import nbformat
-from jupyter_client.manager import KernelManager
-from nbclient import NotebookClient
-path, workdir = sys.argv[1], sys.argv[2]
-nb = nbformat.read(path, as_version=4)
-km = KernelManager(kernel_name="python3", transport="ipc", ip=os.path.join(workdir, "kernel"))
-NotebookClient(nb, km=km, timeout=60, resources={"metadata": {"path": workdir}}).execute()
-print(json.dumps([o.get("ename", "") + ": " + o.get("evalue", "")
-                  for c in nb.cells if c.cell_type == "code" for o in c.outputs
-                  if o.output_type == "error"]))
-"""
-
-#: Wall-clock bound of one notebook's run [s]; the slowest takes ~9 s alone, ~15 s under load.
-NOTEBOOK_WALL = 90
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("name", NOTEBOOKS)
-def test_notebook_executes(name, tmp_path):
-    import json
-    import subprocess
-    import sys
-    env = dict(os.environ, MPLBACKEND="Agg")
-    # Three times in six full runs (2026-12-15) a notebook passed only after a stall as long as
-    # the cell timeout (a kernel message lost: not reproduced alone). A run beyond
-    # NOTEBOOK_WALL is killed and run once more in a fresh kernel; a second stall fails.
-    for attempt in (1, 2):
-        work = tmp_path / f"run{attempt}"
-        work.mkdir()
-        try:
-            out = subprocess.run([sys.executable, "-c", _EXECUTE,
-                                  os.path.join(NB_DIR, name), str(work)],
-                                 capture_output=True, text=True, env=env, timeout=NOTEBOOK_WALL)
-            break
-        except subprocess.TimeoutExpired:
-            if attempt == 2:
-                pytest.fail(f"{name} stalled twice beyond {NOTEBOOK_WALL} s")
-    assert out.returncode == 0, out.stderr[-3000:]
-    errors = json.loads(out.stdout.strip().splitlines()[-1])
-    assert not errors, errors
+def test_the_documentation_build_executes_every_notebook():
+    # the notebooks are executed once in CI, by the documentation build (.ci/run runs the
+    # README's set-up commands, the build among them): myst-nb runs each copied notebook
+    # afresh and a notebook that raises fails the build (-W). Executing them here as well
+    # doubled 110 s of the README's test run on a 2-core machine; this checks that the
+    # build still does it, for every notebook
+    import ast
+    root = os.path.dirname(NB_DIR)
+    src = open(os.path.join(root, "docs", "conf.py"), encoding="utf-8").read()
+    conf = {}                                  # its plain settings, read without running it
+    for node in ast.parse(src).body:
+        if isinstance(node, ast.Assign) and isinstance(node.targets[0], ast.Name):
+            try:
+                conf[node.targets[0].id] = ast.literal_eval(node.value)
+            except ValueError:
+                pass
+    assert conf["nb_execution_mode"] == "force" and conf["nb_execution_raise_on_error"] is True
+    assert conf["nb_execution_timeout"] >= 60 and "myst_nb" in conf["extensions"]
+    assert "_notebooks()" in src                        # copied into the site at every build
+    with open(os.path.join(root, ".ci", "run"), encoding="utf-8") as f:
+        assert "readme_commands.py" in f.read()         # CI runs the README's build command
+    with open(os.path.join(root, "README.md"), encoding="utf-8") as f:
+        assert "python -m sphinx -W" in f.read()
