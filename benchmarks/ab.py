@@ -90,7 +90,9 @@ print(json.dumps({"best": min(times), "where": isd.__file__, "value": v.tobytes(
 """
 
 
-def _worktree(rev):
+def worktree(rev):
+    """Check `rev` out into a temporary git worktree; its path (remove it with ``git worktree
+    remove --force``)."""
     path = tempfile.mkdtemp(prefix="isd-baseline-")
     subprocess.run(["git", "-C", ROOT, "worktree", "add", "--detach", "-f", path, rev],
                    check=True, capture_output=True)
@@ -121,7 +123,7 @@ def main(argv=None):
 
 
 def _compare(baseline, rounds, workloads):
-    base = _worktree(baseline)
+    base = worktree(baseline)
     try:
         rev = subprocess.run(["git", "-C", base, "rev-parse", "--short", "HEAD"],
                              capture_output=True, text=True, check=True).stdout.strip()

@@ -24,6 +24,7 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import docs_tables  # noqa: E402
+from ab import worktree  # noqa: E402
 
 _CHILD = r"""
 import json, os, sys, time
@@ -52,13 +53,6 @@ except Exception as err:
 print(json.dumps({"where": isd_control.__file__, "compute": t1 - t0, "sections": sections,
                   "render": rendered}))
 """
-
-
-def _worktree(rev):
-    path = tempfile.mkdtemp(prefix="isd-baseline-")
-    subprocess.run(["git", "-C", ROOT, "worktree", "add", "--detach", "-f", path, rev],
-                   check=True, capture_output=True)
-    return path
 
 
 def _run(tree, quick):
@@ -106,7 +100,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     base = None
     if args.baseline:
-        tree = _worktree(args.baseline)
+        tree = worktree(args.baseline)
         try:
             base = _run(tree, args.quick)
         finally:

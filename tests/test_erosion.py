@@ -105,3 +105,17 @@ def test_the_study_of_a_strut_with_two_inerters():
         assert f50[f"ratio_{k}"] * st.passive[k] == pytest.approx(want[k], rel=1e-12)
     assert ce1 != pytest.approx(ce2, rel=0.1)        # each inerter at its own velocity
     assert st.layout == "two inerters"
+
+
+@pytest.mark.slow
+def test_the_simulations_in_worker_processes_give_the_same_rows():
+    # reproduce runs the erosion simulations in processes: each is seeded on its own, so the
+    # rows are the same bit for bit as in this process, in the same order
+    kw = dict(friction=(0.0,), coupling=(1e5,), backlash=(1e-3,), stop_travel=(0.02,),
+              duration=0.5, dt=1e-3, n_replicates=2)
+    here, pooled = erosion_study(**kw, workers=1), erosion_study(**kw, workers=2)
+    assert pooled.rows == here.rows and len(here.rows) == 5
+    with pytest.raises(isd.ParameterError, match="workers"):
+        erosion_study(**kw, workers=0)
+    with pytest.raises(isd.ParameterTypeError, match="monte_carlo"):
+        erosion_study(monte_carlo="no")               # a string is no yes

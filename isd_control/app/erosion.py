@@ -166,9 +166,10 @@ def erosion_study(params=None, road=None, *, layout="series", friction=None, cou
                  for x in ranges["stop_travel"]]
         tasks = [(layout, params, device, road, duration, dt, seed, n_replicates)
                  for _, _, device in runs]
-        for i, ((name, value, _), mc) in enumerate(zip(runs, _simulations(tasks, workers))):
-            bar.update(f"simulation {i + 1}/{len(runs)} done ({name} {value:g}), "
+        def done(i):
+            bar.update(f"simulation {i + 1}/{len(runs)} done ({runs[i][0]} {runs[i][1]:g}), "
                        f"{bar.elapsed:.0f} s", final=i + 1 == len(runs))
+        for (name, value, _), mc in zip(runs, _simulations(tasks, workers, done)):
             row = {"parameter": name, "value": value, "unit": _UNITS[name], "route": "monte carlo",
                    **_ratios(mc, passive)}
             row.update({f"se_{k}": float(mc.standard_error[k][0]) / passive[k] for k in OUTPUTS})
@@ -185,17 +186,33 @@ def _simulate(task):
                                  seed=seed, n_replicates=n_replicates)
 
 
-def _simulations(tasks, workers):
-    """The results of `tasks`, in order, as they finish: here, or in `workers` processes
-    (spawned: no state of this process is shared, a thread of it included)."""
+def _simulations(tasks, workers, done=None):
+    """The results of `tasks`, in order: here, or in `workers` processes (spawned: no state
+    of this process is shared, a thread of it included; the pool is shut down, its
+    processes ended, before this returns, whatever happens). ``done(i)`` is told of each
+    result as it is collected."""
     n = min(resolve_workers(workers), len(tasks))
+    results = []
     if n <= 1:
-        yield from map(_simulate, tasks)
-        return
+        for i, task in enumerate(tasks):
+            results.append(_simulate(task))
+            if done is not None:
+                done(i)
+        return results
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
     with ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn")) as pool:
-        yield from pool.map(_simulate, tasks)
+        futures = [pool.submit(_simulate, task) for task in tasks]
+        try:
+            for i, f in enumerate(futures):
+                results.append(f.result())
+                if done is not None:
+                    done(i)
+        except BaseException:
+            for f in futures:
+                f.cancel()
+            raise
+    return results
 
 
 def _vanishing_friction(params, road, passive_ba, car):

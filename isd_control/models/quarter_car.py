@@ -387,15 +387,20 @@ def _check_range(values):
                                  f"from {lo:g} to {hi:g} (SI units)")
 
 
-def _check_shapes(values, scalar):
-    """The arrays broadcast together (and, with `scalar`, there are none)."""
-    shapes = {k: np.shape(v) for k, v in values.items() if type(v) is not float and np.ndim(v)}
+def _check_broadcast(shapes):
+    """The shapes (key -> shape) broadcast together, else a named error showing them."""
     if len(set(shapes.values())) > 1:
         try:
             np.broadcast_shapes(*shapes.values())
         except ValueError:
             raise ParameterError("params", shapes, "arrays do not broadcast together "
                                  "(numpy rules: trailing axes equal or 1)") from None
+
+
+def _check_shapes(values, scalar):
+    """The arrays broadcast together (and, with `scalar`, there are none)."""
+    shapes = {k: np.shape(v) for k, v in values.items() if type(v) is not float and np.ndim(v)}
+    _check_broadcast(shapes)
     if scalar and shapes:
         for key, v in values.items():
             if np.ndim(v) != 0:
@@ -684,13 +689,7 @@ class QuarterCar(Vehicle):
             given = {k: np.shape(v) for k, v in params.items() if not isinstance(v, (str, bytes))}
         except (TypeError, ValueError):
             given = {}
-        given = {k: sh for k, sh in given.items() if sh}
-        if len(set(given.values())) > 1:
-            try:
-                np.broadcast_shapes(*given.values())
-            except ValueError:
-                raise ParameterError("params", given, "arrays do not broadcast together "
-                                     "(numpy rules: trailing axes equal or 1)") from None
+        _check_broadcast({k: sh for k, sh in given.items() if sh})
         values = self._completed(merged)
         values.update(self.strut.check_values(values))
         _check_range(values)
