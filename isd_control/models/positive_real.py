@@ -26,6 +26,7 @@ from fractions import Fraction
 import functools
 import math
 import numbers
+import re
 
 import numpy as np
 
@@ -341,21 +342,18 @@ def parse_admittance(text):
     return (np.array([float(c) for c in N]) if N else np.zeros(1)), np.array([float(c) for c in D])
 
 
-_IMPLICIT = None
+#: A number written before s multiplies it ("1400 s^2", "2s"), as realize prints Y.
+_IMPLICIT = re.compile(r"(\d|\.)\s*(?=s\b)")
 
 
 def _parse_exact(text):
     """(N, D) of exact Fractions (highest power first; N trimmed, [] for zero) of `text`."""
     import ast
-    import re
-    global _IMPLICIT
     if not isinstance(text, str):
         raise ParameterTypeError("admittance", text, "must be a string: " + _EXPRESSION)
     if len(text) > MAX_EXPRESSION_LENGTH:
         raise ParameterError("admittance", text[:60] + "...", f"is {len(text)} characters "
                              f"long; at most {MAX_EXPRESSION_LENGTH} are parsed")
-    if _IMPLICIT is None:                  # "1400 s^2", "2s": a number written before s
-        _IMPLICIT = re.compile(r"(\d|\.)\s*(?=s\b)")
     source = _IMPLICIT.sub(lambda m: m.group(1) + "*", text.replace("^", "**"))
     try:
         tree = ast.parse(source, mode="eval")

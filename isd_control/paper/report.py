@@ -712,6 +712,7 @@ def reproduce(out, *, quick=False, seed=0, progress=False):
     study = compute_study(quick=quick, seed=seed, progress=progress)
     bar = Progress(progress, "reproduce")
     bar.timings = dict(study.timings)
+    bar.t0 -= sum(study.timings.values())            # "elapsed" counts the study's time too
     with bar.section("rendering the report"):
         path = write_report(study, out)
     bar.log(bar.summary())
