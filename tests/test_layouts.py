@@ -122,3 +122,16 @@ def test_clean_rounding_leaves_exact_structure_alone_and_moves_at_most_rtol():
     # roots that are apart by more than rtol stay apart (nothing cancelled)
     n, d, moved = isd.clean_rounding(np.poly([-1.0]), np.poly([-1.001, -3.0]))
     assert len(n) == 2 and len(d) == 3 and moved == 0.0
+
+
+def test_residue_elements_of_float_coefficients_are_dropped_and_real_ones_kept():
+    # issue 38: bound's realization kept a damper of 5e-8 N s/m beside thousands. An element
+    # whose removal moves Y(jω) by less than RESIDUE_RTOL (1e-9) is dropped; one of 0.01
+    # N s/m (1e-5 of Y) is a real element and stays
+    from isd_control.models.synthesis import RESIDUE_RTOL
+    w = np.logspace(-2, 4, 80)
+    for tiny, kept in ((3.4e-7, 3), (0.01, 4)):
+        net = parallel(Spring(22000.0), Damper(tiny), series(Inerter(472.0), Damper(2915.0)))
+        r = isd.realize(net.admittance())
+        assert r.n_elements == kept, r.network
+        np.testing.assert_allclose(_gain(r.network, w), _gain(net, w), rtol=10 * RESIDUE_RTOL)

@@ -47,7 +47,7 @@ def test_a_sound_report_is_sound(report):
     (lambda d: os.remove(d / "line.png"), "line.png: missing"),
     (lambda d: (d / "notes.txt").write_text("mine"), "notes.txt: not listed"),
     (lambda d: os.remove(d / MANIFEST), "no manifest.json"),
-    (lambda d: (d / MANIFEST).write_text("{"), "cannot be read as JSON"),
+    (lambda d: (d / MANIFEST).write_text("{"), "not an isd_control report"),
     (lambda d: (d / MANIFEST).write_text('{"format": "other"}'), "not an isd_control report"),
 ])
 def test_each_kind_of_damage_is_named(report, damage, expected, capsys):

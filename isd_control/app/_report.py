@@ -34,7 +34,7 @@ from .._io import (atomic_write_bytes, atomic_write_text, nearest_existing, pid_
 from ..errors import ParameterError, check_path
 
 __all__ = ["MANIFEST", "REPORT_FORMAT", "REPORT_FORMAT_VERSION", "ReportFolder",
-           "check_report_folder", "replace_problem", "write_report_folder", "plain", "md_table"]
+           "check_report_folder", "replace_problem", "report_files", "write_report_folder", "plain", "md_table"]
 
 #: Name of the manifest file in a report folder.
 MANIFEST = "manifest.json"
@@ -179,6 +179,34 @@ def _some(names, n=4):
     return ", ".join(names[:n]) + (f" and {len(names) - n} more" if len(names) > n else "")
 
 
+def report_files(folder):
+    """The files and SHA-256 checksums the report manifest of `folder` lists, or None where
+    the folder holds no manifest of an isd_control report (unreadable, not JSON, another
+    program's, or a list of files that is not names and checksums).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> report_files(tempfile.mkdtemp()) is None
+    True
+    """
+    try:
+        manifest = json.loads(read_regular(os.path.join(folder, MANIFEST), _MANIFEST_LIMIT))
+    except (OSError, ValueError):
+        return None
+    files = manifest.get("files") if isinstance(manifest, dict) else None
+    legacy = isinstance(manifest, dict) and "format" not in manifest and \
+        str(manifest.get("generator", "")).startswith("isd_control")      # reports of <= 0.3.0
+    ours = isinstance(manifest, dict) and (legacy or (
+        manifest.get("format") == REPORT_FORMAT and
+        manifest.get("format_version") == REPORT_FORMAT_VERSION))
+    if not ours or not isinstance(files, dict) or not all(
+            isinstance(k, str) and os.sep not in k and k not in (".", "..", MANIFEST) and
+            isinstance(v, str) and _HEX64.match(v) for k, v in files.items()):
+        return None
+    return dict(files)
+
+
 def replace_problem(folder):
     """Why an existing folder may not be replaced by a report ('' if it may: empty, or an
     unchanged report of ours).
@@ -195,19 +223,8 @@ def replace_problem(folder):
     if MANIFEST not in entries:
         return (f"is a folder that holds other files ({_some(entries)}) and no report "
                 f"({MANIFEST}); give an empty or new folder")
-    try:
-        manifest = json.loads(read_regular(os.path.join(folder, MANIFEST), _MANIFEST_LIMIT))
-    except (OSError, ValueError):
-        manifest = None
-    files = manifest.get("files") if isinstance(manifest, dict) else None
-    legacy = isinstance(manifest, dict) and "format" not in manifest and \
-        str(manifest.get("generator", "")).startswith("isd_control")      # reports of <= 0.3.0
-    ours = isinstance(manifest, dict) and (legacy or (
-        manifest.get("format") == REPORT_FORMAT and
-        manifest.get("format_version") == REPORT_FORMAT_VERSION))
-    if not ours or not isinstance(files, dict) or not all(
-            isinstance(k, str) and os.sep not in k and k not in (".", "..", MANIFEST) and
-            isinstance(v, str) and _HEX64.match(v) for k, v in files.items()):
+    files = report_files(folder)
+    if files is None:
         return (f"holds a {MANIFEST} that is not an isd_control report's; give an empty or new "
                 "folder")
     foreign = [e for e in entries if e != MANIFEST and e not in files]

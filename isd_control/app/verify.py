@@ -24,7 +24,7 @@ import re
 
 from .._io import read_regular
 from ..errors import ParameterError, ParameterTypeError
-from ._report import MANIFEST, REPORT_FORMAT, REPORT_FORMAT_VERSION
+from ._report import MANIFEST, REPORT_FORMAT, report_files
 
 __all__ = ["ReportCheck", "verify_report", "VERIFY_FILE_LIMIT"]
 
@@ -33,7 +33,6 @@ VERIFY_FILE_LIMIT = 1 << 28
 
 _PNG = b"\x89PNG\r\n\x1a\n"
 _NAN = re.compile(r"(?<![A-Za-z_])nan(?![A-Za-z_])", re.IGNORECASE)
-_HEX64 = re.compile(r"[0-9a-f]{64}\Z")
 
 
 @dataclass(frozen=True)
@@ -105,23 +104,14 @@ def verify_report(folder):
         raise ParameterError("folder", folder, "must name a folder (a non-empty text path)")
     if not os.path.isdir(folder):
         return ReportCheck(folder, (), (f"{folder} is not a folder",))
-    path = os.path.join(folder, MANIFEST)
-    if not os.path.lexists(path):
+    if not os.path.lexists(os.path.join(folder, MANIFEST)):
         return ReportCheck(folder, (), (f"no {MANIFEST}: not a report folder (or one whose "
                                         "writing never finished)",))
-    try:
-        manifest = json.loads(read_regular(path, VERIFY_FILE_LIMIT))
-    except (OSError, ValueError) as err:
-        return ReportCheck(folder, (), (f"{MANIFEST} cannot be read as JSON ({err})",))
-    if not isinstance(manifest, dict) or manifest.get("format") != REPORT_FORMAT or \
-            manifest.get("format_version") != REPORT_FORMAT_VERSION:
-        return ReportCheck(folder, (), (f"{MANIFEST} is not an isd_control report's (format "
-                                        f"{REPORT_FORMAT!r} version {REPORT_FORMAT_VERSION})",))
-    files = manifest.get("files")
-    if not isinstance(files, dict) or not all(
-            isinstance(k, str) and os.sep not in k and k not in (".", "..", MANIFEST)
-            and isinstance(v, str) and _HEX64.match(v) for k, v in files.items()):
-        return ReportCheck(folder, (), (f"{MANIFEST} has no valid list of files and checksums",))
+    files = report_files(folder)
+    if files is None:
+        return ReportCheck(folder, (), (f"{MANIFEST} is not an isd_control report's (unreadable, "
+                                        f"not JSON, not marked {REPORT_FORMAT!r}, or without "
+                                        "a list of files and checksums)",))
     problems, data = [], {}
     for name in sorted(files):
         p = os.path.join(folder, name)

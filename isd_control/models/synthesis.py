@@ -62,11 +62,17 @@ from .positive_real import (COEFFICIENT_RTOL, ROUNDING_RTOL, exact_admittance, i
                             positive_real)
 from .structures import compact_name, enumerate_networks
 
-__all__ = ["Realization", "realize", "REALIZATION_RTOL", "StructureMatch", "simplest_realization",
+__all__ = ["Realization", "realize", "REALIZATION_RTOL", "RESIDUE_RTOL", "StructureMatch",
+           "simplest_realization",
            "MATCH_RANGE", "FORMS"]
 
 #: Relative agreement of a realization's admittance with Y (checked on every result).
 REALIZATION_RTOL = 1e-10
+
+#: A realized element of a python-control system whose removal moves Y(jω) by less than
+#: this, relative, at every frequency is a residue of its float coefficients (or of an
+#: optimizer's value at a bound), and is dropped.
+RESIDUE_RTOL = 1e-9
 
 #: Working precision of the recursion [decimal digits].
 DIGITS = 50
@@ -774,6 +780,19 @@ def realize(Y, values=None, *, form="auto", rtol=None):
                                  f"realize it ({type(err).__name__} in a Bott-Duffin step); "
                                  "give it as exact coefficients, an expression or a Network"
                                  ) from None
+    if floats and net is not None:
+        # float coefficients leave residue elements (a damper of 3e-7 N s/m beside 3000):
+        # each whose removal moves Y(jω) by less than RESIDUE_RTOL at every frequency is
+        # dropped (checked on a grid two decades past Y's poles and zeros either side)
+        w = _grid(num, den)
+        target = np.polyval(num, 1j * w) / np.polyval(den, 1j * w)
+
+        def keeps(n):
+            Yn = n.admittance()
+            got = np.polyval(Yn.num[0][0], 1j * w) / np.polyval(Yn.den[0][0], 1j * w)
+            return bool(np.all(np.abs(got - target) <= RESIDUE_RTOL * np.abs(target)))
+        net = _without_residue(net, keeps)
+        error = _error(net, num, den)
     if floats and not error <= REALIZATION_RTOL:
         raise ParameterError("Y", _shown(Y, test), f"is positive real, but its network's "
                              f"admittance differs from Y by {error:.3g} relative (more than "
@@ -788,6 +807,40 @@ def realize(Y, values=None, *, form="auto", rtol=None):
     else:
         method = "bott-duffin" if builder.bott_duffin else ("ladder" if builder.dual else "foster")
     return Realization(net, _count(net), method, error, test.num, test.den, test.rounding)
+
+
+def _grid(num, den):
+    """Frequencies [rad/s] two decades below and above Y's nonzero poles and zeros."""
+    r = np.abs(np.concatenate([np.roots(num) if len(num) > 1 else [],
+                               np.roots(den) if len(den) > 1 else []]))
+    r = r[r > 0]
+    lo, hi = (r.min(), r.max()) if r.size else (1.0, 1.0)
+    return np.geomspace(lo / 100, hi * 100, 400)
+
+
+def _without_residue(net, keeps):
+    """`net` with every element of a series or parallel connection removed whose removal
+    `keeps` the whole network acceptable (an element in parallel opened, one in series
+    shorted), one at a time, largest savings first; bridges are kept whole."""
+    from .network import Parallel, Series
+
+    def candidates(n, rebuild):
+        if isinstance(n, (Parallel, Series)):
+            join = parallel if isinstance(n, Parallel) else series
+            for i, part in enumerate(n.parts):
+                rest = n.parts[:i] + n.parts[i + 1:]
+                yield rebuild(rest[0] if len(rest) == 1 else join(*rest))
+                yield from candidates(part, lambda q, i=i: rebuild(
+                    join(*(n.parts[:i] + (q,) + n.parts[i + 1:]))))
+
+    changed = True
+    while changed:
+        changed = False
+        for smaller in candidates(net, lambda q: q):
+            if keeps(smaller):
+                net, changed = smaller, True
+                break
+    return net
 
 
 def _mpf_poly(p):
