@@ -678,6 +678,22 @@ _GAP_MEANS = ("the global search's polished J minus the best J of the local star
               "did; the result is the best of all, a best-found value, not a proven optimum")
 
 
+class _SynthesisForms:
+    """The choices of ``realize --form`` (:data:`isd_control.models.synthesis.FORMS`), read
+    when argparse first needs them: building the parser (``--version``, any other command)
+    does not import the synthesis and what it needs."""
+
+    def _forms(self):
+        from .models.synthesis import FORMS
+        return FORMS
+
+    def __iter__(self):
+        return iter(self._forms())
+
+    def __contains__(self, value):
+        return value in self._forms()
+
+
 def _objective(text):
     from .optimization.objective import Goal
     try:
@@ -930,8 +946,7 @@ def build_parser():
                 "positive-real admittance")
     s.add_argument("admittance", help="Y(s) [N s/m] as a rational expression in s, e.g. "
                    "'1000 + 22000/s' or '(s^2 + s + 1)/(s^2 + s + 4)'")
-    from .models.synthesis import FORMS
-    s.add_argument("--form", choices=FORMS, default="auto",
+    s.add_argument("--form", choices=_SynthesisForms(), default="auto", metavar="FORM",
                    help="auto (any positive-real Y: Foster removals, dampers, Bott-Duffin steps "
                         "as bridges of one element fewer), bott-duffin (the same, series-parallel), "
                         "or a canonical form of a Y of springs and inerters, springs and dampers, "
