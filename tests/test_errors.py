@@ -168,3 +168,21 @@ def test_integer_and_float_numpy_scalars_are_numbers():
     ref = isd.h2_rms("passive", {"c": 1000.0}).as_array()
     for c in (1000, np.int64(1000), np.float32(1000.0), np.array(1000.0)):
         np.testing.assert_array_equal(isd.h2_rms("passive", {"c": c}).as_array(), ref)
+
+
+@pytest.mark.parametrize("call, name", [
+    # issue 40's cases that were raw exceptions (IndexError, TypeError, ValueError,
+    # OverflowError) or silent NaN: each now a named error naming the parameter
+    (lambda: isd.h2_rms(isd.HalfCar("passive", "passive"), {"c": np.array([])}), "c"),
+    (lambda: isd.h2_rms(isd.FullCar("passive", "passive"), {"c": []}), "c"),
+    (lambda: isd.h2_rms(isd.HalfCar("passive", "passive"), {"ms": 1000 + 1j}), "ms"),
+    (lambda: isd.h2_rms(isd.HalfCar("passive", "passive"), {"c": [[1000.0, 2.0], [3.0]]}), "c"),
+    (lambda: isd.positive_real(([1e308, 1e308], [1e-308, 1.0])), "Y"),
+    (lambda: isd.nonlinear_monte_carlo("series", duration=1e-4, dt=1e-3, n_replicates=2),
+     "duration"),
+    (lambda: isd.erosion_study(friction="12", monte_carlo=False), "friction"),
+])
+def test_issue_40_inputs_are_named_errors(call, name):
+    with pytest.raises((isd.ParameterError, isd.ParameterTypeError)) as err:
+        call()
+    assert err.value.name == name

@@ -538,6 +538,10 @@ def _floats(p):
     return tuple(float(c) for c in p)
 
 
+def _floats_shown(c):
+    return [float(x) for x in c]
+
+
 def _real_part(num, den, x):
     """Re Y(j√x) for x >= 0 (floats)."""
     s = 1j * np.sqrt(x)
@@ -804,6 +808,13 @@ def positive_real(Y, values=None, *, rtol=None):
         verdict = rq.strictly_hurwitz(rq.add(N, D)) and real_ok
     else:
         verdict = rq.strictly_hurwitz(rq.add(N, D)) and _real_part_ok(P)
-    result = PositiveRealTest(verdict, _floats(N), _floats(D), moved)
+    try:
+        result = PositiveRealTest(verdict, _floats(N), _floats(D), moved)
+    except OverflowError:
+        # decided exactly all the same, but the coprime N/D (D monic) is not representable
+        raise ParameterError("Y", ((_floats_shown(num_f), _floats_shown(den_f))
+                                   if not isinstance(Y, (Network, str)) else Y),
+                             "has coefficients whose ratio exceeds float64's range once the "
+                             "denominator is made monic (beyond 1.8e308): scale s or Y") from None
     result.__dict__["exact"] = (N, D)               # for the explanation, computed on demand
     return result

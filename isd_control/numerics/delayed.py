@@ -19,8 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_flag,
-                      check_mapping, check_memory, check_number, check_positive, check_seed)
+from ..errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_finite,
+                      check_flag, check_mapping, check_memory, check_number, check_positive,
+                      check_seed)
 from ..models.comfort import weighting_coefficients
 from ..models.quarter_car import simo_statespace
 from ..models.vehicle import Output, Vehicle, process_realizations, statespace
@@ -322,6 +323,12 @@ def delayed_h2(car, params=None, road=None, *, method="fast", points=None, weigh
     if weighting is not None:
         check_choice("weighting", weighting, car.weightings)
     params = check_mapping("params", params)
+    # every value a real number or an array of them (a complex body mass, a ragged list: a
+    # named error), and a batch of at least one design
+    params = {k: check_finite(k, v) for k, v in params.items()}
+    for k, v in params.items():
+        if np.size(v) == 0:
+            raise ParameterError(k, v, "is an empty array: a batch needs at least one design")
     outputs = car.outputs
     rows = car.row_outputs                # the model's responses (outputs = rows + combined)
     if any(np.ndim(v) for v in params.values()):

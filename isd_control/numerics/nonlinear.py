@@ -601,6 +601,10 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
     duration = check_number("duration", duration, low=0.0, unit="s")
     dt = check_number("dt", dt, low=0.0, unit="s")
     settle = check_number("settle", settle, low=0.0, low_open=False, unit="s")
+    if int(round(duration / dt)) < 1:
+        # one recorded sample: no spread, no exceedance rate (they would be NaN)
+        raise ParameterError("duration", duration, f"must be at least one step dt = {dt:g} s "
+                             "(a record of one sample has no statistics)")
     shape = np.broadcast_shapes(*(np.shape(v) for v in params.values())) if params else ()
     if len(shape) > 1:
         raise ParameterError("params", {k: np.shape(v) for k, v in params.items()},
