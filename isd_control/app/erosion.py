@@ -129,7 +129,7 @@ def erosion_study(params=None, road=None, *, layout="series", friction=None, cou
     params = dict(check_mapping("params", params))
     bar = Progress(progress, "erosion")
     monte_carlo = check_flag("monte_carlo", monte_carlo)     # ("no" is not a yes)
-    workers = None if workers is None else resolve_workers(workers)
+    workers = resolve_workers(workers)                       # (None: the CPUs we may use)
     seed = check_seed("seed", seed)
     n_replicates = check_count("n_replicates", n_replicates, 2)
     ranges = {}
@@ -191,7 +191,7 @@ def _simulations(tasks, workers, done=None):
     of this process is shared, a thread of it included; the pool is shut down, its
     processes ended, before this returns, whatever happens). ``done(i)`` is told of each
     result as it is collected."""
-    n = min(resolve_workers(workers), len(tasks))
+    n = min(workers, len(tasks))                   # (workers: a count, checked by the caller)
     results = []
     if n <= 1:
         for i, task in enumerate(tasks):

@@ -377,13 +377,13 @@ class FullCar(StrutVehicle):
                            else SEAT_DEFAULTS[key])
             if scalar and np.ndim(v) != 0:
                 raise ParameterTypeError(key, v, "must be a scalar (one design)")
-            v = float(v) if np.ndim(v) == 0 and not isinstance(v, (bool, str)) else v
             if key in ("seat_x", "seat_y"):
-                body[key] = check_finite(key, v)
+                v = check_finite(key, v)           # (named: a complex, a string, a bool)
             elif key in _MAY_BE_ZERO + ("seat_c",):
-                body[key] = check_nonnegative(key, v, units[key])
+                v = check_nonnegative(key, v, units[key])
             else:
-                body[key] = check_positive(key, v, units.get(key, ""))
+                v = check_positive(key, v, units.get(key, ""))
+            body[key] = float(v) if np.ndim(v) == 0 else v
         if self.seat:
             x, y = body["seat_x"], body["seat_y"]
             if np.any((x < -body["lr"]) | (x > body["lf"])):

@@ -316,7 +316,7 @@ class HalfCar(StrutVehicle):
                     raise ParameterTypeError(key, v, "must be a scalar (one design)")
                 body[key] = check_positive(key, v)
                 continue
-            body[key] = check_positive(key, float(v) if not isinstance(v, (bool, str)) else v)
+            body[key] = float(check_positive(key, v))     # (named: a complex, a string, a bool)
         front, rear = self.strut_values(params, scalar)
         return body, front, rear
 

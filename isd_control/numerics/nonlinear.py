@@ -50,7 +50,7 @@ import math
 import numpy as np
 
 from ..errors import (ParameterError, ParameterTypeError, check_count, check_finite,
-                      check_mapping, check_number, check_positive, check_seed)
+                      check_mapping, check_number, check_seed)
 from ..models.layouts import as_car
 from ..models.network import Inerter
 from ..models.road import RoadModel
@@ -795,7 +795,7 @@ def linearized_friction(params=None, device=None, road=None, *, layout="series",
     from .h2 import h2_rms
     from .loads import strut_loads
     device = Device() if device is None else device
-    check_positive("tol", tol)
+    tol = check_number("tol", tol, low=0.0)            # (a scalar: [] is no tolerance)
     max_iterations = check_count("max_iterations", max_iterations, 1)
     params = check_mapping("params", params)
     car = as_car(layout)
@@ -922,7 +922,7 @@ def linearized_backlash(params=None, device=None, road=None, *, layout="series",
         raise ParameterError("device", device, "the linearization here is of the backlash "
                              "across a finite coupling alone (no friction, stops, clutch or "
                              "asymmetry)")
-    check_positive("tol", tol)
+    tol = check_number("tol", tol, low=0.0)            # (a scalar: [] is no tolerance)
     max_iterations = check_count("max_iterations", max_iterations, 1)
     kc, h = device.coupling, 0.5 * device.backlash
 
