@@ -14,7 +14,7 @@ import pytest
 
 import isd_control as isd
 import isd_control.app.store as store_mod
-from isd_control.app.store import ChunkStore, StoreWarning
+from isd_control.app.store import StoreWarning
 
 E = np.linspace(0.0, 0.1, 40)
 P = np.linspace(0.005, 0.03, 30)
