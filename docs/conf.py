@@ -16,6 +16,7 @@ public class its entry there.
 import os
 import shutil
 import sys
+import warnings
 
 import isd_control
 import isd_control.paper
@@ -120,8 +121,14 @@ def _api_pages():
     # autosummary writes api/generated/ afresh: a page of a name no longer listed would stay
     shutil.rmtree(os.path.join(HERE, "api", "generated"), ignore_errors=True)
     groups = {key: [] for key, _ in LAYERS}
+    deprecated = []
     for name in isd_control.__all__:
-        obj = getattr(isd_control, name)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", DeprecationWarning)
+            obj = getattr(isd_control, name)
+        if caught or (getattr(obj, "__doc__", None) or "").startswith("Deprecated"):
+            deprecated.append(name)                 # an alias kept one release: listed apart
+            continue
         layer = _layer_of(obj) if callable(obj) else ""
         groups.setdefault(layer, []).append(name)
     lines = ["API reference", "=============", "",
@@ -137,6 +144,13 @@ def _api_pages():
         lines += [title, "-" * len(title), "", ".. autosummary::", "   :toctree: generated/",
                   ""]
         lines += [f"   {n}" for n in names] + [""]
+    if deprecated:
+        title = "Deprecated aliases (kept one release)"
+        lines += [title, "-" * len(title), "",
+                  ":func:`h2_rms`, :func:`frequency_response` and :func:`monte_carlo_rms` take every",
+                  "vehicle; these names warn (``DeprecationWarning``) and give the same numbers.", "",
+                  ".. autosummary::", "   :toctree: generated/", ""]
+        lines += [f"   {n}" for n in deprecated] + [""]
     title = "The paper's study: isd_control.paper"
     lines += [title, "-" * len(title), "", ".. module:: isd_control.paper", "",
               ".. autosummary::", "   :toctree: generated/", ""]

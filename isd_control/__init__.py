@@ -17,8 +17,8 @@ Examples
 
 import importlib
 
-from ._version import __version__
-from .errors import ParameterError, ParameterTypeError
+from ._version import __version__ as __version__
+from .errors import AccuracyError, AccuracyWarning, IsdError, ParameterError, ParameterTypeError, UnsupportedError
 
 #: Where each public name lives: imported on first use (PEP 562), so that ``import
 #: isd_control`` (and every command line) loads only what it uses; the modules themselves
@@ -36,9 +36,9 @@ _MODULES = {
     '.models.positive_real': ('COEFFICIENT_RTOL', 'ROUNDING_RTOL', 'PositiveRealTest', 'clean_rounding', 'positive_real'),
     '.models.synthesis': ('Realization', 'StructureMatch', 'realize', 'simplest_realization'),
     '.numerics.h2': ('h2_rms', 'h2_variance_polynomial', 'h2_variance_statespace'),
-    '.numerics.delayed': ('HalfCarMonteCarlo', 'half_car_frequency_response', 'half_car_h2', 'half_car_monte_carlo'),
+    '.numerics.delayed': ('VehicleMonteCarlo', 'half_car_h2', 'half_car_monte_carlo'),
     '.numerics.loads': ('ElementLoad', 'ElementSpectra', 'InerterLoad', 'StrutLoads', 'element_spectra', 'strut_loads'),
-    '.numerics.frequency': ('GAIN_UNITS', 'FrequencyResponse', 'Peak', 'PeakPair', 'frequency_peaks', 'frequency_response', 'natural_frequencies'),
+    '.numerics.frequency': ('GAIN_UNITS', 'FrequencyResponse', 'half_car_frequency_response', 'Peak', 'PeakPair', 'frequency_peaks', 'frequency_response', 'natural_frequencies'),
     '.numerics.streaming': ('Simulation',),
     '.numerics.workers': ('get_workers', 'set_workers'),
     '.numerics.timedomain': ('MonteCarloRMS', 'monte_carlo_rms', 'road_response', 'simulate'),
@@ -61,10 +61,18 @@ _MODULES = {
     '.app.explore': ('Explorer', 'explore'),
 }
 _WHERE = {name: module for module, names in _MODULES.items() for name in names}
+#: Names kept one release as deprecated aliases: old name -> (module, new name); each use
+#: warns (a DeprecationWarning attributed to the caller).
+_DEPRECATED = {"HalfCarMonteCarlo": (".numerics.delayed", "VehicleMonteCarlo")}
 _SUBPACKAGES = ("models", "numerics", "optimization", "app", "paper")
 
 
 def __getattr__(name):
+    if name in _DEPRECATED:
+        module, new = _DEPRECATED[name]
+        import warnings
+        warnings.warn(f"isd_control.{name} is deprecated: {new}", DeprecationWarning, stacklevel=2)
+        return getattr(importlib.import_module(module, __name__), new)
     module = _WHERE.get(name)
     if module is None and name in _SUBPACKAGES:
         # a layer reached as an attribute (isd.numerics.pipeline): it and its modules, as
@@ -85,7 +93,8 @@ def __dir__():
 
 
 __all__ = [
-    "ParameterError", "ParameterTypeError",
+    "IsdError", "ParameterError", "ParameterTypeError", "UnsupportedError", "AccuracyError",
+    "AccuracyWarning",
     "Network", "Spring", "Damper", "Inerter", "Series", "Parallel", "Bridge", "series", "parallel",
     "bridge",
     "positive_real", "PositiveRealTest", "clean_rounding", "ROUNDING_RTOL", "COEFFICIENT_RTOL",
@@ -102,7 +111,7 @@ __all__ = [
     "RMSResult", "h2_rms", "h2_variance_polynomial", "h2_variance_statespace",
     "HalfCar", "HalfCarRMS", "HALF_CAR_OUTPUTS", "HALF_CAR_DEFAULTS", "half_car_h2",
     "FullCar", "FullCarRMS", "FULL_CAR_OUTPUTS", "FULL_CAR_DEFAULTS", "SEAT_DEFAULTS", "SEAT_FACTORS",
-    "half_car_frequency_response", "half_car_monte_carlo", "HalfCarMonteCarlo",
+    "half_car_frequency_response", "half_car_monte_carlo", "HalfCarMonteCarlo", "VehicleMonteCarlo",
     "WEIGHTINGS", "weighting_filter", "weighting_coefficients", "COMFORT_BANDS",
     "comfort_reaction", "VibrationDose", "vibration_dose", "RecordComfort", "record_comfort",
     "ElementLoad", "InerterLoad", "StrutLoads", "strut_loads", "ElementSpectra",

@@ -212,14 +212,22 @@ def _cmd_rms(args):
     from .models.quarter_car import OUTPUT_UNITS
     from .numerics.h2 import h2_rms
     if args.vehicle != "quarter":
-        if args.weighting is not None:
-            raise ParameterError("--weighting", args.weighting, "applies to the quarter car; "
-                                 "for the half car use 'halfcar ... --weighting iso'")
-        args.front = args.rear = args.layout
-        args.weighting = "none"                      # the half car's option, not given here
+        # one command for every vehicle: the layout on every strut, or --rear on the rear axle
+        args.front, args.rear = args.layout, args.rear or args.layout
+        if args.vehicle == "half":
+            for option, value in (("--seat", args.seat), ("--coherence", args.coherence)):
+                if value is not None:
+                    raise ParameterError(option, value, "is the full car's (--vehicle full)")
         return (_cmd_halfcar if args.vehicle == "half" else _cmd_fullcar)(args)
+    for option, value in (("--rear", args.rear), ("--seat", args.seat),
+                          ("--coherence", args.coherence)):
+        if value is not None:
+            raise ParameterError(option, value, "is the half or full car's (--vehicle half or "
+                                 "full); the quarter car has one strut and one track")
+    weighting = "Wk" if args.weighting == "iso" else args.weighting
     r = h2_rms(args.layout, _parse_set(args.set), _road(args), method=args.method,
-               weighting=args.weighting)
+               weighting=weighting)
+    args.weighting = weighting
     d = _labelled(r.as_dict(), args.weighting)
     if args.json:
         print(to_json({"weighting": args.weighting, **d}))
@@ -258,11 +266,33 @@ def _coord(x):
     return x if isinstance(x, str) else float(f"{float(x):.12g}")
 
 
+def _deprecated_command(args, vehicle):
+    """The note a deprecated vehicle command prints (on stderr) before it runs as ``rms``."""
+    print(f"note: 'isd-control {vehicle}car' is deprecated; the same is 'isd-control rms "
+          f"{args.front} --rear {args.rear} --vehicle {vehicle}'", file=sys.stderr)
+
+
+def _vehicle_weighting(args):
+    """The half and full car's --weighting: None or "iso" (the quarter car's filter names are
+    refused by the library, naming what the vehicle takes)."""
+    return None if args.weighting in (None, "none") else args.weighting
+
+
+def _cmd_halfcar_alias(args):
+    _deprecated_command(args, "half")
+    return _cmd_halfcar(args)
+
+
+def _cmd_fullcar_alias(args):
+    _deprecated_command(args, "full")
+    return _cmd_fullcar(args)
+
+
 def _cmd_halfcar(args):
     from .models.halfcar import HALF_CAR_UNITS, HalfCar
     from .numerics.h2 import h2_rms
     car = HalfCar(args.front, args.rear)
-    weighting = {"none": None, "iso": "iso"}[args.weighting]
+    weighting = _vehicle_weighting(args)
     r = h2_rms(car, _parse_set(args.set), _road(args), method=args.method, weighting=weighting)
     d = r.as_dict()
     if args.json:
@@ -280,10 +310,11 @@ def _cmd_fullcar(args):
     from .models.fullcar import FULL_CAR_UNITS, FullCar
     from .models.road import TwoTrackRoad
     from .numerics.h2 import h2_rms
-    seat = getattr(args, "seat", "none")
-    car = FullCar(args.front, args.rear, seat=None if seat == "none" else seat)
-    road = TwoTrackRoad(_road(args), getattr(args, "coherence", "isotropic"))
-    weighting = {"none": None, "iso": "iso"}[args.weighting]
+    seat = getattr(args, "seat", None)
+    car = FullCar(args.front, args.rear, seat=None if seat in (None, "none") else seat)
+    coherence = getattr(args, "coherence", None)
+    road = TwoTrackRoad(_road(args), "isotropic" if coherence is None else coherence)
+    weighting = _vehicle_weighting(args)
     r = h2_rms(car, _parse_set(args.set), road, method=args.method, weighting=weighting)
     d = r.as_dict()
     if args.json:
@@ -781,17 +812,29 @@ def build_parser():
                 "NaN (exit 0: sound, 1: a problem named)")
     s.add_argument("folder", help="the report folder (of reproduce or atlas)")
     _add_json(s)
-    s = command("rms", _cmd_rms, "RMS body acceleration, working space, tire load of one design")
+    s = command("rms", _cmd_rms, "RMS responses of one design on any vehicle: the quarter car's "
+                "body acceleration, working space, tire load; the half and full car's every output")
     _add_design(s)
     _add_road(s)
     _add_method(s)
-    _add_weighting(s)
+    s.add_argument("--weighting", choices=("iso", "Wk", "Wd", "We"), default=None,
+                   help="ISO 2631-1 weighting: iso on every vehicle (each acceleration by its "
+                        "axis: vertical Wk, pitch and roll We); the quarter car's body "
+                        "acceleration also by a filter's name, reported as a_w")
     s.add_argument("--vehicle", choices=("quarter", "half", "full"), default="quarter",
-                   help="quarter car (default), or the layout on both axles of the half car or "
-                        "at all four corners of the full car (isotropic two-track road)")
+                   help="quarter car (default), or the half car (the layout on both axles) or "
+                        "the full car (at all four corners; a two-track road)")
+    s.add_argument("--rear", default=None, metavar="LAYOUT",
+                   help="the half or full car's rear strut layout (default the layout)")
+    s.add_argument("--coherence", type=_coherence, default=None,
+                   help="the full car's left-right coherence of the tracks: isotropic "
+                        "(default), coherent, independent, or a corner wavenumber [rad/m]")
+    s.add_argument("--seat", choices=("none", "rigid", "suspended"), default=None,
+                   help="the full car's seat at seat_x, seat_y (--set; suspended: seat_m, "
+                        "seat_k, seat_c): its acceleration and the vibration total value a_v")
     _add_json(s)
-    s = command("halfcar", _cmd_halfcar, "RMS heave, pitch, body points, working spaces and tire "
-                "loads of a half car (the rear road the front one, delayed)")
+    s = command("halfcar", _cmd_halfcar_alias, "deprecated: 'rms FRONT --rear REAR --vehicle "
+                "half' (RMS of a half car, the rear road the front one delayed)")
     s.add_argument("front", help="front strut layout: passive, series, parallel")
     s.add_argument("rear", help="rear strut layout")
     s.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE",
@@ -803,8 +846,8 @@ def build_parser():
     s.add_argument("--weighting", choices=("none", "iso"), default="none",
                    help="iso: heave and body points Wk-, pitch We-weighted (ISO 2631-1)")
     _add_json(s)
-    s = command("fullcar", _cmd_fullcar, "RMS heave, pitch, roll, corners, working spaces and "
-                "tire loads of a full car on a two-track road (the rear wheels delayed)")
+    s = command("fullcar", _cmd_fullcar_alias, "deprecated: 'rms FRONT --rear REAR --vehicle "
+                "full' (RMS of a full car on a two-track road, the rear wheels delayed)")
     s.add_argument("front", help="front strut layout: passive, series, parallel")
     s.add_argument("rear", help="rear strut layout")
     s.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE",

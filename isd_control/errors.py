@@ -1,6 +1,22 @@
-"""Exceptions raised for bad input: they name the parameter, its value and what is allowed."""
+"""The package's exceptions and warnings, by kind, and the checks every public keyword goes through.
 
-__all__ = ["ParameterError", "ParameterTypeError", "AccuracyWarning", "check_positive", "check_nonnegative",
+Three kinds of failure, each a class a caller can catch on its own:
+
+* the user's value: :class:`ParameterError` (a ``ValueError``) and
+  :class:`ParameterTypeError` (a ``TypeError``) name the parameter, its value and what is
+  allowed;
+* a combination the toolbox does not offer (a method or option a vehicle does not have):
+  :class:`UnsupportedError`, a :class:`ParameterError` (the user chose it);
+* a numerical refusal (no route could vouch for a number): :class:`AccuracyError`, an
+  ``ArithmeticError`` and *not* a ``ValueError``, so catching one's own mistakes never
+  hides it.
+
+All derive from :class:`IsdError`. Where a route can answer less accurately than asked,
+it warns with :class:`AccuracyWarning` instead.
+"""
+
+__all__ = ["IsdError", "ParameterError", "ParameterTypeError", "UnsupportedError", "AccuracyError",
+           "AccuracyWarning", "check_positive", "check_nonnegative",
            "check_finite", "check_count", "check_seed", "check_choice", "check_path", "check_flag",
            "check_mapping", "check_number",
            "check_memory", "MAX_IN_MEMORY_BYTES"]
@@ -13,7 +29,26 @@ import os
 import numpy as np
 
 
-class ParameterError(ValueError):
+class IsdError(Exception):
+    """The base of every exception the toolbox raises on purpose.
+
+    Parameters
+    ----------
+    message : str
+        What failed and why.
+
+    Examples
+    --------
+    >>> all(issubclass(e, IsdError) for e in (ParameterError, ParameterTypeError,
+    ...                                        UnsupportedError, AccuracyError))
+    True
+    """
+
+    def __init__(self, message):
+        super().__init__(message)
+
+
+class ParameterError(IsdError, ValueError):
     """A parameter has a value outside what the model allows.
 
     Attributes
@@ -40,7 +75,7 @@ class ParameterError(ValueError):
         super().__init__(f"parameter {name!r} = {_show(value)}: {allowed}")
 
 
-class ParameterTypeError(TypeError):
+class ParameterTypeError(IsdError, TypeError):
     """A parameter has the wrong type (for example a string where a number is needed).
 
     Attributes
@@ -67,14 +102,71 @@ class ParameterTypeError(TypeError):
         super().__init__(f"parameter {name!r} = {_show(value)}: {allowed}")
 
 
+class UnsupportedError(ParameterError):
+    """A combination the toolbox does not offer: a method, weighting or option that the
+    vehicle or strut given does not have. A :class:`ParameterError` (the parameter, its
+    value and what is allowed for this vehicle).
+
+    Parameters
+    ----------
+    name : str
+        The option's name.
+    value : object
+        The value given.
+    allowed : str
+        What this vehicle or strut takes.
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> try:
+    ...     isd.h2_rms(isd.HalfCar("passive", "passive"), method="exact")
+    ... except isd.UnsupportedError as err:
+    ...     print(err.name)
+    method
+    """
+
+
+class AccuracyError(IsdError, ArithmeticError):
+    """No route could vouch for a number: float64 and the wider routes disagree or fail.
+    An ``ArithmeticError``, not a ``ValueError``: a caller catching its own bad values does
+    not catch this.
+
+    Parameters
+    ----------
+    quantity : str
+        What could not be computed.
+    reason : str
+        Why.
+
+    Examples
+    --------
+    >>> issubclass(AccuracyError, ValueError)
+    False
+    """
+
+    def __init__(self, quantity, reason):
+        self.quantity, self.reason = quantity, reason
+        super().__init__(f"{quantity}: {reason}")
+
+
 class AccuracyWarning(UserWarning):
-    """A computation route was not accurate for a design, and a more accurate route was used.
+    """A computation route was not accurate for a design, and a more accurate route was used
+    (or none could vouch for the value returned: the message says which).
+
+    Parameters
+    ----------
+    message : str
+        The design, the route and how far the value may be off.
 
     Examples
     --------
     >>> issubclass(AccuracyWarning, UserWarning)
     True
     """
+
+    def __init__(self, message):
+        super().__init__(message)
 
 
 def _show(value):

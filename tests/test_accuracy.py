@@ -285,3 +285,74 @@ def test_inf_and_finite_agree_with_the_exact_route_within_three_decades(name):
         warnings.simplefilter("ignore", AccuracyWarning)
         got = isd.h2_rms(car, P).as_array()
     assert rel_err(got, exact(car, P)) < 1e-11             # and no inf/finite mix-up (rel_err)
+
+
+# ---- one accuracy rule for every vehicle (issue 39, item 3) ----------------------------------
+# Struts of 1e10 N/m (the wheels locked to the body) make every vehicle ill-conditioned in
+# float64. On coherent tracks with the pitch inertia that decouples the axles
+# (iy = ms lf lr), each corner of the half and full car is a quarter car of body mass
+# ms lr / (lf + lr) (half car) or half that (full car): the quarter car's 60-digit route is an
+# independent reference for the front corner.
+
+def _stiff_cases():
+    hd, fd = isd.HALF_CAR_DEFAULTS, isd.FULL_CAR_DEFAULTS
+    half = (isd.HalfCar("passive", "passive"), {"k": 1e10, "iy": hd["ms"] * hd["lf"] * hd["lr"]},
+            isd.RoadModel(v=20.0), "front_",
+            {"k": 1e10, "ms": hd["ms"] * hd["lr"] / (hd["lf"] + hd["lr"]), "mu": hd["muf"],
+             "kt": hd["ktf"]})
+    full = (isd.FullCar("passive", "passive"), {"k": 1e10, "iy": fd["ms"] * fd["lf"] * fd["lr"]},
+            isd.TwoTrackRoad(isd.RoadModel(v=20.0), "coherent"), "fl_",
+            {"k": 1e10, "ms": fd["ms"] * fd["lr"] / (2 * (fd["lf"] + fd["lr"]))})
+    return {"half": half, "full": full}
+
+
+@pytest.mark.parametrize("vehicle", ["quarter", "half", "full"])
+def test_an_ill_conditioned_design_is_recomputed_not_refused_nor_wrong_on_every_vehicle(vehicle):
+    road = isd.RoadModel(v=20.0)
+    if vehicle == "quarter":
+        quarter = {"k": 1e10}
+        car, params, road_v, prefix = "passive", quarter, road, ""
+    else:
+        car, params, road_v, prefix, quarter = _stiff_cases()[vehicle]
+    ref = isd.h2_rms("passive", quarter, road, method="exact")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", AccuracyWarning)    # vouched: no warning either
+        one = isd.h2_rms(car, params, road_v)
+        # the same design inside a batch beside an ordinary one: never a raise, each value
+        # its own design's
+        batch = isd.h2_rms(car, {**params, "k": [1e10, 2e4]}, road_v)
+    for out in ("body_acceleration", "suspension_working_space", "dynamic_tire_load"):
+        got = getattr(one, prefix + out)
+        # the realization's entries (k/mu ~ 2e8 beside 1) are the floats given: their rounding
+        # moves the variance by up to 1.5e-7 here (measured on both vehicles), float64 on the
+        # unbalanced route by 8e-4 (what the rule catches)
+        assert got == pytest.approx(getattr(ref, out), rel=1e-6), out
+        assert np.ravel(getattr(batch, prefix + out))[0] == pytest.approx(got, rel=1e-9), out
+    ordinary = isd.h2_rms(car, {**params, "k": 2e4}, road_v).as_array()
+    np.testing.assert_allclose(batch.as_array()[1], ordinary, rtol=1e-9)
+
+
+def test_a_realization_no_route_can_vouch_for_is_the_float_value_with_a_warning(monkeypatch):
+    # the high-precision route fails (a defective state matrix has no eigenbasis): the value
+    # of float64 is returned, finite, with an AccuracyWarning naming the output
+    import isd_control.numerics.exact as exact_module
+
+    def defective(*args, **kwargs):
+        raise ZeroDivisionError("matrix is numerically singular")
+
+    monkeypatch.setattr(exact_module, "statespace_variances_exact", defective)
+    car, params, road, _, _ = _stiff_cases()["full"]
+    with pytest.warns(AccuracyWarning, match="cancel by a factor"):
+        got = isd.h2_rms(car, params, road).as_array()
+    assert np.all(np.isfinite(got)) and np.all(got >= 0)
+
+
+def test_the_high_precision_realization_route_against_a_closed_form():
+    # x' = -a x + w, y = x and y(t - τ) added: Var = (1 + 1 + 2 e^{-a τ}) / (2 a)
+    from isd_control.numerics.exact import statespace_variances_exact
+    a, tau = 3.0, 0.4
+    A, B, C = np.array([[-a]]), np.array([[1.0]]), np.array([[1.0]])
+    got = statespace_variances_exact(A, B, [C, C], [0.0, tau])[0]
+    assert got == pytest.approx((2 + 2 * np.exp(-a * tau)) / (2 * a), rel=1e-14)
+    # an unstable realization is unbounded
+    assert statespace_variances_exact(-A, B, [C], [0.0])[0] == np.inf

@@ -235,7 +235,15 @@ def test_progress_in_a_log_has_no_carriage_returns(run):
 def test_every_subcommand_has_an_example_in_the_readme():
     from pathlib import Path
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    import argparse
+    from isd_control.cli import build_parser
+    (sub,) = [a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction)]
+    helps = {a.dest: a.help for a in sub._choices_actions}
     for cmd in _subcommands():
+        if helps[cmd].startswith("deprecated:"):
+            # kept one release; the README shows what replaces it
+            assert f"isd-control {cmd} " not in readme, cmd
+            continue
         assert f"isd-control {cmd} " in readme, cmd
 
 
@@ -255,21 +263,21 @@ def test_rms_exact_method_and_the_weighted_output_is_labelled_a_w(run):
     assert text.startswith("a_w (ISO 2631-1 Wk-weighted body acceleration)")
 
 
-def test_halfcar_subcommand_equals_the_exact_route(run):
-    data = json.loads(run("halfcar", "series", "passive", "--set", "front_c=1200", "--json",
+def test_rms_of_the_half_car_equals_the_exact_route(run):
+    data = json.loads(run("rms", "series", "--vehicle", "half", "--rear", "passive", "--set", "front_c=1200", "--json",
                           check=True).stdout)
     # the CLI's default (scipy's Lyapunov solver) against control.lyap (slycot)
     ref = isd.h2_rms(isd.HalfCar("series", "passive"), {"front_c": 1200.0}, method="control")
     for k, v in ref.as_dict().items():
         assert data[k] == pytest.approx(v, rel=1e-9), k
     assert data["delay_s"] == pytest.approx((1.2 + 1.4) / 20.0)     # (lf + lr) / v, defaults
-    text = run("halfcar", "series", "series", "--weighting", "iso", check=True).stdout
+    text = run("rms", "series", "--vehicle", "half", "--rear", "series", "--weighting", "iso", check=True).stdout
     assert "pitch_acceleration" in text and "rad/s^2" in text and "We" in text
 
 
-def test_fullcar_subcommand_and_rms_vehicle(run):
+def test_rms_of_the_full_car(run):
     # the CLI against the API through control.lyap (a second Lyapunov solver)
-    data = json.loads(run("fullcar", "series", "passive", "--set", "karf=15000", "fl_c=1200",
+    data = json.loads(run("rms", "series", "--vehicle", "full", "--rear", "passive", "--set", "karf=15000", "fl_c=1200",
                           "--coherence", "0.8", "--json", check=True).stdout)
     road = isd.TwoTrackRoad(isd.RoadModel(), 0.8)
     ref = isd.h2_rms(isd.FullCar("series", "passive"), {"karf": 15000.0, "fl_c": 1200.0}, road,
@@ -278,7 +286,7 @@ def test_fullcar_subcommand_and_rms_vehicle(run):
         assert data[k] == pytest.approx(v, rel=1e-8), k
     text = run("rms", "series", "--vehicle", "full", check=True).stdout
     assert "roll_acceleration" in text and "isotropic" in text
-    iso = json.loads(run("fullcar", "series", "series", "--weighting", "iso", "--json",
+    iso = json.loads(run("rms", "series", "--vehicle", "full", "--rear", "series", "--weighting", "iso", "--json",
                          check=True).stdout)
     ref = isd.h2_rms(isd.FullCar("series", "series"), weighting="iso", method="control")
     assert iso["weighting"] == "iso" and iso["roll_acceleration"] == pytest.approx(
@@ -286,18 +294,31 @@ def test_fullcar_subcommand_and_rms_vehicle(run):
     half = run("rms", "parallel", "--vehicle", "half", check=True).stdout
     assert half.startswith("half car, front parallel, rear parallel")
     # the seat: a_v from the seat, roll and pitch by ISO 2631-1's factors (0.63, 0.40 m/rad)
-    seat = json.loads(run("fullcar", "series", "series", "--seat", "suspended", "--weighting",
+    seat = json.loads(run("rms", "series", "--vehicle", "full", "--rear", "series", "--seat", "suspended", "--weighting",
                           "iso", "--set", "seat_c=800", "--json", check=True).stdout)
     assert seat["seat"] == "suspended" and seat["seat_vibration_total"] == pytest.approx(np.sqrt(
         seat["seat_acceleration"] ** 2 + (0.63 * seat["roll_acceleration"]) ** 2
         + (0.40 * seat["pitch_acceleration"]) ** 2), rel=1e-12)
-    for argv, words in ((["fullcar", "series", "series", "--set", "c=1", "fl_c=2"], "fl_c"),
-                        (["fullcar", "series", "series", "--seat", "rigid", "--set", "seat_y=2"],
+    for argv, words in ((["rms", "series", "--vehicle", "full", "--rear", "series", "--set", "c=1", "fl_c=2"], "fl_c"),
+                        (["rms", "series", "--vehicle", "full", "--rear", "series", "--seat", "rigid", "--set", "seat_y=2"],
                          "seat_y"),
-                        (["fullcar", "series", "series", "--coherence", "partial"], "--coherence"),
-                        (["rms", "series", "--vehicle", "full", "--weighting", "Wk"], "--weighting")):
+                        (["rms", "series", "--vehicle", "full", "--rear", "series", "--coherence", "partial"], "--coherence"),
+                        (["rms", "series", "--vehicle", "full", "--weighting", "Wk"], "--weighting"),
+                        (["rms", "series", "--vehicle", "half", "--seat", "rigid"], "--seat"),
+                        (["rms", "series", "--rear", "passive"], "--rear"),
+                        (["rms", "series", "--vehicle", "half", "--method", "exact"], "--method")):
         r = run(*argv)
         assert r.returncode == 2 and words in r.stderr and "Traceback" not in r.stderr
+
+
+def test_the_deprecated_vehicle_commands_say_so_and_give_the_same_numbers(run):
+    for old, vehicle in (("halfcar", "half"), ("fullcar", "full")):
+        was = run(old, "series", "passive", "--set", "front_c=1200", "--json", check=True)
+        now = run("rms", "series", "--vehicle", vehicle, "--rear", "passive", "--set",
+                  "front_c=1200", "--json", check=True)
+        assert json.loads(was.stdout) == json.loads(now.stdout)
+        assert f"'isd-control {old}' is deprecated" in was.stderr
+        assert f"rms series --rear passive --vehicle {vehicle}" in was.stderr
 
 
 def test_mc_subcommand_reports_consistent_z_scores(run):

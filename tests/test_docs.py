@@ -13,8 +13,12 @@ import isd_control.paper as paper
 
 
 def _public(mod):
-    return [(f"{mod.__name__}.{n}", getattr(mod, n)) for n in mod.__all__
-            if inspect.isfunction(getattr(mod, n)) or inspect.isclass(getattr(mod, n))]
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)      # the deprecated aliases too
+        objs = [(n, getattr(mod, n)) for n in mod.__all__]
+    return [(f"{mod.__name__}.{n}", obj) for n, obj in objs
+            if inspect.isfunction(obj) or inspect.isclass(obj)]
 
 
 PUBLIC = _public(isd) + _public(paper)

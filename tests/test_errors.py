@@ -83,7 +83,7 @@ def _b():
     # flags are booleans: "no" was taken as True
     (lambda: isd.frequency_response("passive", hz="no"), "hz", isd.ParameterTypeError),
     (lambda: isd.frequency_response("passive", hz=1), "hz", isd.ParameterTypeError),
-    (lambda: isd.half_car_frequency_response(isd.HalfCar("passive", "passive"), hz="yes"), "hz",
+    (lambda: isd.frequency_response(isd.HalfCar("passive", "passive"), hz="yes"), "hz",
      isd.ParameterTypeError),
     (lambda: variance_exact(isd.as_car("passive"), isd.as_car("passive").resolve(),
                             cancel="no"), "cancel", isd.ParameterTypeError),

@@ -4,6 +4,8 @@ whole car's force and moment balance, named errors."""
 
 import dataclasses
 
+import warnings
+
 import numpy as np
 import pytest
 from scipy.integrate import quad
@@ -266,12 +268,12 @@ def test_monte_carlo_z_scores_against_the_exact_value():
     # the two road processes simulated exactly (Van Loan, the rear rows a delay behind),
     # each by its own child generator; their mean squares add. 15 correlated outputs: the
     # half car's bound of 4.5 on |z|
-    from isd_control import half_car_monte_carlo
+    from isd_control.numerics.delayed import delayed_monte_carlo
     car = FullCar("series", "parallel", seat="suspended")
     params = {"karf": 15000.0}
     road = TwoTrackRoad(isd.RoadModel(v=20.0))
     ref = isd.h2_rms(car, params, road)
-    mc = half_car_monte_carlo(car, params, road, duration=40.0, seed=3, n_replicates=8)
+    mc = delayed_monte_carlo(car, params, road, duration=40.0, seed=3, n_replicates=8)
     z = np.array(list(mc.z_scores(ref).values()))
     assert np.all(np.abs(z) < 4.5), z
     assert mc.rms.roll_acceleration > 0 and len(z) == len(FULL_CAR_OUTPUTS) + 2
@@ -348,7 +350,7 @@ def test_a_stiff_seat_suspension_approaches_the_rigid_seat_with_its_mass_on_the_
 
 
 @pytest.mark.filterwarnings("ignore:Input \"a\" has an eigenvalue pair")
-def test_stiff_elements_balanced_or_refused_never_silently_wrong():
+def test_stiff_elements_balanced_or_recomputed_never_silently_wrong():
     # a seat of 1e9 N/m on the body: the realization balanced before the Lyapunov solve
     # agrees with the frequency integral (unbalanced it was 4e-3 off: measured)
     road = TwoTrackRoad(isd.RoadModel(v=20.0), "isotropic")
@@ -364,9 +366,12 @@ def test_stiff_elements_balanced_or_refused_never_silently_wrong():
     quarter = isd.h2_rms("passive", {"k": 1e8, "ms": d["ms"] * d["lr"] / (2 * (d["lf"] + d["lr"]))},
                          isd.RoadModel(v=20.0))
     assert full.fl_body_acceleration == pytest.approx(quarter.body_acceleration, rel=1e-6)
-    # 1e10 N/m: the terms cancel beyond float64's reach: a named error, not a number
-    with pytest.raises(isd.ParameterError, match="cancel"):
-        isd.h2_rms(FullCar("passive", "passive"), {"k": 1e10}, road)
+    # 1e10 N/m: the terms cancel beyond float64's reach: recomputed in high precision (not
+    # refused, not silently wrong; tests/test_accuracy.py checks the value on every vehicle)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", isd.AccuracyWarning)
+        assert np.all(np.isfinite(isd.h2_rms(FullCar("passive", "passive"), {"k": 1e10},
+                                             road).as_array()))
 
 
 def test_ties_per_axle_and_per_corner():
@@ -467,7 +472,10 @@ def test_frequency_response_of_the_tracks():
     # symmetric left to right), Cramer's rule with e^(-jωτ) (every pattern), and the left
     # track alone as half the sum of the common and difference patterns (no roll in the one,
     # no heave in the other)
-    from isd_control import half_car_frequency_response as hfr
+
+    def hfr(car, params=None, **kw):
+        fr = isd.frequency_response(car, params, **kw)
+        return fr.omega, fr.gain, fr.delay
     f = [0.7, 1.5, 4.0, 11.0]
     d = FULL_CAR_DEFAULTS
     car = FullCar("series", "parallel")

@@ -2,6 +2,7 @@
 correct value (never NaN, never another exception, never a traceback)."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -172,7 +173,6 @@ def test_every_keyword_of_the_long_runs_is_a_named_error_or_a_value(name):
 def test_the_keyword_table_covers_the_public_api():
     # every public function or class of the toolbox with keywords is in the table, or is
     # named here with the reason it is not fuzzed there
-    import inspect
     elsewhere = {
         # paths, clients and the reports they write: tests/test_faults.py, test_sweep.py
         "write_atlas_report", "atlas_report",
@@ -191,7 +191,9 @@ def test_the_keyword_table_covers_the_public_api():
     }
     missing = []
     for name in isd.__all__:
-        obj = getattr(isd, name)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", DeprecationWarning)    # the deprecated aliases
+            obj = getattr(isd, name)
         if not callable(obj) or (isinstance(obj, type) and issubclass(obj, BaseException)):
             continue
         if isinstance(obj, type) and getattr(obj, "__dataclass_fields__", None) and \

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import isd_control as isd
-from isd_control import HALF_CAR_DEFAULTS, HALF_CAR_OUTPUTS, HalfCar, half_car_h2
+from isd_control import HALF_CAR_DEFAULTS, HALF_CAR_OUTPUTS, HalfCar, h2_rms
+from isd_control.numerics.delayed import delayed_h2, delayed_monte_carlo
 from isd_control.models.halfcar import half_car_polynomials
 
 
@@ -17,7 +18,7 @@ def test_dynamic_index_one_decouples_into_quarter_cars(front, rear, v):
     d = dict(HALF_CAR_DEFAULTS)
     ms, lf, lr = d["ms"], d["lf"], d["lr"]
     road = isd.RoadModel(v=v)
-    r = half_car_h2(HalfCar(front, rear), {"iy": ms * lf * lr}, road)
+    r = h2_rms(HalfCar(front, rear), {"iy": ms * lf * lr}, road)
     qf = isd.h2_rms(front, {"ms": ms * lr / (lf + lr), "mu": d["muf"], "kt": d["ktf"]}, road)
     qr = isd.h2_rms(rear, {"ms": ms * lf / (lf + lr), "mu": d["mur"], "kt": d["ktr"]}, road)
     np.testing.assert_allclose(
@@ -31,8 +32,8 @@ def test_dynamic_index_one_decouples_into_quarter_cars(front, rear, v):
 def test_heave_and_pitch_depend_on_the_delay_even_when_decoupled():
     d = dict(HALF_CAR_DEFAULTS)
     p = {"iy": d["ms"] * d["lf"] * d["lr"]}
-    a = half_car_h2(HalfCar("passive", "passive"), p, isd.RoadModel(v=10.0))
-    b = half_car_h2(HalfCar("passive", "passive"), p, isd.RoadModel(v=30.0))
+    a = h2_rms(HalfCar("passive", "passive"), p, isd.RoadModel(v=10.0))
+    b = h2_rms(HalfCar("passive", "passive"), p, isd.RoadModel(v=30.0))
     assert abs(a.pitch_acceleration / b.pitch_acceleration - 1) > 0.01
 
 
@@ -53,7 +54,7 @@ def _integral_rms(car, params, road):
 def test_exact_delay_against_the_frequency_integral(layouts):
     car = HalfCar(*layouts)
     road = isd.RoadModel()
-    r = half_car_h2(car, road=road).as_array()
+    r = h2_rms(car, road=road).as_array()
     ref = _integral_rms(car, None, road)
     for k in range(len(HALF_CAR_OUTPUTS)):
         # quad to 1e-12 per piece, the Fourier parts by QUADPACK's QAWF: 1e-6 is the route's
@@ -68,7 +69,7 @@ def test_pade_route_converges_to_the_exact_value():
     body, front, rear = car.resolve()
     tau = (body["lf"] + body["lr"]) / road.v
     den, nf, nr = half_car_polynomials(car, body, front, rear, road)
-    exact = half_car_h2(car, road=road).as_array()
+    exact = h2_rms(car, road=road).as_array()
     errors = []
     for order in (6, 8, 10, 12, 14):
         pn, pd = control.pade(tau, order)
@@ -86,8 +87,8 @@ def test_pade_route_converges_to_the_exact_value():
 
 def test_control_method_and_points():
     car = HalfCar("series", "series")
-    a = half_car_h2(car, points={"front": HALF_CAR_DEFAULTS["lf"], "cg": 0.0})
-    b = half_car_h2(car, method="control")
+    a = h2_rms(car, points={"front": HALF_CAR_DEFAULTS["lf"], "cg": 0.0})
+    b = h2_rms(car, method="control")
     np.testing.assert_allclose(a.as_array(), b.as_array(), rtol=1e-9)
     assert a.points["front"] == pytest.approx(a.front_body_acceleration, rel=1e-12)
     assert a.points["cg"] == pytest.approx(a.heave_acceleration, rel=1e-12)
@@ -97,23 +98,22 @@ def test_control_method_and_points():
 def test_monte_carlo_with_the_exact_delay(monkeypatch):
     # the rear input is the front one a wheelbase later on the same realization: z-scores of
     # every output against the exact H2, and the same estimate whatever the chunk size
-    from isd_control import half_car_monte_carlo
     import isd_control.numerics.streaming as streaming
     car = HalfCar("series", "passive")
-    ref = half_car_h2(car)
-    mc = half_car_monte_carlo(car, duration=120.0, seed=5, n_replicates=10)
+    ref = h2_rms(car)
+    mc = delayed_monte_carlo(car, duration=120.0, seed=5, n_replicates=10)
     z = np.array(list(mc.z_scores(ref).values()))
     assert np.all(np.abs(z) < 4.5), z
     monkeypatch.setattr(streaming, "STREAM_CHUNK", 3001)       # chunks that split the delay buffer
-    again = half_car_monte_carlo(car, duration=120.0, seed=5, n_replicates=10)
+    again = delayed_monte_carlo(car, duration=120.0, seed=5, n_replicates=10)
     np.testing.assert_allclose(again.rms.as_array(), mc.rms.as_array(), rtol=1e-9)
 
 
 @pytest.mark.parametrize("call, match", [
-    (lambda: half_car_h2(HalfCar("series", "series"), road=isd.RoadModel(cutoff=0.0)), "cutoff"),
-    (lambda: half_car_h2(HalfCar("series", "series"), {"iy": -1.0}), "iy"),
-    (lambda: half_car_h2(HalfCar("series", "series"), {"front_x": 1.0}), "front_x"),
-    (lambda: half_car_h2("series"), "car"),
+    (lambda: h2_rms(HalfCar("series", "series"), road=isd.RoadModel(cutoff=0.0)), "cutoff"),
+    (lambda: h2_rms(HalfCar("series", "series"), {"iy": -1.0}), "iy"),
+    (lambda: h2_rms(HalfCar("series", "series"), {"front_x": 1.0}), "front_x"),
+    (lambda: delayed_h2("series"), "car"),
     (lambda: HalfCar(3, "series"), "front"),
 ])
 def test_half_car_bad_input(call, match):
@@ -143,7 +143,7 @@ def test_iso_weighting_decoupled_corners_are_weighted_quarter_cars():
 def test_h2_rms_accepts_the_half_car():
     car = HalfCar("series", "series")
     a = isd.h2_rms(car, {"front_c": 1500.0, "rear_e": 0.03})
-    b = half_car_h2(car, {"front_c": 1500.0, "rear_e": 0.03})
+    b = h2_rms(car, {"front_c": 1500.0, "rear_e": 0.03})
     np.testing.assert_array_equal(a.as_array(), b.as_array())
     # the strut parameters reach their strut: front_c changes the front working space most
     c = isd.h2_rms(car, {"front_c": 3000.0})

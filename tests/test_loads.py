@@ -196,7 +196,7 @@ def test_batch_equals_one_by_one():
 def _simulate_internal(layout, params, duration, dt, reps, seed):
     """Exact simulation of every element's velocity and force (the same polynomials through
     a state space and the Van Loan recursion), records of shape (2 n_el, reps, n_t)."""
-    from isd_control.models.quarter_car import simo_statespace
+    from isd_control.models.realization import simo_statespace
     from isd_control.numerics.streaming import stream_outputs
     from isd_control import _poly
     car = isd.as_car(layout)

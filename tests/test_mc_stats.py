@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import isd_control as isd
+from isd_control.numerics.delayed import delayed_monte_carlo
 from isd_control.numerics.mc_stats import Z_NOTE, two_sided_p
 
 
@@ -33,7 +34,7 @@ def test_the_monte_carlo_results_give_their_probabilities():
     assert p.shape == (3,) and np.all((0 <= p) & (p <= 1))
     np.testing.assert_allclose(p, [two_sided_p(z, 4) for z in mc.z_scores(ref)], rtol=1e-14)
     car = isd.HalfCar("passive", "passive")
-    hc = isd.half_car_monte_carlo(car, duration=10.0, seed=1, n_replicates=3)
+    hc = delayed_monte_carlo(car, duration=10.0, seed=1, n_replicates=3)
     ph = hc.p_values(isd.h2_rms(car))
     assert hc.n_replicates == 3 and set(ph) == set(hc.standard_error)
     assert all(0 <= v <= 1 for v in ph.values())

@@ -262,3 +262,35 @@ def test_exceedance_rates_against_rices_formula():
     assert mc.stop_rate[0] == pytest.approx(rice, rel=0.15)
     # and the fraction of the time beyond ±x: P(|δ| > 1.5 sigma) = erfc(1.5 / sqrt(2))
     assert mc.stop_fraction[0] == pytest.approx(math.erfc(1.5 / math.sqrt(2)), rel=0.15)
+
+
+def test_the_physics_is_chosen_by_the_struts_structure_not_by_its_name():
+    # issue 39: after rebinding "series" to a strut without a spring, nonlinear_monte_carlo
+    # raised KeyError: 'k' (with a spring it would have integrated the wrong model). Built-in
+    # names cannot be rebound now, and the written-out models follow the structure.
+    with pytest.raises(isd.ParameterError, match="built-in layout and cannot be replaced"):
+        isd.register_layout("series", isd.parallel(isd.Damper("c"), isd.Inerter("b")), replace=True)
+    assert isd.get_layout("series").strut.canonical_key == isd.parallel(
+        isd.Spring("k"), isd.series(isd.Inerter("b"), isd.Damper("c"))).canonical_key
+    from isd_control.models.layouts import builtin_strut
+    # the series strut written in another order, under another name: the written-out series
+    # model (identical to the name's, bit for bit) ...
+    other = isd.QuarterCar(isd.parallel(isd.series(isd.Damper("c"), isd.Inerter("b")), isd.Spring("k")),
+                           dict(isd.get_layout("series").defaults), eccentric="b")
+    assert builtin_strut(other.strut) == "series"
+    dev = Device(friction=40.0)
+    kw = dict(duration=2.0, dt=2e-3, seed=3, n_replicates=2)
+    a = nonlinear_monte_carlo(other, device=dev, **kw)
+    b = nonlinear_monte_carlo("series", device=dev, **kw)
+    for out in ("body_acceleration", "suspension_working_space", "dynamic_tire_load"):
+        assert np.asarray(getattr(a, out)).tolist() == np.asarray(getattr(b, out)).tolist()
+    # ... while a strut with the same names and another structure runs its own node
+    # equations: the damper and the inerter in parallel, no spring
+    car = isd.QuarterCar(isd.parallel(isd.Damper("c"), isd.Inerter("b"), isd.Spring("k2")),
+                         {"c": 1500.0, "b": 200.0, "k2": 3e4})
+    assert builtin_strut(car.strut) is None
+    ideal = nonlinear_monte_carlo(car, duration=8.0, dt=2e-3, seed=3, n_replicates=3)
+    # the ideal device simulated: its exact H2 value within the replicates' spread (the z
+    # score of each output below 4.5: a false alarm about once in 10^5 per output)
+    for out, z in ideal.z_scores(isd.h2_rms(car)).items():
+        assert abs(float(np.ravel(z)[0])) < 4.5, out

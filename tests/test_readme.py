@@ -79,7 +79,9 @@ def test_the_readme_lists_every_subcommand():
     from isd_control.cli import build_parser
     sub = next(a for a in build_parser()._subparsers._group_actions)
     listed = {shlex.split(c, comments=True)[1] for c in COMMANDS}
-    assert listed == set(sub.choices), set(sub.choices) ^ listed
+    # the deprecated commands (kept one release) are not shown: what replaces them is
+    current = {a.dest for a in sub._choices_actions if not a.help.startswith("deprecated:")}
+    assert listed == current, current ^ listed
 
 
 def _run(command, cwd, timeout=EXAMPLE_TIME_LIMIT):

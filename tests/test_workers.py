@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import isd_control as isd
+from isd_control.numerics.delayed import delayed_h2
 from isd_control.errors import ParameterError, ParameterTypeError
 from isd_control.numerics.delayed import EIG_CHUNK
 from isd_control.numerics.workers import get_workers, map_chunks, resolve_workers, set_workers
@@ -106,13 +107,13 @@ def test_set_workers_is_scoped_to_its_block_and_its_thread():
 @pytest.mark.parametrize("value, error", [(0, ParameterError), (-1, ParameterError),
                                           (1.5, ParameterTypeError), (True, ParameterTypeError),
                                           ("2", ParameterTypeError)])
-@pytest.mark.parametrize("call", ["h2_rms half", "h2_rms quarter", "half_car_h2", "set_workers",
+@pytest.mark.parametrize("call", ["h2_rms half", "h2_rms quarter", "delayed_h2", "set_workers",
                                   "resolve_workers"])
 def test_a_bad_number_of_workers_is_a_named_error(call, value, error):
     calls = {
         "h2_rms half": lambda: isd.h2_rms(isd.HalfCar("series", "series"), workers=value),
         "h2_rms quarter": lambda: isd.h2_rms("series", workers=value),
-        "half_car_h2": lambda: isd.half_car_h2(isd.HalfCar("passive", "passive"), workers=value),
+        "delayed_h2": lambda: delayed_h2(isd.HalfCar("passive", "passive"), workers=value),
         "set_workers": lambda: set_workers(value).__enter__(),
         "resolve_workers": lambda: resolve_workers(value),
     }

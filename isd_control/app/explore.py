@@ -17,7 +17,6 @@ from ..errors import ParameterError, check_choice, check_mapping
 from ..models.inerter import inertance
 from ..models.layouts import as_vehicle
 from ..models.network import Damper, Inerter, Spring
-from ..numerics.delayed import half_car_frequency_response
 from ..numerics.frequency import frequency_response
 from ..numerics.h2 import h2_rms
 from ..optimization.atlas import DEFAULT_ATLAS_BOUNDS
@@ -175,10 +174,7 @@ def explorer_gains(objective, design, frequency_hz=FREQUENCIES_HZ):
 
 def _gains(car, params, frequency_hz):
     """Output -> gain per unit road displacement of one vehicle at `frequency_hz` [Hz]."""
-    f = np.asarray(frequency_hz, dtype=float)
-    if len(car.road_inputs) > 1:
-        return half_car_frequency_response(car, params, f, hz=True)[1]
-    return frequency_response(car, params, f, hz=True).gain
+    return frequency_response(car, params, np.asarray(frequency_hz, dtype=float), hz=True).gain
 
 
 def _widgets():

@@ -45,11 +45,9 @@ from ..errors import (ParameterError, ParameterTypeError, check_finite, check_ma
                       check_nonnegative, check_positive)
 from ..paper_data import TABLE1
 from .layouts import strut_car
-from .comfort import weighting_sections
-from .quarter_car import CAR_KEYS, simo_statespace
+from .quarter_car import CAR_KEYS
 from .road import RoadModel, TwoTrackRoad
-from .vehicle import (Description, Output, RMSRecord, Strut, StrutVehicle, Tire, process_realizations,
-                      statespace)
+from .vehicle import (Description, Output, RMSRecord, Strut, StrutVehicle, Tire, statespace)
 
 __all__ = ["FullCar", "FullCarRMS", "FULL_CAR_OUTPUTS", "FULL_CAR_GOAL_OUTPUTS", "FULL_CAR_UNITS",
            "FULL_CAR_DEFAULTS", "CORNERS", "SEAT_DEFAULTS", "SEAT_FACTORS", "SEAT_OUTPUTS", "SEATS"]
@@ -289,13 +287,6 @@ class FullCar(StrutVehicle):
         passive = FullCar("passive", "passive", seat=self.seat)
         keep = set(passive.parameter_names) - {f"{c}_c" for c in CORNERS}
         return passive, {k: v for k, v in self.expand(params).items() if k in keep}
-
-    def check_weighting(self, weighting):
-        """`weighting` if None or ``"iso"``, else a named error."""
-        if weighting not in self.weightings:
-            raise ParameterError("weighting", weighting, "for the full car: None or 'iso' (Wk "
-                                 "for the vertical accelerations, We for pitch and roll)")
-        return weighting
 
     def weighting_of(self, output):
         """The ISO 2631-1 weighting of an output under ``weighting="iso"``: Wk for heave and
@@ -598,95 +589,6 @@ class FullCar(StrutVehicle):
             parts.append((desc, [(r, np.ones(2))]))
         return parts, poles, (np.array([1.0, 0.0]), np.array([0.0, 1.0])), (lf + lr) / road.v
 
-    def noise_realizations(self, resolved, road, *, points=None, weighting=None):
-        """The realizations whose variances add up to the outputs' (one per road process).
-
-        Parameters
-        ----------
-        resolved : tuple
-            :meth:`resolve`'s (body, corners).
-        road : TwoTrackRoad
-        points : mapping, optional
-
-        Returns
-        -------
-        parts : list of (A, B, Cs) or (A, B, Cs, rows)
-            Per independent process (common, difference): x' = A x + B ξ for its unit white
-            noise ξ, and the outputs Σ_j C_j x(t - τ_j) over the delays (front, rear); with
-            a weighting, per process and output group: the indices `rows` of the outputs
-            its Cs give.
-        delays : tuple of float
-            (0, τ) [s].
-        """
-        body, corners = resolved
-        poles, processes, groups, tau = self.noise_processes(resolved, road)
-        parts = process_realizations(statespace(self.assembly(body, corners, points)), poles,
-                                     processes, groups)
-        if weighting is not None:
-            # each weighted output on its own realization (the car and that output's filter
-            # copies: Lyapunov equations of ~60 states, not one of ~250 with every filter),
-            # the unweighted ones together
-            names = list(self.row_outputs) + [f"point {p}" for p in (points or {})]
-            kinds = [self.weighting_of(k) for k in names]
-            plain = [i for i, w in enumerate(kinds) if w is None]
-            split = []
-            for Az, Bz, Cs in parts:
-                if plain:
-                    split.append((Az, Bz, [C[plain] for C in Cs], plain))
-                for i, w in enumerate(kinds):
-                    if w is not None:
-                        A1, B1, C1 = _weighted(Az, Bz, [C[i:i + 1] for C in Cs], [w])
-                        split.append((A1, B1, C1, [i]))
-            parts = split
-        return parts, (0.0, tau)
-
-
-def _cascade(sections):
-    """A realization of the product of SISO sections (num, den), each realized on its own
-    and connected in series: well conditioned where the product's companion form is not."""
-    A = B = C = D = None
-    for num, den in sections:
-        a, b, c, d = simo_statespace(den, [num])
-        if A is None:
-            A, B, C, D = a, b, c, d
-            continue
-        n, m = A.shape[0], a.shape[0]
-        A = np.block([[A, np.zeros((n, m))], [b @ C, a]])
-        B = np.concatenate([B, b @ D])
-        C = np.concatenate([d @ C, c], axis=1)
-        D = d @ D
-    return A, B, C, D
-
-
-def _weighted(A, B, Cs, names):
-    """The realization with each output's ISO 2631-1 weighting appended: one filter copy per
-    weighted output and delay, driven by that delay's output row (W acts on each delayed
-    part alike: W * Σ_j y_j(t - τ_j) = Σ_j (W * y_j)(t - τ_j))."""
-    rows = [c.copy() for c in Cs]
-    n = A.shape[0]
-    extra = []
-    for i, name in enumerate(names):
-        if name is None:
-            continue
-        Aw, Bw, Cw, Dw = _cascade(weighting_sections(name))
-        for j, C in enumerate(Cs):
-            extra.append((i, j, Aw, Bw @ C[i:i + 1], Cw, Dw))
-    size = n + sum(e[2].shape[0] for e in extra)
-    Az = np.zeros((size, size))
-    Az[:n, :n] = A
-    Bz = np.concatenate([B, np.zeros((size - n, B.shape[1]))])
-    out = [np.concatenate([c, np.zeros((c.shape[0], size - n))], axis=1) for c in rows]
-    at = n
-    for i, j, Aw, drive, Cw, Dw in extra:
-        r = Aw.shape[0]
-        Az[at:at + r, at:at + r] = Aw
-        Az[at:at + r, :n] = drive
-        # the weighted row of delay j: the filter's output (plus its feedthrough); the other
-        # delays' rows of this output carry their own copies
-        out[j][i, :n] = Dw[0, 0] * Cs[j][i]
-        out[j][i, at:at + r] = Cw[0]
-        at += r
-    return Az, Bz, out
 
 
 @dataclass(frozen=True, repr=False)

@@ -200,13 +200,6 @@ class HalfCar(StrutVehicle):
         den, nf, nr = half_car_polynomials(self, *resolved, road, points=points)
         return den, [nf, nr]
 
-    def check_weighting(self, weighting):
-        """`weighting` if None or ``"iso"``, else a named error."""
-        if weighting not in self.weightings:
-            raise ParameterError("weighting", weighting, "for the half car: None or 'iso' (Wk "
-                                 "for the vertical accelerations, We for pitch)")
-        return weighting
-
     def weighting_of(self, output):
         """The ISO 2631-1 weighting of an output under ``weighting="iso"`` (None: none)."""
         return ISO_WEIGHTS.get(output, "Wk" if output.startswith("point") else None)

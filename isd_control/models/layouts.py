@@ -22,10 +22,13 @@ from .quarter_car import QuarterCar
 from .vehicle import Vehicle
 
 __all__ = ["LAYOUTS", "register_layout", "unregister_layout", "get_layout", "as_car", "strut_car", "as_vehicle",
-           "admittance_car",
+           "admittance_car", "builtin_strut",
            "design_list"]
 
 LAYOUTS = {}
+#: The names of the built-in layouts (set once they are registered, at the end of this module):
+#: they can be neither replaced nor removed, so that a name always means one strut.
+_BUILTIN = frozenset()
 
 
 def register_layout(name, strut, defaults=None, description="", *, eccentric=None,
@@ -46,7 +49,8 @@ def register_layout(name, strut, defaults=None, description="", *, eccentric=Non
         Inerter parameters given by the eccentric inerter's geometry (see
         :class:`QuarterCar`); default none (for a `QuarterCar`, its own).
     replace : bool
-        Allow replacing an existing registration.
+        Allow replacing an existing registration (never a built-in layout's: ``"passive"``,
+        ``"series"`` and ``"parallel"`` always mean the paper's struts).
 
     Returns
     -------
@@ -65,6 +69,9 @@ def register_layout(name, strut, defaults=None, description="", *, eccentric=Non
     replace = check_flag("replace", replace)
     if not isinstance(name, str) or not name:
         raise ParameterTypeError("name", name, "must be a non-empty string")
+    if name in _BUILTIN:
+        raise ParameterError("name", name, "is a built-in layout and cannot be replaced "
+                             "(register the strut under a name of its own)")
     if name in LAYOUTS and not replace:
         raise ParameterError("name", name, "is already registered (pass replace=True)")
     if isinstance(strut, QuarterCar):
@@ -229,9 +236,9 @@ def as_car(layout):
         return admittance_car(layout)
     if isinstance(layout, Vehicle):
         raise ParameterTypeError("layout", layout, f"is a {layout.kind}; this function takes a "
-                                 "quarter car (the half and full car: h2_rms, sweep, optimize, "
-                                 "atlas(vehicle=), strut_loads, simulate, monte_carlo_rms, "
-                                 "half_car_frequency_response, half_car_monte_carlo)")
+                                 "quarter car (every vehicle: h2_rms, frequency_response, "
+                                 "frequency_peaks, simulate, monte_carlo_rms, strut_loads, sweep, "
+                                 "optimize, atlas(vehicle=))")
     raise ParameterTypeError("layout", layout, "must be a layout name, a Network, a QuarterCar or "
                              "a python-control TransferFunction/StateSpace (the strut's "
                              "admittance)")
@@ -316,3 +323,32 @@ register_layout("parallel", parallel(Spring("k"), Damper("c"), Inerter("b")),
                 "spring k, damper c and inerter b in parallel, paper eq. (7)-(9), Table 3",
                 eccentric="b")
 _BUILTIN = frozenset(LAYOUTS)
+#: The built-in struts by canonical key (:attr:`Network.canonical_key`): the physics a strut
+#: *is*, whatever it is called.
+_BUILTIN_KEYS = {LAYOUTS[name].strut.canonical_key: name for name in _BUILTIN}
+
+
+def builtin_strut(strut):
+    """The name of the built-in layout whose strut network `strut` is (the same elements and
+    names, connected alike up to order and grouping), or None.
+
+    The written-out device models of :func:`isd_control.nonlinear_monte_carlo` are chosen by
+    this, by structure, never by the name a layout was given.
+
+    Parameters
+    ----------
+    strut : Network
+
+    Returns
+    -------
+    str or None
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> builtin_strut(isd.parallel(isd.series(isd.Damper("c"), isd.Inerter("b")), isd.Spring("k")))
+    'series'
+    >>> builtin_strut(isd.parallel(isd.Damper("c"), isd.Inerter("b"))) is None
+    True
+    """
+    return _BUILTIN_KEYS.get(strut.canonical_key)

@@ -32,19 +32,19 @@ from types import MappingProxyType
 from typing import NamedTuple
 
 import numpy as np
-import scipy.linalg
 
 from .. import _poly
 from .._cache import cache_of
 from ..errors import ParameterError, ParameterTypeError, check_mapping, check_positive
 from ..paper_data import PASSIVE_DAMPING, TABLE1
-from .comfort import WEIGHTINGS, check_weighting
+from .comfort import WEIGHTINGS
+from .realization import simo_statespace
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .network import Inerter, Network, Spring
 from .road import RoadModel
 from .vehicle import Description, Output, Strut, Tire, Vehicle
 
-__all__ = ["RMSResult", "QuarterCar", "car_polynomials", "road_polynomials", "simo_statespace", "OUTPUTS", "OUTPUT_UNITS",
+__all__ = ["RMSResult", "QuarterCar", "car_polynomials", "road_polynomials", "OUTPUTS", "OUTPUT_UNITS",
            "DEFAULT_VEHICLE", "PASSIVE_DAMPING", "INERTER_KEYS", "CAR_KEYS", "geometry_keys",
            "VALUE_RANGE", "PARAMETER_UNITS", "parameter_unit", "Step", "PlanStep"]
 
@@ -330,49 +330,6 @@ class RMSResult:
         return f"RMSResult({self.layout!r}: " + ", ".join(parts) + w + ")"
 
 
-def simo_statespace(den, nums):
-    """Minimal-form realization (A, B, C, D) of one input to several outputs.
-
-    Controllable canonical form over the common denominator, then diagonal
-    balancing (an exact similarity transform by powers of two). It is minimal
-    when no root of `den` is a root of every numerator.
-
-    Parameters
-    ----------
-    den : array_like
-        1-D denominator coefficients, highest power first.
-    nums : array_like
-        2-D, one numerator per row, degree <= that of `den`.
-
-    Returns
-    -------
-    A, B, C, D : ndarray
-    """
-    den = np.trim_zeros(np.asarray(den, dtype=float), "f")
-    nums = np.asarray(nums, dtype=float)
-    nums = nums.reshape(-1, nums.shape[-1])
-    n = den.size - 1
-    if nums.shape[1] > n + 1:
-        extra = nums[:, : nums.shape[1] - n - 1]
-        if np.any(extra != 0):
-            raise ValueError("a numerator has a higher degree than the denominator (improper)")
-        nums = nums[:, nums.shape[1] - n - 1:]
-    nums = np.concatenate([np.zeros((nums.shape[0], n + 1 - nums.shape[1])), nums], axis=1) / den[0]
-    p = den / den[0]
-    D = nums[:, :1].copy()
-    C = nums[:, 1:] - D * p[1:]
-    A = np.zeros((n, n))
-    A[0, :] = -p[1:]
-    A[1:, :-1] = np.eye(n - 1)
-    B = np.zeros((n, 1))
-    B[0, 0] = 1.0
-    if n > 1:
-        A, (scale, _) = scipy.linalg.matrix_balance(A, permute=False, separate=True)
-        B = B / scale[:, None]
-        C = C * scale[None, :]
-    return A, B, C, D
-
-
 def _check_range(values):
     """Every nonzero value within :data:`VALUE_RANGE` (SI units), else a named error."""
     lo, hi = VALUE_RANGE
@@ -489,7 +446,9 @@ class QuarterCar(Vehicle):
     outputs = OUTPUTS
     output_units = OUTPUT_UNITS
     goal_outputs = OUTPUTS
-    weightings = (None,) + tuple(WEIGHTINGS)
+    closed_form = True                      # car_polynomials: the fast routes apply
+    weightings = (None, "iso") + tuple(WEIGHTINGS)
+    iso_weighting = "Wk"                    # the body's vertical acceleration
     road_inputs = ("road",)
 
     def __post_init__(self):
@@ -574,10 +533,6 @@ class QuarterCar(Vehicle):
         vehicle = {k: v for k, v in check_mapping("params", params).items()
                    if k in ("ms", "mu", "k", "kt")}
         return "passive", {"c": PASSIVE_DAMPING, **vehicle}
-
-    def check_weighting(self, weighting):
-        """`weighting` if None or one of :data:`isd_control.WEIGHTINGS`, else a named error."""
-        return check_weighting(weighting)
 
     def reported_inertances(self, given):
         """The eccentric inerters whose inertance is not in `given` (computed from a geometry)."""

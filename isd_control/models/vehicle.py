@@ -72,14 +72,17 @@ class Vehicle:
     """The protocol of a vehicle model (a base class: a vehicle names what it has).
 
     Subclasses are frozen dataclasses that set the class attributes below and implement
-    the methods. The numerics take any vehicle: one road input goes to the batched
-    polynomial route of :func:`isd_control.h2_rms`, several (delayed copies of one road)
-    to ``isd_control.numerics.delayed``.
+    the methods. The numerics take any vehicle: one with a closed form (``closed_form``)
+    goes to the batched polynomial route of :func:`isd_control.h2_rms`, every other one
+    (delayed copies of one road) to ``isd_control.numerics.delayed``.
 
     Attributes
     ----------
     kind : str
         ``"quarter car"``, ``"half car"``: for messages.
+    closed_form : bool
+        Whether the fast polynomial routes apply (the quarter car's closed form) or the
+        routes of the description and its realizations.
     outputs : tuple of str
         The RMS outputs, in the order of the result's ``as_array``.
     output_units : mapping
@@ -98,6 +101,11 @@ class Vehicle:
     """
 
     kind = "vehicle"
+    #: True where the outputs are one road input's closed-form polynomials (the quarter car:
+    #: :meth:`~isd_control.QuarterCar.polynomials`, the batched polynomial pipeline and its
+    #: compiled evaluators); False (the default): the numerics take the vehicle through its
+    #: description, road processes and realizations (:mod:`isd_control.numerics.delayed`).
+    closed_form = False
     outputs = ()
     output_units = {}
     goal_outputs = ()
@@ -178,9 +186,40 @@ class Vehicle:
         """
         raise NotImplementedError
 
+    #: What ``weighting=`` means on every vehicle: None (unweighted), ``"iso"`` (each
+    #: acceleration with ISO 2631-1's weighting for its axis: Wk vertical, We pitch and
+    #: roll), or one of the standard's filters by name (a vehicle of one acceleration only).
+    weighting_vocabulary = (None, "iso", "Wk", "Wd", "We")
+
     def check_weighting(self, weighting):
-        """`weighting` if the vehicle takes it (``weightings``), else a named error."""
-        raise NotImplementedError
+        """`weighting` as the vehicle applies it: one of ``weightings`` (``"iso"`` read as
+        the standard's filter where the vehicle has one acceleration), else an
+        :class:`~isd_control.UnsupportedError` for a name of the vocabulary the vehicle does
+        not take, or a :class:`~isd_control.ParameterError` for any other value.
+
+        Examples
+        --------
+        >>> import isd_control as isd
+        >>> isd.get_layout("passive").check_weighting("iso")
+        'Wk'
+        >>> isd.HalfCar("passive", "passive").check_weighting("iso")
+        'iso'
+        """
+        from ..errors import UnsupportedError, check_choice
+        allowed = ", ".join(map(repr, self.weightings))
+        try:
+            known = any(weighting == w and type(weighting) is type(w)
+                        for w in self.weighting_vocabulary)
+        except Exception:                      # an array compared with a string, say
+            known = False
+        if known and weighting not in self.weightings:
+            raise UnsupportedError("weighting", weighting, f"the {self.kind} takes {allowed}")
+        check_choice("weighting", weighting, self.weightings)
+        return self.iso_weighting if weighting == "iso" and self.iso_weighting else weighting
+
+    #: The filter ``weighting="iso"`` stands for on a vehicle of one acceleration (None: the
+    #: vehicle weights each of its outputs by :meth:`weighting_of`).
+    iso_weighting = None
 
     def road_delays(self, resolved, v):
         """The delay [s] of each road input at speed `v` [m/s] (the first 0)."""
@@ -230,17 +269,60 @@ class Vehicle:
         ``"common"``, ``"difference"``, ``"left"``). None (the default, `tracks` None): all
         road inputs are one road, delayed, through :meth:`model`."""
         if tracks is not None:
-            from ..errors import ParameterError
-            raise ParameterError("tracks", tracks, f"the {self.kind} has one track: None")
+            from ..errors import UnsupportedError
+            raise UnsupportedError("tracks", tracks, f"the {self.kind} has one track: None")
         return None
 
     def noise_realizations(self, resolved, road, *, points=None, weighting=None):
-        """None, or the state-space realizations whose output variances add up to the
-        vehicle's: ``([(A, B, Cs), ...], delays)``, one per independent road process,
-        x' = A x + B ξ and the outputs Σ_j C_j x(t - τ_j), each output weighted as
-        ``weighting_of`` says under `weighting`. None (the default): the delayed route
-        realizes :meth:`model`'s polynomials instead."""
-        return None
+        """The state-space realizations whose output variances add up to the vehicle's, one
+        per independent road process: the physical realization of :meth:`assembly`
+        (:func:`statespace`) driven by :meth:`noise_processes`' filters, one copy per delay
+        (:func:`process_realizations`). None where the vehicle gives no road processes (the
+        delayed route then realizes :meth:`model`'s polynomials).
+
+        Parameters
+        ----------
+        resolved : tuple
+            :meth:`resolve`'s output, one design.
+        road : RoadModel or TwoTrackRoad
+        points : mapping, optional
+            Body points (label -> x [m]).
+        weighting : {None, "iso"}
+            Each output weighted as :meth:`weighting_of` says.
+
+        Returns
+        -------
+        parts : list of (A, B, Cs) or (A, B, Cs, rows)
+            Per independent process: x' = A x + B ξ for its unit white noise ξ, and the
+            outputs Σ_j C_j x(t - τ_j) over the delays; with a weighting, per process and
+            output group: the indices `rows` of the outputs its Cs give.
+        delays : tuple of float
+            (0, τ) [s].
+        """
+        processes = self.noise_processes(resolved, road)
+        if processes is None:
+            return None
+        from .realization import weighted_realization
+        poles, procs, groups, tau = processes
+        parts = process_realizations(statespace(self.assembly(*resolved, points)), poles,
+                                     procs, groups)
+        if weighting is not None:
+            # each weighted output on its own realization (the car and that output's filter
+            # copies: Lyapunov equations of ~60 states, not one of ~250 with every filter),
+            # the unweighted ones together
+            names = list(self.row_outputs) + [f"point {p}" for p in (points or {})]
+            kinds = [self.weighting_of(k) for k in names]
+            plain = [i for i, w in enumerate(kinds) if w is None]
+            split = []
+            for Az, Bz, Cs in parts:
+                if plain:
+                    split.append((Az, Bz, [C[plain] for C in Cs], plain))
+                for i, w in enumerate(kinds):
+                    if w is not None:
+                        A1, B1, C1 = weighted_realization(Az, Bz, [C[i:i + 1] for C in Cs], [w])
+                        split.append((A1, B1, C1, [i]))
+            parts = split
+        return parts, (0.0, tau)
 
     def assembly(self, *resolved):
         """The vehicle as a :class:`Description` (the input of :func:`assemble`)."""

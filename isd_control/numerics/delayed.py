@@ -16,26 +16,27 @@ stationary: refused.
 
 import dataclasses
 from dataclasses import dataclass
+import warnings
 
 import numpy as np
 
-from ..errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_finite,
-                      check_flag, check_mapping, check_memory, check_number, check_positive,
-                      check_seed)
+from ..errors import (AccuracyWarning, ParameterError, ParameterTypeError, UnsupportedError,
+                      check_choice, check_count,
+                      check_finite, check_mapping, check_memory, check_number, check_seed)
 from ..models.comfort import weighting_coefficients
-from ..models.quarter_car import simo_statespace
+from ..models.realization import simo_statespace
 from ..models.vehicle import Output, Vehicle, process_realizations, statespace
 from .mc_stats import two_sided_p
 from .streaming import Simulation, check_samples, stream_outputs
 from .workers import map_chunks, resolve_workers
 
-__all__ = ["delayed_h2", "delayed_variances", "statespace_variances", "eig_variances",
-           "EIG_COND_MAX", "ROUNDING_LIMIT", "strut_element_variances", "flat_batch", "half_car_h2",
-           "half_car_frequency_response",
-           "half_car_monte_carlo", "HalfCarMonteCarlo", "delayed_simulation"]
+__all__ = ["delayed_h2", "delayed_variances", "vouched_variances", "delayed_frequency_response",
+           "vehicle_modes", "statespace_variances", "eig_variances",
+           "EIG_COND_MAX", "EIG_ROUNDING_MAX", "ROUNDING_LIMIT", "strut_element_variances", "flat_batch", "half_car_h2",
+           "half_car_monte_carlo", "VehicleMonteCarlo", "delayed_monte_carlo", "delayed_simulation"]
 
 
-def delayed_variances(den, nums, delays, lyap):
+def delayed_variances(den, nums, delays, lyap, names=None):
     """Var of Σ_j g_j w(t - τ_j) per output, by one Lyapunov solution and e^{A(τ_l - τ_j)}.
 
     Parameters
@@ -48,12 +49,22 @@ def delayed_variances(den, nums, delays, lyap):
         τ_j [s], nondecreasing.
     lyap : callable
         ``lyap(A, Q)`` -> X with A X + X Aᵀ + Q = 0.
+    names : list of str, optional
+        The outputs' names (for a warning).
 
     Returns
     -------
     ndarray
-        One variance per output; ``inf`` where unstable.
+        One variance per output; ``inf`` where unstable; vouched for by
+        :func:`vouched_variances`.
     """
+    var = vouched_variances([_realized(den, nums)], delays, lyap,
+                            names or [f"output {i}" for i in range(len(nums[0]))])
+    return var
+
+
+def _realized(den, nums):
+    """One realization (A, B, Cs) of the outputs per road input over `den`."""
     n = len(den)
     k = len(nums[0])
     rows = [np.concatenate([np.zeros(max(0, n - len(x))), x]) for part in nums for x in part]
@@ -61,8 +72,60 @@ def delayed_variances(den, nums, delays, lyap):
     if np.any(D != 0):
         raise ParameterError("road", None, "an output is not strictly proper: its variance "
                              "under white noise is unbounded")
-    return statespace_variances(A, B, [C[j * k:(j + 1) * k] for j in range(len(nums))], delays,
-                                lyap)
+    return A, B, [C[j * k:(j + 1) * k] for j in range(len(nums))]
+
+
+def vouched_variances(parts, delays, lyap, names):
+    """The variances of independent realizations' outputs added, each vouched for: float64
+    (:func:`statespace_variances`, balanced) where its rounding check holds, else the same
+    realizations in high precision (:func:`~isd_control.numerics.exact.statespace_variances_exact`).
+
+    The accuracy rule of every vehicle: vouched by a rounding check, else recomputed on a
+    wider route, else the value with an :class:`~isd_control.AccuracyWarning` (never a raise,
+    never NaN).
+
+    Parameters
+    ----------
+    parts : list of tuple
+        ``(A, B, Cs)`` for every row, or ``(A, B, Cs, rows)`` for the rows it gives.
+    delays : sequence of float
+        τ_j [s] of the output matrices Cs.
+    lyap : callable
+        The float64 Lyapunov solver.
+    names : list of str
+        The rows' names (for the warning).
+
+    Returns
+    -------
+    ndarray
+        One variance per row, >= 0; ``inf`` where unstable.
+    """
+    var, scale, level = (np.zeros(len(names)) for _ in range(3))
+    for part in parts:
+        rows_of = list(part[3]) if len(part) > 3 else slice(None)
+        v, c, lv = statespace_variances(*part[:3], delays, lyap, with_scale=True)
+        var[rows_of] += v
+        scale[rows_of] += c
+        level[rows_of] += lv
+    bad, bound = _unvouched(var, scale, level)
+    if bad.size:
+        from .exact import statespace_variances_exact
+        try:
+            wide = np.zeros(len(names))
+            for part in parts:
+                rows_of = list(part[3]) if len(part) > 3 else slice(None)
+                wide[rows_of] += statespace_variances_exact(*part[:3], delays)
+        except ZeroDivisionError:        # a defective A: no eigenbasis even in high precision
+            wide = None
+        if wide is not None and np.all(wide[np.isfinite(var)] >= 0) and not np.any(np.isnan(wide)):
+            return wide
+        i = bad[np.argmax(bound[bad])]
+        warnings.warn(f"{names[i]}'s terms cancel by a factor {scale[i] / abs(var[i]):.2g}: "
+                      f"its rounding in float64 may reach {bound[i]:.1g} of its value "
+                      f"(> {ROUNDING_LIMIT:g}) and the high-precision route could not solve it "
+                      "(a defective state matrix); the float64 value is returned", AccuracyWarning,
+                      stacklevel=4)
+    return np.maximum(var, 0.0)
 
 
 def statespace_variances(A, B, Cs, delays, lyap, *, with_scale=False):
@@ -104,7 +167,12 @@ def statespace_variances(A, B, Cs, delays, lyap, *, with_scale=False):
     A = A * (1.0 / T)[:, None] * T[None, :]
     B = B / T[:, None]
     Cs = [C * T[None, :] for C in Cs]
-    X = lyap(A, B @ B.T)
+    with warnings.catch_warnings(record=True) as caught:
+        # scipy perturbs a Lyapunov equation with an eigenvalue pair summing to ~0 and says
+        # so: such a solution is not vouched for (its scale made infinite below)
+        warnings.simplefilter("always", RuntimeWarning)
+        X = lyap(A, B @ B.T)
+    perturbed = any(issubclass(w.category, RuntimeWarning) for w in caught)
     var = np.einsum("ij,jk,ik->i", Cs[0], X, Cs[0])
     for j in range(1, len(Cs)):
         var = var + np.einsum("ij,jk,ik->i", Cs[j], X, Cs[j])
@@ -115,8 +183,12 @@ def statespace_variances(A, B, Cs, delays, lyap, *, with_scale=False):
     if with_scale:
         # the terms' size, and the Lyapunov solution's own rounding level ‖C‖² ‖X‖
         absX, normX = np.abs(X), np.linalg.norm(X)       # Frobenius: >= the 2-norm, cheap
-        return (var, sum(np.einsum("ij,jk,ik->i", np.abs(C), absX, np.abs(C)) for C in Cs),
+        scale = sum(np.einsum("ij,jk,ik->i", np.abs(C), absX, np.abs(C)) for C in Cs)
+        return (var, np.full(k, np.inf) if perturbed else scale,
                 sum(np.sum(C * C, axis=1) * normX for C in Cs))
+    if perturbed:
+        for w in caught:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     return np.maximum(var, 0.0)
 
 
@@ -125,10 +197,17 @@ def statespace_variances(A, B, Cs, delays, lyap, *, with_scale=False):
 #: grows with cond(V) times the rounding, and 1e6 keeps it under 1e-10 of the exact value.
 EIG_COND_MAX = 1e6
 
-#: The largest relative rounding error the realization route accepts: an output whose terms
-#: cancel so that 4 eps (scale / variance) exceeds it (a very stiff element: a seat spring of
-#: 1e10 N/m, say) is a named error, not a number. (4 eps times the cancellation: the error
-#: measured on a stiff seat, 5e-4 at a cancellation of 3.5e12.)
+#: The largest eigenvalue rounding the batched route accepts, relative to the eigenvalue's
+#: distance from the imaginary axis (κ_i eps max|λ| / |Re λ_i|): beyond it a design goes to
+#: the one-design route. Measured errors of the batch against that route are below 5e-3 of
+#: this estimate (stiff struts of 1e8 to 1e10 N/m on the half and full car; random series
+#: struts below 2e-4 of it), so below 5e-7 at the limit, inside :data:`ROUNDING_LIMIT`.
+EIG_ROUNDING_MAX = 1e-4
+
+#: The largest relative rounding error the float64 realization route accepts: an output whose
+#: terms cancel so that 4 eps (scale / variance) exceeds it (a very stiff element: struts of
+#: 1e10 N/m, say) is recomputed in high precision (:func:`vouched_variances`). (4 eps times
+#: the cancellation: the error measured on a stiff seat, 5e-4 at a cancellation of 3.5e12.)
 ROUNDING_LIMIT = 1e-6
 
 #: Designs per chunk of the batched route: a few complex (n x n) arrays per design, kept
@@ -175,7 +254,8 @@ def eig_variances(A, B, C, D, poles, processes, groups, tau, *, workers=1):
         (S, k); inf where A is not stable.
     ok : ndarray of bool
         (S,): False where the eigenbasis is too ill-conditioned (or the filter's poles too
-        close) to vouch for 1e-10; those rows are to be computed by the exact route.
+        close, or an eigenvalue's rounding too large against its damping:
+        :data:`EIG_ROUNDING_MAX`); those rows are to be computed by the one-design route.
     """
     S = A.shape[0]
     poles = np.broadcast_to(poles, (S, np.shape(poles)[-1]))
@@ -200,6 +280,14 @@ def _eig_chunk(A, B, C, D, poles, processes, groups, tau):
     # cond(V) estimated by ‖V‖_F ‖V⁻¹‖_F (an upper bound, within a factor n of it)
     Vinv = np.linalg.inv(V)
     ok = np.linalg.norm(V, axis=(1, 2)) * np.linalg.norm(Vinv, axis=(1, 2)) <= EIG_COND_MAX
+    # each eigenvalue's rounding, κ_i eps max|λ| (κ_i = ‖x_i‖ ‖y_i‖, its condition number),
+    # against its distance |Re λ_i| from the axis that the variance's terms 1/(λ_i + λ̄_j)
+    # divide by: a stiff element beside slow modes (struts of 1e10 N/m: 0.19, the batch then
+    # 8e-4 off) goes to the one-design route
+    kappa = np.linalg.norm(V, axis=1) * np.linalg.norm(Vinv, axis=2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        spread = np.max(kappa * np.max(np.abs(lam), axis=1)[:, None] / np.abs(lam.real), axis=1)
+    ok &= np.finfo(float).eps * spread <= EIG_ROUNDING_MAX
     if mu.shape[1] > 1:
         gap = np.abs(mu[:, 0] - mu[:, 1])
         ok &= gap > 1e-6 * np.max(np.abs(mu), axis=1)
@@ -288,7 +376,7 @@ def _weighted(den, nums, name):
 
 
 def _check_vehicle(car):
-    if not isinstance(car, Vehicle) or len(car.road_inputs) < 2:
+    if not isinstance(car, Vehicle) or car.closed_form:
         raise ParameterTypeError("car", car, "must be a vehicle with delayed road inputs "
                                  "(a HalfCar)")
 
@@ -304,8 +392,38 @@ def _stationary_road(car, road):
 def delayed_h2(car, params=None, road=None, *, method="fast", points=None, weighting=None,
                workers=None):
     """RMS responses of any vehicle whose road inputs are one road delayed, exactly: the
-    route of :func:`half_car_h2` (the same parameters) for every such
-    :class:`~isd_control.models.vehicle.Vehicle`; :func:`isd_control.h2_rms` sends them here.
+    route :func:`isd_control.h2_rms` sends every such
+    :class:`~isd_control.models.vehicle.Vehicle` (the half and the full car) to.
+
+    Parameters
+    ----------
+    car : Vehicle
+        Not of closed form (:attr:`~isd_control.models.vehicle.Vehicle.closed_form`).
+    params : mapping, optional
+        Scalars, or arrays: a batch on the eigenbasis route (:func:`eig_variances`; each
+        design it cannot vouch for on the one-design route).
+    road : RoadModel or TwoTrackRoad, optional
+        Default ISO 8608 class C at 20 m/s; needs ``cutoff > 0`` (a stationary road).
+    method : {"fast", "control"}
+        The Lyapunov solution by scipy (fast) or by python-control (``control.lyap``,
+        slycot); the delay is exact in both (a matrix exponential). A design float64
+        cannot vouch for is recomputed in high precision on either
+        (:func:`vouched_variances`).
+    points : mapping, optional
+        Label -> x [m] ahead of the centre of mass (the full car: (x, y)): RMS vertical
+        acceleration of those body points in the result's ``points``.
+    weighting : {None, "iso"}
+        ``"iso"``: the accelerations ISO 2631-1 weighted, exactly (the filter appended),
+        each output by the vehicle's ``weighting_of`` (Wk vertical, We pitch and roll);
+        working spaces and tire loads unchanged.
+    workers : int, optional
+        Threads for a batch on the eigenbasis route (its chunks side by side; the values
+        the same bit for bit for any number); None: :func:`isd_control.get_workers`.
+
+    Returns
+    -------
+    car.result_type
+        A :class:`isd_control.HalfCarRMS` or :class:`isd_control.FullCarRMS`.
 
     Examples
     --------
@@ -315,13 +433,16 @@ def delayed_h2(car, params=None, road=None, *, method="fast", points=None, weigh
     0.13
     """
     _check_vehicle(car)
-    check_choice("method", method, ("fast", "control"))
+    check_choice("method", method, ("fast", "control", "exact"))
+    if method == "exact":
+        raise UnsupportedError("method", method, f"the {car.kind} has 'fast' (scipy) and "
+                               "'control' (control.lyap); a design float64 cannot vouch for is "
+                               "recomputed in high precision on either")
     if workers is not None:               # checked here; the default is looked up by a batch
         check_count("workers", workers, 1)
     road = _stationary_road(car, road)
     points = car.check_points(check_mapping("points", points))
-    if weighting is not None:
-        check_choice("weighting", weighting, car.weightings)
+    weighting = car.check_weighting(weighting)
     params = check_mapping("params", params)
     # every value a real number or an array of them (a complex body mass, a ragged list: a
     # named error), and a batch of at least one design
@@ -355,19 +476,11 @@ def delayed_h2(car, params=None, road=None, *, method="fast", points=None, weigh
     realized = car.noise_realizations(resolved, road, points=points, weighting=weighting)
     if realized is not None:
         # independent road processes, each realized with its delays: the variances add
-        parts, delays = realized
-        var, scale, level = (np.zeros(len(names)) for _ in range(3))
-        for part in parts:                  # (A, B, Cs) for every row, or (A, B, Cs, rows)
-            rows_of = list(part[3]) if len(part) > 3 else slice(None)
-            v, c, lv = statespace_variances(*part[:3], delays, lyap, with_scale=True)
-            var[rows_of] += v
-            scale[rows_of] += c
-            level[rows_of] += lv
-        _check_rounding(names, var, scale, level, params)
-        var = np.maximum(var, 0.0)
+        parts, delays = realized            # (A, B, Cs) for every row, or (A, B, Cs, rows)
+        var = vouched_variances(parts, delays, lyap, names)
     elif weighting is None:
         den, nums = car.model(resolved, road, points=points)
-        var = delayed_variances(den, nums, delays, lyap)
+        var = delayed_variances(den, nums, delays, lyap, names)
     else:
         # one realization per weighting: its poles join only the outputs it weighs
         den, nums = car.model(resolved, road, points=points)
@@ -382,7 +495,7 @@ def delayed_h2(car, params=None, road=None, *, method="fast", points=None, weigh
                 d, parts = weighted[0][0], [x[1] for x in weighted]
             else:
                 d = den
-            var[idx] = delayed_variances(d, parts, delays, lyap)
+            var[idx] = delayed_variances(d, parts, delays, lyap, [names[i] for i in idx])
     rms = np.sqrt(car.combine(var))
     k = len(outputs)
     return car.result_type(*[float(x) for x in rms[:k]],
@@ -420,26 +533,18 @@ def flat_batch(params):
                    for k, v in params.items()}
 
 
-def _check_rounding(names, var, scale, level, params):
-    """A named error where rounding may exceed :data:`ROUNDING_LIMIT` of an output's value
-    (4 eps scale / var: the cancellation of its terms).
+def _unvouched(var, scale, level):
+    """The rows whose rounding may exceed :data:`ROUNDING_LIMIT` of their value (4 eps
+    scale / var: the cancellation of its terms), and each row's bound.
 
     An output below the Lyapunov solution's rounding (|var| <= 64 eps level) is a rounded
-    zero (roll on coherent tracks of a car symmetric left to right): reported as computed,
-    not refused; a variance negative beyond that is refused (a nearly undamped mode)."""
+    zero (roll on coherent tracks of a car symmetric left to right): vouched, as computed; a
+    variance negative beyond that is not (a nearly undamped mode)."""
     eps = np.finfo(float).eps
     with np.errstate(divide="ignore", invalid="ignore"):
         bound = 4 * eps * scale / np.abs(var)
     zero = np.abs(var) <= 64 * eps * level
-    bad = np.flatnonzero(np.isfinite(var) & ~zero & ((bound > ROUNDING_LIMIT) | (var < 0)))
-    if bad.size:
-        i = bad[np.argmax(bound[bad])]
-        raise ParameterError("params", params, f"{names[i]}'s terms cancel by a factor "
-                             f"{scale[i] / abs(var[i]):.2g}" + (" (its variance came out "
-                             "negative)" if var[i] < 0 else "") + ": its rounding in float64 may reach "
-                             f"{bound[i]:.1g} of its value (> {ROUNDING_LIMIT:g}); a stiff "
-                             "element against slow ones (make the stiffest spring or damper "
-                             "softer)")
+    return np.flatnonzero(np.isfinite(var) & ~zero & ((bound > ROUNDING_LIMIT) | (var < 0))), bound
 
 
 def _row_variances(car, rms, points):
@@ -479,121 +584,162 @@ def _batched(car, flat, size, road, points, one, workers):
 
 def half_car_h2(car, params=None, road=None, *, method="fast", points=None, weighting=None,
                 workers=None):
-    """RMS responses of a half car, the rear road delayed by the wheelbase, exactly.
-
-    Parameters
-    ----------
-    car : Vehicle
-        With several ``road_inputs`` (a
-        :class:`isd_control.HalfCar`).
-    params : mapping, optional
-        Scalars, or arrays: a batch on the eigenbasis route (``eig_variances``; each
-        design it cannot vouch for on this route alone).
-    road : RoadModel, optional
-        Default ISO 8608 class C at 20 m/s; needs ``cutoff > 0`` (a stationary road).
-    method : {"fast", "control"}
-        The Lyapunov solution by scipy (fast) or by python-control (``control.lyap``,
-        slycot); the delay is exact in both (a matrix exponential).
-    points : mapping, optional
-        Label -> x [m] ahead of the centre of mass: RMS vertical acceleration of those
-        body points (a seat, say) in the result's ``points``.
-    weighting : {None, "iso"}
-        ``"iso"``: the accelerations ISO 2631-1 weighted, exactly (the filter appended),
-        each output by ``HalfCar.weighting_of`` (Wk vertical, We pitch);
-        working spaces and tire loads unchanged.
-    workers : int, optional
-        Threads for a batch on the eigenbasis route (its chunks of designs side by side;
-        the values are the same bit for bit for any number); None:
-        :func:`isd_control.get_workers` (the CPUs this process may use, unless a
-        :func:`isd_control.set_workers` block says otherwise).
-
-    Returns
-    -------
-    car.result_type
-        A :class:`isd_control.HalfCarRMS` for the half car.
-
-    Examples
-    --------
-    >>> import isd_control as isd
-    >>> r = half_car_h2(isd.HalfCar("series", "series"), points={"driver": 0.3})
-    >>> round(r.delay, 4), sorted(r.points)
-    (0.13, ['driver'])
-    """
-    return delayed_h2(car, params, road, method=method, points=points, weighting=weighting,
-                      workers=workers)
-
-
-def half_car_frequency_response(car, params=None, omega=None, *, hz=False, v=20.0, tracks=None):
-    """Gains of the half car's outputs per unit front-road displacement, the rear road the same
-    profile a wheelbase later (the delay exact: e^{-jωτ}); the full car's per unit
-    displacement of its tracks.
+    """Deprecated: :func:`isd_control.h2_rms` takes every vehicle (with the same keywords,
+    ``points=`` included).
 
     Parameters
     ----------
     car : HalfCar or FullCar
     params : mapping, optional
-    omega : array_like, optional
-        Frequencies [rad/s] (or [Hz] with ``hz``); default 0.1-30 Hz.
-    hz : bool
-    v : float
-        Speed [m/s] (sets τ).
-    tracks : {None, "common", "difference", "left"}
-        The full car's tracks (:meth:`isd_control.FullCar.frequency_inputs`; None:
-        ``"common"``, both tracks alike); the half car: None.
+    road : RoadModel or TwoTrackRoad, optional
+    method : {"fast", "control"}
+    points : mapping, optional
+    weighting : {None, "iso"}
+    workers : int, optional
+        As :func:`delayed_h2`'s.
 
     Returns
     -------
-    omega : ndarray
-        [rad/s].
-    gains : dict
-        Output -> ``|H(jω)|`` per unit road displacement.
-    tau : float
-        [s].
+    HalfCarRMS or FullCarRMS
 
     Examples
     --------
     >>> import isd_control as isd
-    >>> w, g, tau = half_car_frequency_response(isd.HalfCar("passive", "passive"), omega=[2.0],
-    ...                                         hz=True)
-    >>> sorted(g)[:2], round(tau, 3)
-    (['front_body_acceleration', 'front_dynamic_tire_load'], 0.13)
+    >>> import warnings
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore", DeprecationWarning)
+    ...     r = half_car_h2(isd.HalfCar("series", "series"), points={"driver": 0.3})
+    >>> round(r.delay, 4), sorted(r.points)
+    (0.13, ['driver'])
+    """
+    warnings.warn("half_car_h2 is deprecated: h2_rms takes every vehicle", DeprecationWarning,
+                  stacklevel=2)
+    return delayed_h2(car, params, road, method=method, points=points, weighting=weighting,
+                      workers=workers)
+
+
+def delayed_frequency_response(car, params, omega, *, v=20.0, tracks=None, weighting=None):
+    """Complex responses of a delayed-road vehicle's outputs per unit road displacement (the
+    route of :func:`isd_control.frequency_response` for the half and the full car): the
+    realization at jω, each road input weighted and delayed by e^{-jωτ}, exact at every ω.
+
+    Parameters
+    ----------
+    car : Vehicle
+        With delayed road inputs.
+    params : mapping
+        Scalars (one design).
+    omega : ndarray
+        [rad/s].
+    v : float
+        Speed [m/s] (sets τ).
+    tracks : {None, "common", "difference", "left"}
+        The full car's tracks (:meth:`isd_control.FullCar.frequency_inputs`; None:
+        ``"common"``); the half car: None.
+    weighting : {None, "iso"}
+        Each output's ISO 2631-1 weighting (:meth:`~isd_control.HalfCar.weighting_of`)
+        applied exactly, W(jω) times the response.
+
+    Returns
+    -------
+    response : dict
+        Row output -> complex response (per unit road displacement).
+    combined : dict
+        Combined output (the seat's a_v) -> its gain, the root sum of its rows' squared
+        gains, weighted.
+    tau : float
+        The delay of the last road input [s].
     """
     _check_vehicle(car)
-    hz = check_flag("hz", hz)
     resolved = car.resolve(params)
     delays = car.road_delays(resolved, check_number("v", v, low=0.0, unit="m/s"))
-    w = np.geomspace(2 * np.pi * 0.1, 2 * np.pi * 30.0, 600) if omega is None else \
-        np.atleast_1d(check_positive("omega", omega, "Hz" if hz else "rad/s")) * \
-        (2 * np.pi if hz else 1.0)
-    s = 1j * w
+    s = 1j * np.asarray(omega, dtype=float)
     realized = car.frequency_inputs(resolved, tracks)
+    rows = car.row_outputs
     if realized is not None:
-        # the realization at jω, each road input weighted and delayed: exact at every ω
         (A, B, C, D), weights = realized
-        rows = car.row_outputs
         H = C[:len(rows)] @ np.linalg.solve(s[:, None, None] * np.eye(len(A)) - A, B) + D[:len(rows)]
         u = weights * np.exp(-np.outer(s, delays))              # (ω, inputs)
-        g = np.abs(np.einsum("fki,fi->kf", H, u))
-        gains = dict(zip(rows, g))
-        for name, parts in car.combined_outputs.items():      # a_v: the root sum of squares
-            gains[name] = np.sqrt(sum((f * gains[k]) ** 2 for k, f in parts))
-        return w, gains, delays[-1]
-    den, nums = car.model(resolved)
-    d = np.polyval(den, s)
-    factors = [None if tau == 0 else np.exp(-s * tau) for tau in delays]
-    gains = {}
-    for k, name in enumerate(car.outputs):
-        total = None
-        for part, f in zip(nums, factors):
-            term = np.polyval(part[k], s) if f is None else np.polyval(part[k], s) * f
-            total = term if total is None else total + term
-        gains[name] = np.abs(total / d)
-    return w, gains, delays[-1]
+        response = dict(zip(rows, np.einsum("fki,fi->kf", H, u)))
+    else:
+        den, nums = car.model(resolved)
+        d = np.polyval(den, s)
+        factors = [np.ones_like(s) if tau == 0 else np.exp(-s * tau) for tau in delays]
+        response = {name: sum(np.polyval(part[k], s) * f for part, f in zip(nums, factors)) / d
+                    for k, name in enumerate(rows)}
+    if weighting is not None:
+        for name in rows:
+            w = car.weighting_of(name)
+            if w is not None:
+                wn, wd = weighting_coefficients(w)
+                response[name] = response[name] * (np.polyval(wn, s) / np.polyval(wd, s))
+    combined = {name: np.sqrt(sum((f * np.abs(response[k])) ** 2 for k, f in parts))
+                for name, parts in car.combined_outputs.items()}
+    return response, combined, float(delays[-1])
+
+
+def vehicle_modes(car, params, *, v=20.0, tracks=None):
+    """The modal frequencies of a delayed-road vehicle, and its undamped modes with the
+    outputs that see them.
+
+    Parameters
+    ----------
+    car : Vehicle
+        With delayed road inputs.
+    params : mapping
+        Scalars (one design).
+    v : float
+        Speed [m/s] (the delays, for the undamped modes' residues).
+    tracks : {None, "common", "difference", "left"}
+        The full car's road pattern.
+
+    Returns
+    -------
+    frequencies : ndarray
+        Sorted |λ|/2π [Hz] of the oscillatory modes (Im λ > 0) of the physical realization.
+    marginal : list of (float, set)
+        Per mode on the imaginary axis: its frequency [Hz] and the outputs whose response has
+        a pole there (a residue above 1e-8 of the output's scale): their gain is unbounded.
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> fn, marginal = vehicle_modes(isd.HalfCar("passive", "passive"), {})
+    >>> fn.size, marginal                            # heave, pitch, two wheel hops
+    (4, [])
+    """
+    _check_vehicle(car)
+    resolved = car.resolve(params)
+    delays = car.road_delays(resolved, check_number("v", v, low=0.0, unit="m/s"))
+    realized = car.frequency_inputs(resolved, tracks)
+    if realized is None:
+        realized = (statespace(car.assembly(*resolved)), np.ones(len(car.road_inputs)))
+    (A, B, C, _), weights = realized
+    lam, V = np.linalg.eig(A)
+    scale = max(float(np.max(np.abs(lam))), 1e-300) if lam.size else 1.0
+    osc = lam[lam.imag > 1e-9 * scale]
+    freqs = np.sort(np.abs(osc)) / (2 * np.pi)
+    marginal = []
+    on_axis = np.flatnonzero((np.abs(lam.real) <= 1e-9 * np.maximum(np.abs(lam), 1e-12 * scale))
+                             & (lam.imag > 1e-9 * scale))
+    if on_axis.size:
+        W = np.linalg.inv(V)
+        rows = car.row_outputs
+        for i in on_axis:
+            u = weights * np.exp(-1j * lam[i].imag * np.asarray(delays))
+            residue = np.abs((C[:len(rows)] @ V[:, i]) * (W[i] @ B @ u))
+            size = np.abs(C[:len(rows)]) @ np.abs(V[:, i]) * (np.abs(W[i]) @ np.abs(B) @ np.abs(u))
+            seen = {name for name, r, z in zip(rows, residue, size) if r > 1e-8 * max(z, 1e-300)}
+            seen |= {name for name, parts in car.combined_outputs.items()
+                     if any(k in seen for k, _ in parts)}
+            marginal.append((float(lam[i].imag / (2 * np.pi)), seen))
+    return freqs, marginal
 
 
 @dataclass(frozen=True)
-class HalfCarMonteCarlo:
-    """Monte Carlo RMS estimates of the half car, with standard errors.
+class VehicleMonteCarlo:
+    """Monte Carlo RMS estimates of a half or full car, with standard errors
+    (:func:`isd_control.monte_carlo_rms`'s result for a vehicle with delayed road inputs).
 
     Attributes
     ----------
@@ -609,8 +755,8 @@ class HalfCarMonteCarlo:
     Examples
     --------
     >>> import isd_control as isd
-    >>> mc = half_car_monte_carlo(isd.HalfCar("passive", "passive"), duration=20.0, seed=1,
-    ...                           n_replicates=4)
+    >>> mc = isd.monte_carlo_rms(isd.HalfCar("passive", "passive"), duration=20.0, seed=1,
+    ...                          n_replicates=4)
     >>> sorted(mc.standard_error)[:1]
     ['front_body_acceleration']
     """
@@ -633,12 +779,12 @@ class HalfCarMonteCarlo:
         return {k: two_sided_p(z, self.n_replicates) for k, z in self.z_scores(reference).items()}
 
 
-def half_car_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_per_delay=130,
-                         seed=None, n_replicates=20):
+def delayed_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_per_delay=130,
+                        seed=None, n_replicates=20):
     """Exact random-road simulation of the half car (or the full car), the rear road the
-    front one delayed.
+    front one delayed (the route of :func:`isd_control.monte_carlo_rms` for them).
 
-    The model of :func:`half_car_h2` realized once, driven by the front road's noise; the
+    The model of :func:`delayed_h2` realized once, driven by the front road's noise; the
     rear wheel sees the same realization τ later, so every output is y(t) = C_f x(t) +
     C_r x(t - τ), sampled at dt = τ / `steps_per_delay` (exact at the samples: the Van Loan
     recursion of :func:`isd_control.numerics.streaming.stream_outputs`). A vehicle with
@@ -660,13 +806,13 @@ def half_car_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_p
 
     Returns
     -------
-    HalfCarMonteCarlo
+    VehicleMonteCarlo
 
     Examples
     --------
     >>> import isd_control as isd
-    >>> mc = half_car_monte_carlo(isd.HalfCar("series", "series"), duration=30.0, seed=2,
-    ...                           n_replicates=5)
+    >>> mc = delayed_monte_carlo(isd.HalfCar("series", "series"), duration=30.0, seed=2,
+    ...                          n_replicates=5)
     >>> round(mc.dt * 130, 6) == round(mc.rms.delay, 6)      # dt divides the delay
     True
     """
@@ -704,7 +850,7 @@ def half_car_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_p
     est = np.sqrt(ms_rep.mean(axis=1))
     se = ms_rep.std(axis=1, ddof=1) / np.sqrt(reps) / (2 * est)
     rms = car.result_type(*[float(x) for x in est], delay=float(tau), method="monte carlo")
-    return HalfCarMonteCarlo(rms, dict(zip(car.outputs, map(float, se))), duration, dt,
+    return VehicleMonteCarlo(rms, dict(zip(car.outputs, map(float, se))), duration, dt,
                              reps)
 
 
@@ -803,7 +949,7 @@ def strut_element_variances(car, params=None, road=None):
         specs.append((np.array(quot), filt))
     delays = (0.0, tau)
     lyap = _lyap_scipy
-    total = None
+    realized = []
     for Az, Bz, Cs in parts:
         n = Az.shape[0]
         rows = [[] for _ in Cs]
@@ -832,12 +978,8 @@ def strut_element_variances(car, params=None, road=None):
                     at += m
                 out.append(row)
             C2.append(np.concatenate(out))
-        var, scale, level = statespace_variances(A2, B2, C2, delays, lyap, with_scale=True)
-        total = (var, scale, level) if total is None else tuple(
-            x + y for x, y in zip(total, (var, scale, level)))
-    var, scale, level = total
-    _check_rounding(names, var, scale, level, params)
-    var = np.maximum(var, 0.0)
+        realized.append((A2, B2, C2))
+    var = vouched_variances(realized, delays, lyap, names)
     out, at = [], 0
     for quot, _ in specs:
         k = quot.shape[0]
@@ -908,7 +1050,7 @@ def delayed_simulation(car, params=None, road=None, duration=10.0, *, steps_per_
     k = len(rows)
     check_memory("duration", duration, 8 * (2 * k + 1) * reps * n_t * 2,
                  f"{n_t:,} samples x {reps} replicates x {2 * k + 1} records; shorten it, lower "
-                 "steps_per_delay, or use half_car_monte_carlo (streamed)")
+                 "steps_per_delay, or use monte_carlo_rms (streamed)")
     seeds = [seed] if len(parts) == 1 else np.random.default_rng(seed).spawn(len(parts))
     total = np.zeros((k + 1, reps, n_t - m))
     for (A, B, Cs), (residues, weights), sd in zip(parts, procs, seeds):
@@ -929,3 +1071,53 @@ def delayed_simulation(car, params=None, road=None, duration=10.0, *, steps_per_
         total = total[:, 0]
     t = np.arange(n_t - m) * dt
     return Simulation(t, total[k], {car.name: dict(zip(rows, total[:k]))})
+
+
+def half_car_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_per_delay=130,
+                         seed=None, n_replicates=20):
+    """Deprecated: :func:`isd_control.monte_carlo_rms` takes every vehicle (its ``dt``
+    rounded to divide the delay; :func:`delayed_monte_carlo` takes ``steps_per_delay``).
+
+    Parameters
+    ----------
+    car : HalfCar or FullCar
+    params : mapping, optional
+    road : RoadModel or TwoTrackRoad, optional
+    duration : float
+        Per replicate [s].
+    steps_per_delay : int
+    seed : int, optional
+    n_replicates : int
+        As :func:`delayed_monte_carlo`'s.
+
+    Returns
+    -------
+    VehicleMonteCarlo
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> import warnings
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore", DeprecationWarning)
+    ...     mc = half_car_monte_carlo(isd.HalfCar("passive", "passive"), duration=10.0, seed=1,
+    ...                               n_replicates=2)
+    >>> type(mc).__name__
+    'VehicleMonteCarlo'
+    """
+    warnings.warn("half_car_monte_carlo is deprecated: monte_carlo_rms takes every vehicle",
+                  DeprecationWarning, stacklevel=2)
+    return delayed_monte_carlo(car, params, road, duration, steps_per_delay=steps_per_delay,
+                               seed=seed, n_replicates=n_replicates)
+
+
+#: Names kept one release as deprecated aliases (a DeprecationWarning on use).
+_DEPRECATED = {"HalfCarMonteCarlo": ("VehicleMonteCarlo", VehicleMonteCarlo)}
+
+
+def __getattr__(name):
+    if name in _DEPRECATED:
+        new, value = _DEPRECATED[name]
+        warnings.warn(f"{name} is deprecated: {new}", DeprecationWarning, stacklevel=2)
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

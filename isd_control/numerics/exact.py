@@ -12,8 +12,8 @@ from .. import _poly
 from ..errors import check_flag
 from ..models.road import RoadModel
 
-__all__ = ["EXACT_DIGITS", "variance_exact", "variance_exact_polynomials", "astrom_exact",
-           "exact_fallback"]
+__all__ = ["EXACT_DIGITS", "REALIZATION_DIGITS", "variance_exact", "variance_exact_polynomials",
+           "astrom_exact", "exact_fallback", "statespace_variances_exact"]
 
 _DEFAULT_ROAD = RoadModel()
 
@@ -180,3 +180,75 @@ def exact_fallback(car, values, road, weighting=None):
                                                            weighting=weighting)])
             v = np.where(np.isinf(v) & np.isfinite(w), w, v)
     return v
+
+
+#: Working precision of :func:`statespace_variances_exact` [decimal digits]: the rounding of
+#: its eigendecomposition, amplified by the cancellation of the variance's terms (up to
+#: 1e13 for the stiffest designs float64 refuses) and by cond(V), stays far below float64's.
+REALIZATION_DIGITS = 40
+
+
+def statespace_variances_exact(A, B, Cs, delays, digits=REALIZATION_DIGITS):
+    """Var of Σ_j C_j x(t - τ_j) per output row, x' = A x + B w, in high precision: the
+    route a delayed-road vehicle's design takes where float64 cannot vouch for the
+    balanced Lyapunov solution (its terms cancel).
+
+    The entries are taken exactly as the floats given; A = V Λ V⁻¹ in `digits`-digit
+    arithmetic (mpmath's eig), the Lyapunov solution X = V X̃ Vᴴ with
+    X̃_ij = -(V⁻¹B Bᴴ V⁻ᴴ)_ij / (λ_i + conj λ_j), and the delay exact,
+    e^{Aτ} X = V e^{Λτ} X̃ Vᴴ:
+
+        Var = Σ_j C_j X C_jᵀ + 2 Σ_{j<m} C_j e^{A(τ_m - τ_j)} X C_mᵀ.
+
+    Parameters
+    ----------
+    A, B : ndarray
+        The realization (B one column per independent unit white noise).
+    Cs : list of ndarray
+        One output matrix per delay (the same rows).
+    delays : sequence of float
+        τ_j [s], nondecreasing.
+    digits : int
+        Working precision [decimal digits].
+
+    Returns
+    -------
+    ndarray
+        One variance per row (float64); ``inf`` where A is not stable.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> A, B = np.array([[-2.0]]), np.array([[1.0]])
+    >>> float(statespace_variances_exact(A, B, [np.array([[1.0]])], [0.0])[0])  # 1/(2·2)
+    0.25
+    """
+    import mpmath
+    k = Cs[0].shape[0]
+    with mpmath.workdps(digits):
+        lam, V = mpmath.eig(mpmath.matrix(np.asarray(A, dtype=float).tolist()))
+        n = len(lam)
+        if not all(x.real < 0 for x in lam):
+            return np.full(k, np.inf)
+        Vi = mpmath.inverse(V)
+        Bt = Vi * mpmath.matrix(np.asarray(B, dtype=float).tolist())
+        Q = Bt * Bt.transpose_conj()
+        Xt = mpmath.matrix(n, n)
+        for i in range(n):
+            for j in range(n):
+                Xt[i, j] = -Q[i, j] / (lam[i] + mpmath.conj(lam[j]))
+        Ct = [mpmath.matrix(np.asarray(C, dtype=float).tolist()) * V for C in Cs]
+        out = np.empty(k)
+        for r in range(k):
+            total = mpmath.mpf(0)
+            for j in range(len(Cs)):
+                for m in range(j, len(Cs)):
+                    grow = [mpmath.exp(x * (delays[m] - delays[j])) for x in lam]
+                    left = [Ct[j][r, a] * grow[a] for a in range(n)]
+                    right = [mpmath.conj(Ct[m][r, b]) for b in range(n)]
+                    term = mpmath.fsum(left[a] * Xt[a, b] * right[b]
+                                       for a in range(n) for b in range(n)).real
+                    total += term if m == j else 2 * term
+            out[r] = float(total)
+    return out
+

@@ -27,8 +27,8 @@ import math
 
 import numpy as np
 
-from ..errors import ParameterError, ParameterTypeError, check_choice, check_count
-from ..models.comfort import check_weighting
+from ..errors import (ParameterTypeError, UnsupportedError, check_choice,
+                      check_count, check_mapping)
 from ..models.layouts import as_vehicle
 from ..models.quarter_car import OUTPUTS, RMSResult
 from ..models.road import RoadModel
@@ -45,7 +45,7 @@ _METHODS = ("fast", "control", "exact")
 
 
 def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, weighting=None,
-           workers=None):
+           workers=None, points=None):
     """RMS body acceleration, working space and tire load under the random road.
 
     Parameters
@@ -80,13 +80,16 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
         one design at a time, slow.
     lyap_method : {None, "slycot", "scipy"}
         Lyapunov solver for ``method="control"``.
-    weighting : {None, "Wk", "Wd", "We", "iso"}
-        Report the body acceleration frequency-weighted by ISO 2631-1
-        (:func:`isd_control.weighting_filter`; Wk for vertical comfort), exactly: the
-        filter appended to the model, on every method. The weighted acceleration is
-        the body's at the strut (no seat model). The other outputs are unchanged.
-        ``"iso"`` (the half and full car): each acceleration with the standard's
-        weighting for its axis (vertical Wk, pitch and roll We), and a seat's a_v.
+    weighting : {None, "iso", "Wk", "Wd", "We"}
+        ISO 2631-1 frequency weighting (:func:`isd_control.weighting_filter`), exactly: the
+        filter appended to the model, on every method. ``"iso"``, on every vehicle: each
+        acceleration with the standard's weighting for its axis (vertical Wk, pitch and
+        roll We; a seat's a_v); the quarter car's body acceleration (at the strut, no seat
+        model) also by a filter's name. The other outputs are unchanged.
+    points : mapping, optional
+        A half or full car's body points, label -> x [m] ahead of the centre of mass (the
+        full car: (x, y) [m]): their RMS vertical acceleration in the result's ``points``
+        (a seat, say). The quarter car has one body point: None.
     workers : int, optional
         Threads for a batch of a vehicle with delayed road inputs (a
         :class:`isd_control.HalfCar` or :class:`isd_control.FullCar`: its eigenbasis
@@ -134,14 +137,19 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
     array([1220.4,  915.3,    inf])
     """
     car = as_vehicle(layout)
-    if len(car.road_inputs) > 1:
+    if not car.closed_form:
         # one road, delayed at the later wheels: the exact Lyapunov + e^{Aτ} route
         from .delayed import delayed_h2
         if lyap_method is not None:
-            raise ParameterError("lyap_method", lyap_method, f"the {car.kind} has fast (scipy) "
+            raise UnsupportedError("lyap_method", lyap_method, f"the {car.kind} has fast (scipy) "
                                  "and control (control.lyap) methods only")
-        car.check_weighting(weighting)
-        return delayed_h2(car, params, road, method=method, weighting=weighting, workers=workers)
+        return delayed_h2(car, params, road, method=method, weighting=weighting, workers=workers,
+                          points=points)
+    if points is not None:
+        check_mapping("points", points)
+        if points:
+            raise UnsupportedError("points", points, f"the {car.kind} has one body point, "
+                                   "the body_acceleration (body points: a HalfCar or FullCar)")
     if workers is not None:
         check_count("workers", workers, 1)
     if type(method) is not str or method not in _METHODS:
@@ -152,7 +160,7 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
         road = _DEFAULT_ROAD
     elif not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
-    w = check_weighting(weighting)
+    w = car.check_weighting(weighting)
     if method == "fast" and road.pole > 0.0 and (params is None or type(params) is dict):
         # one design of plain floats, the common case: checks and model in one prepared call
         lean = lean_evaluator(car, tuple(params) if params else (), w)

@@ -207,6 +207,12 @@ def strut_loads(layout, params=None, road=None):
         :class:`StrutLoads` (``numerics.delayed.strut_element_variances``,
         one design; arrays are evaluated design by design).
 
+    See Also
+    --------
+    element_spectra : the loads' spectra.
+    h2_rms : the vehicle's RMS responses on the same route.
+    load_spectrum_plot : the spectra drawn.
+
     Examples
     --------
     >>> loads = strut_loads("series")
@@ -222,7 +228,7 @@ def strut_loads(layout, params=None, road=None):
     (['fl', 'fr', 'rl', 'rr'], True)
     """
     vehicle = as_vehicle(layout)
-    if len(vehicle.road_inputs) > 1:
+    if not vehicle.closed_form:
         return _vehicle_loads(vehicle, check_mapping("params", params), road)
     car = as_car(layout)
     road = road if road is not None else RoadModel()

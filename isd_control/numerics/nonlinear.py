@@ -51,7 +51,7 @@ import numpy as np
 
 from ..errors import (ParameterError, ParameterTypeError, check_count, check_finite,
                       check_mapping, check_number, check_seed)
-from ..models.layouts import as_car
+from ..models.layouts import as_car, builtin_strut
 from ..models.network import Inerter
 from ..models.road import RoadModel
 from .device_network import NetworkDeviceModel, element_devices
@@ -331,12 +331,13 @@ def _model(layout, params, device, control=None):
                                  "strut's element names to Devices)")
     if control is not None and not isinstance(control, SemiActive):
         raise ParameterTypeError("control", control, "must be a SemiActive law or None")
-    name = layout if isinstance(layout, str) else None
+    car = as_car(layout)
+    # the written-out models where the strut *is* the passive or the series strut (by its
+    # structure and element names, whatever the layout is called or registered as)
+    name = builtin_strut(car.strut)
     if name not in ("passive", "series") or not isinstance(device, Device):
         # any other strut: its node equations (device_network), the same device and laws
-        car = as_car(layout)
         return NetworkDeviceModel(car.strut, car.resolve(params), device, control)
-    car = as_car(name)
     v = car.resolve(params)
     if name == "passive" and not device.is_linear and (device.friction or device.backlash
                                                          or not math.isinf(device.coupling)
@@ -425,7 +426,7 @@ def nonlinear_response(layout, params=None, device=None, t=None, zr=None, *, con
     Parameters
     ----------
     layout : str, Network or QuarterCar
-        Any strut: ``"passive"`` and ``"series"`` (by name) run their written-out models,
+        Any strut: the passive and the series strut (by structure: :func:`~isd_control.models.layouts.builtin_strut`) run their written-out models,
         every other layout, network or car its node equations
         (``isd_control.numerics.device_network``), with the device on each of its
         inerters and dampers.
@@ -449,6 +450,11 @@ def nonlinear_response(layout, params=None, device=None, t=None, zr=None, *, con
         ``body_acceleration`` [m/s²], ``suspension_working_space`` [m],
         ``dynamic_tire_load`` [N] at `t` (the car at rest on the first sample), as
         :func:`isd_control.road_response`.
+
+    See Also
+    --------
+    nonlinear_monte_carlo : statistics over random roads.
+    road_response : the ideal device's response to the same profile.
 
     Examples
     --------
@@ -557,7 +563,7 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
     Parameters
     ----------
     layout : str, Network or QuarterCar
-        Any strut: ``"passive"`` and ``"series"`` (by name) run their written-out models,
+        Any strut: the passive and the series strut (by structure: :func:`~isd_control.models.layouts.builtin_strut`) run their written-out models,
         every other layout, network or car its node equations
         (``isd_control.numerics.device_network``), with the device on each of its
         inerters and dampers.
@@ -583,6 +589,12 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
     Returns
     -------
     NonlinearRMS
+
+    See Also
+    --------
+    monte_carlo_rms : the ideal (linear) device's Monte Carlo.
+    linearized_friction : friction by statistical linearization on the exact route.
+    nonlinear_response : one design's response to a given road profile.
 
     Examples
     --------

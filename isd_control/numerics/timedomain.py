@@ -18,9 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import (ParameterError, ParameterTypeError, check_choice, check_count, check_finite,
+from ..errors import (ParameterError, ParameterTypeError, UnsupportedError, check_choice, check_count, check_finite,
                       check_memory, check_number, check_seed)
-from ..models.comfort import check_weighting
 from ..models.layouts import as_car, as_vehicle, design_list
 from ..models.quarter_car import OUTPUTS, RMSResult
 from ..models.road import RoadModel
@@ -111,6 +110,12 @@ def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replic
     -------
     Simulation
 
+    See Also
+    --------
+    monte_carlo_rms : RMS values and standard errors from replicates.
+    road_response : the response to a road profile given as samples.
+    time_response_plot : the records drawn.
+
     Examples
     --------
     >>> sim = simulate(["passive", "series"], duration=5.0, seed=1)
@@ -136,7 +141,7 @@ def simulate(designs, road=None, duration=10.0, dt=0.005, *, seed=None, n_replic
     for name in keep:
         check_choice("outputs", name, OUTPUTS)
     decimate = check_count("decimate", decimate, 1, 10**9)
-    A, B, C = _joint_system(designs, road, check_weighting(weighting))
+    A, B, C = _joint_system(designs, road, as_car(designs[0][1]).check_weighting(weighting))
     duration, dt = _check_timing(duration, dt, A, designs)
     seed = check_seed("seed", seed)
     if n_replicates is not None:
@@ -173,7 +178,7 @@ def _vehicle_design(designs):
     or the one design of a list), else None."""
     if getattr(designs, "road_inputs", None) is not None:
         car = as_vehicle(designs)
-        return (car.name, car, None) if len(car.road_inputs) > 1 else None
+        return (car.name, car, None) if not car.closed_form else None
     if isinstance(designs, (str, bytes)) or not isinstance(designs, (list, tuple, dict)):
         return None
     listed = design_list(designs)
@@ -199,7 +204,7 @@ def _simulate_vehicle(design, road, duration, dt, seed, n_replicates, outputs, d
     from .delayed import delayed_simulation
     label, car, params = design
     if weighting is not None:
-        raise ParameterError("weighting", weighting, f"the {car.kind}'s simulation is "
+        raise UnsupportedError("weighting", weighting, f"the {car.kind}'s simulation is "
                              "unweighted (its RMS values weighted: h2_rms(..., weighting='iso'))")
     decimate = check_count("decimate", decimate, 1, 10**9)
     keep = list(car.row_outputs) if outputs is None else outputs
@@ -236,6 +241,11 @@ def road_response(layout, params, t, zr):
     dict of str to ndarray
         Body acceleration [m/s²], suspension working space [m], dynamic tire
         load [N] at `t`.
+
+    See Also
+    --------
+    simulate : responses to the random road, sampled exactly.
+    nonlinear_response : the same with a real device.
 
     Examples
     --------
@@ -350,8 +360,9 @@ def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, 
     Parameters
     ----------
     layout : str, Network, QuarterCar, HalfCar or FullCar
-        A half or full car goes to :func:`isd_control.half_car_monte_carlo` (dt rounded
-        to divide the wheelbase delay; its result a ``HalfCarMonteCarlo``).
+        A half or full car goes to :func:`isd_control.numerics.delayed.delayed_monte_carlo`
+        (dt rounded to divide the wheelbase delay; its result a
+        :class:`~isd_control.numerics.delayed.VehicleMonteCarlo`).
     params : mapping, optional
         Scalar parameters.
     road : RoadModel, optional
@@ -371,6 +382,12 @@ def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, 
     -------
     MonteCarloRMS
 
+    See Also
+    --------
+    h2_rms : the same RMS values exactly, the reference of the z-scores.
+    simulate : the records themselves.
+    nonlinear_monte_carlo : the same statistics with a real device.
+
     Examples
     --------
     >>> from isd_control import h2_rms
@@ -381,13 +398,13 @@ def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, 
     """
     n_replicates = check_count("n_replicates", n_replicates, 2)
     vehicle = as_vehicle(layout)
-    if len(vehicle.road_inputs) > 1:             # the half and full car: the delayed route
-        from .delayed import half_car_monte_carlo
+    if not vehicle.closed_form:                  # the half and full car: the delayed route
+        from .delayed import delayed_monte_carlo
         if weighting is not None:
-            raise ParameterError("weighting", weighting, f"the {vehicle.kind}'s Monte Carlo "
+            raise UnsupportedError("weighting", weighting, f"the {vehicle.kind}'s Monte Carlo "
                                  "is unweighted (its RMS values weighted: h2_rms(..., "
                                  "weighting='iso'))")
-        return half_car_monte_carlo(vehicle, params, road, duration,
+        return delayed_monte_carlo(vehicle, params, road, duration,
                                     steps_per_delay=_steps_per_delay(vehicle, params, road, dt),
                                     seed=seed, n_replicates=n_replicates)
     car = as_car(layout)
@@ -395,7 +412,7 @@ def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, 
     if not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
     designs = [(car.name, car, params)]
-    A, B, C = _joint_system(designs, road, check_weighting(weighting))
+    A, B, C = _joint_system(designs, road, as_car(designs[0][1]).check_weighting(weighting))
     duration, dt = _check_timing(duration, dt, A, designs)
     seed = check_seed("seed", seed)
     check_samples(duration, dt, n_replicates)

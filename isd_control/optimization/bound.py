@@ -42,10 +42,11 @@ from ..errors import (ParameterError, ParameterTypeError, check_count, check_fla
                       check_number, check_positive, check_seed)
 from ..models.comfort import check_weighting
 from ..models.layouts import as_car
-from ..models.quarter_car import DEFAULT_VEHICLE, OUTPUTS, road_polynomials
+from ..models.quarter_car import DEFAULT_VEHICLE, OUTPUTS, PASSIVE_DAMPING, road_polynomials
 from ..models.road import RoadModel
 from ..numerics.h2 import h2_rms
-from ..numerics.recursion import h2_variance_polynomial
+from ..numerics.exact import variance_exact_polynomials
+from ..numerics.recursion import variances_checked
 from .atlas import DEFAULT_ATLAS_BOUNDS
 from .objective import Goal
 
@@ -525,13 +526,26 @@ class PositiveRealBound:
     wall_time: float = 0.0
 
 
+def _entry(den, nums, i):
+    """Design `i` of batched coefficient tuples as mpmath numbers (each float exactly; the
+    structural zeros kept)."""
+    import mpmath
+
+    def one(c):
+        if _poly.is_zero(c):
+            return c
+        a = np.asarray(c, dtype=float)
+        return mpmath.mpf(float(a if a.ndim == 0 else a[i]))
+    return [one(c) for c in den], [[one(c) for c in b] for b in nums]
+
+
 class _Problem:
     """RMS values and J of the class's struts, batched."""
 
     def __init__(self, space, vehicle, road, goal, weighting):
         self.space, self.vehicle, self.road, self.goal = space, vehicle, road, goal
         self.weighting = weighting
-        passive = h2_rms("passive", {**vehicle, "c": 1000.0}, road, weighting=weighting)
+        passive = h2_rms("passive", {**vehicle, "c": PASSIVE_DAMPING}, road, weighting=weighting)
         self.passive = passive.as_array()
         self.evaluations = 0
 
@@ -549,12 +563,14 @@ class _Problem:
         values = {key: self.vehicle[key] for key in ("ms", "mu", "kt")}
         P, nums = road_polynomials(numt, dent, values, self.road, weighting=self.weighting)
         m = theta.shape[0]
-        Pa = _poly.to_array(P, (m,))
-        width = max(len(x) for x in nums)
-        Na = np.stack([_poly.to_array(_poly.pad_front(x, width) if len(x) < width else x, (m,))
-                       for x in nums], axis=-2)
+        # the quarter car's accuracy rule: float64 where its rounding check vouches, else the
+        # same polynomials (their float coefficients, exactly) on the high-precision route
         with np.errstate(all="ignore"):
-            var = h2_variance_polynomial(Pa, Na)
+            out, suspect = variances_checked(P, nums)
+        var = np.stack([np.broadcast_to(np.asarray(v, dtype=float), (m,)) for v in out], axis=-1)
+        for i in np.flatnonzero(np.broadcast_to(suspect, (m,))):
+            var[i] = [float(v) for v in variance_exact_polynomials(
+                lambda i=i: _entry(P, nums, i))]
         self.evaluations += m
         return np.sqrt(np.where(var >= 0, var, np.inf))
 
