@@ -53,6 +53,17 @@ WORKLOADS = {
     "half car, one design": (
         "car = isd.HalfCar('series', 'parallel')",
         "isd.h2_rms(car, {'c': 1200.0})", "isd.h2_rms(car, {'c': 1200.0}).as_array()"),
+    "half car, batch of 10^4 (eigenbasis)": (
+        "car = isd.HalfCar('series', 'series'); rng = np.random.default_rng(3); n = 10**4\n"
+        "p = {'c': rng.uniform(500, 4000, n), 'b': rng.uniform(50, 800, n)}",
+        "isd.h2_rms(car, p, workers=1)", "isd.h2_rms(car, p, workers=1).as_array()"),
+    "full car, one design": (
+        "car = isd.FullCar('series', 'passive')",
+        "isd.h2_rms(car, {'c': 1200.0})", "isd.h2_rms(car, {'c': 1200.0}).as_array()"),
+    "full car, batch of 10^3 (eigenbasis)": (
+        "car = isd.FullCar('series', 'series'); rng = np.random.default_rng(4); n = 10**3\n"
+        "p = {'c': rng.uniform(500, 4000, n), 'b': rng.uniform(50, 800, n)}",
+        "isd.h2_rms(car, p, workers=1)", "isd.h2_rms(car, p, workers=1).as_array()"),
     "UnifiedObjective, 1,000 designs": (
         "J = isd.UnifiedObjective('series'); rng = np.random.default_rng(2)\n"
         "X = np.column_stack([rng.uniform(0, .1, 1000), rng.uniform(1, 4000, 1000), "

@@ -65,7 +65,8 @@ nitpicky = True
 nitpick_ignore_regex = [(r"py:.*", r"(numpy|scipy|control|matplotlib|ipywidgets)(\..*)?")]
 
 #: The layers of the package (docs/architecture.md), in the order of the API reference.
-LAYERS = (("models", "Models: networks, the inerter, roads, comfort, vehicles"),
+LAYERS = (("networks", "Networks: springs, dampers, inerters, positive-real test, synthesis, structures"),
+          ("models", "Models: the inerter, roads, comfort, vehicles, layouts"),
           ("numerics", "Numerics: RMS values, frequency responses, simulation, loads"),
           ("optimization", "Optimization: design spaces, objectives, search, the atlas"),
           ("app", "Application: sweeps, reports, plots"),
@@ -81,7 +82,7 @@ BUILDING_BLOCKS = (
     "isd_control.models.vehicle.cancel_common_s",
     "isd_control.models.halfcar.HALF_CAR_GOAL_OUTPUTS",
     "isd_control.models.halfcar.half_car_polynomials",
-    "isd_control.models.structures.ordered_parts",
+    "isd_control.networks.structures.ordered_parts",
     "isd_control.numerics.recursion.variances_checked",
     "isd_control.numerics.recursion.variance_from_polynomials",
     "isd_control.numerics.recursion.COND_SAFE", "isd_control.numerics.recursion.ERROR_TOL",
@@ -93,8 +94,8 @@ BUILDING_BLOCKS = (
     "isd_control.optimization.atlas.DEFAULT_ATLAS_BOUNDS",
     "isd_control.optimization.atlas.AtlasSettings", "isd_control.optimization.atlas.AtBound",
     "isd_control.optimization.atlas.optimize_structure",
-    "isd_control.optimization.bound.MAX_DEGREE", "isd_control.optimization.fit.PASSIVITY_TOL", "isd_control.models.synthesis.MATCH_RANGE",
-    "isd_control.models.synthesis.REALIZATION_RTOL", "isd_control.models.positive_real.parse_admittance", "isd_control.optimization.bound.B_MAX_LIMIT", "isd_control.models.positive_real.exact_admittance",
+    "isd_control.optimization.bound.MAX_DEGREE", "isd_control.optimization.fit.PASSIVITY_TOL", "isd_control.networks.synthesis.MATCH_RANGE",
+    "isd_control.networks.synthesis.REALIZATION_RTOL", "isd_control.networks.positive_real.parse_admittance", "isd_control.optimization.bound.B_MAX_LIMIT", "isd_control.networks.positive_real.exact_admittance",
     "isd_control.app.schematic.NetworkLayout", "isd_control.app.explore.default_variables",
     "isd_control.app.explore.explorer_state", "isd_control.app.explore.explorer_gains",
     "isd_control.app.explore.ExplorerState",

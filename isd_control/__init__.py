@@ -24,7 +24,7 @@ from .errors import AccuracyError, AccuracyWarning, IsdError, ParameterError, Pa
 #: isd_control`` (and every command line) loads only what it uses; the modules themselves
 #: import what they need.
 _MODULES = {
-    '.models.network': ('Bridge', 'Damper', 'Inerter', 'Network', 'Parallel', 'Series', 'Spring', 'bridge', 'parallel', 'series'),
+    '.networks.network': ('Bridge', 'Damper', 'Inerter', 'Network', 'Parallel', 'Series', 'Spring', 'bridge', 'parallel', 'series'),
     '.models.inerter': ('FLYWHEEL_MASS', 'FLYWHEEL_RADIUS', 'EccentricInerter', 'inertance'),
     '.models.road': ('ISO8608_CLASSES', 'ROAD_GAINS', 'RoadModel', 'TwoTrackRoad', 'isotropic_coherence'),
     '.models.comfort': ('COMFORT_BANDS', 'WEIGHTINGS', 'RecordComfort', 'VibrationDose', 'comfort_reaction', 'record_comfort', 'vibration_dose', 'weighting_coefficients', 'weighting_filter'),
@@ -32,9 +32,9 @@ _MODULES = {
     '.models.halfcar': ('HALF_CAR_DEFAULTS', 'HALF_CAR_OUTPUTS', 'HalfCar', 'HalfCarRMS'),
     '.models.fullcar': ('FULL_CAR_DEFAULTS', 'FULL_CAR_OUTPUTS', 'SEAT_DEFAULTS', 'SEAT_FACTORS', 'FullCar', 'FullCarRMS'),
     '.models.layouts': ('LAYOUTS', 'admittance_car', 'as_car', 'design_list', 'get_layout', 'register_layout', 'unregister_layout'),
-    '.models.structures': ('Structure', 'compact_name', 'enumerate_networks'),
-    '.models.positive_real': ('COEFFICIENT_RTOL', 'ROUNDING_RTOL', 'PositiveRealTest', 'clean_rounding', 'positive_real'),
-    '.models.synthesis': ('Realization', 'StructureMatch', 'realize', 'simplest_realization'),
+    '.networks.structures': ('Structure', 'compact_name', 'enumerate_networks'),
+    '.networks.positive_real': ('COEFFICIENT_RTOL', 'ROUNDING_RTOL', 'PositiveRealTest', 'clean_rounding', 'positive_real'),
+    '.networks.synthesis': ('Realization', 'StructureMatch', 'realize', 'simplest_realization'),
     '.numerics.h2': ('h2_rms', 'h2_variance_polynomial', 'h2_variance_statespace'),
     '.numerics.delayed': ('VehicleMonteCarlo', 'half_car_h2', 'half_car_monte_carlo'),
     '.numerics.loads': ('ElementLoad', 'ElementSpectra', 'InerterLoad', 'StrutLoads', 'element_spectra', 'strut_loads'),
@@ -64,7 +64,7 @@ _WHERE = {name: module for module, names in _MODULES.items() for name in names}
 #: Names kept one release as deprecated aliases: old name -> (module, new name); each use
 #: warns (a DeprecationWarning attributed to the caller).
 _DEPRECATED = {"HalfCarMonteCarlo": (".numerics.delayed", "VehicleMonteCarlo")}
-_SUBPACKAGES = ("models", "numerics", "optimization", "app", "paper")
+_SUBPACKAGES = ("networks", "models", "numerics", "optimization", "app", "paper")
 
 
 def __getattr__(name):

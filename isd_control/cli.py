@@ -631,7 +631,7 @@ def _cmd_atlas(args):
 
 def _network_rows(net):
     """Each element of a realized network as {"kind", "value", "unit"}."""
-    from .models.network import Damper, Inerter, Spring
+    from .networks.network import Damper, Inerter, Spring
     kinds = {Spring: ("spring", "k", "N/m"), Damper: ("damper", "c", "N s/m"),
              Inerter: ("inerter", "b", "kg")}
     rows = []
@@ -655,7 +655,7 @@ def _poly_text(c):
 
 
 def _cmd_realize(args):
-    from .models.synthesis import realize
+    from .networks.synthesis import realize
     r = realize(args.admittance, form=args.form)
     if args.json:
         print(to_json({"admittance": args.admittance, "num": list(r.num), "den": list(r.den),
@@ -669,7 +669,7 @@ def _cmd_realize(args):
 
 
 def _cmd_bound(args):
-    from .models.synthesis import realize
+    from .networks.synthesis import realize
     from .optimization.bound import optimize_positive_real
     res = optimize_positive_real(args.layout, degree=args.degree, objective=args.objective,
                                  params=_parse_set(args.set), road=_road(args), b_max=args.b_max,
@@ -710,12 +710,12 @@ _GAP_MEANS = ("the global search's polished J minus the best J of the local star
 
 
 class _SynthesisForms:
-    """The choices of ``realize --form`` (:data:`isd_control.models.synthesis.FORMS`), read
+    """The choices of ``realize --form`` (:data:`isd_control.networks.synthesis.FORMS`), read
     when argparse first needs them: building the parser (``--version``, any other command)
     does not import the synthesis and what it needs."""
 
     def _forms(self):
-        from .models.synthesis import FORMS
+        from .networks.synthesis import FORMS
         return FORMS
 
     def __iter__(self):

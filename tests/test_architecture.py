@@ -170,7 +170,7 @@ def test_no_vehicle_type_check_outside_the_vehicle_modules(path):
 #: The layers, lowest first: a module imports only from its own layer or those below.
 #: The foundation is the package's top-level helpers; the command line sits above everything
 #: (it runs the paper's reproduction on request).
-LAYERS = ("foundation", "models", "numerics", "optimization", "app", "paper", "cli")
+LAYERS = ("foundation", "networks", "models", "numerics", "optimization", "app", "paper", "cli")
 
 
 def _layer(module):
@@ -273,7 +273,11 @@ def test_the_layer_checks_can_fail():
     # an upward import and a circle, made up, are caught
     models = os.path.join(PKG, "models", "vehicle.py")
     assert _upward(models, "def f():\n    from ..numerics.h2 import h2_rms\n")
-    assert not _upward(models, "from ..errors import ParameterError\nfrom . import network\n")
+    assert not _upward(models, "from ..errors import ParameterError\nfrom . import layouts\n")
+    # the network theory knows no vehicle
+    networks = os.path.join(PKG, "networks", "structures.py")
+    assert _upward(networks, "from ..models.quarter_car import QuarterCar\n")
+    assert not _upward(networks, "from .network import Spring\n")
     assert _circle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
     assert _circle({"a": {"b"}, "b": {"c"}, "c": set()}) is None
 

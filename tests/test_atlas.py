@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 
 import isd_control as isd
+from isd_control.optimization.atlas import structure_car
 from isd_control import UnifiedObjective
 from isd_control.optimization.atlas import SAME_J, optimize_structure
 from isd_control.cli import main
-from isd_control.models.structures import Structure
+from isd_control.networks.structures import Structure
 
 
 @pytest.fixture(scope="module")
@@ -43,7 +44,7 @@ def test_every_optimum_is_reevaluated(atlas3):
         if np.isfinite(e.objective):
             assert e.reference in ("control", "exact")
             rms = np.array(list(e.rms.values()))
-            exact = isd.h2_rms(e.structure.car(), e.params, method="exact").as_array()
+            exact = isd.h2_rms(structure_car(e.structure), e.params, method="exact").as_array()
             np.testing.assert_allclose(rms, exact, rtol=1e-9)         # the float routes' bound
             ratios = rms / passive
             # eq. (11): the sum of the three ratios, plus the punishment 100 where any ratio
@@ -92,9 +93,9 @@ def test_groups_share_one_optimum(atlas3):
         if len(members) > 1:
             leader = atlas3[members[0].group_leader]
             assert leader.n_elements == min(m.n_elements for m in members)
-            ref = isd.frequency_response(leader.structure.car(), leader.params, f, hz=True)
+            ref = isd.frequency_response(structure_car(leader.structure), leader.params, f, hz=True)
             for m in members:
-                got = isd.frequency_response(m.structure.car(), m.params, f, hz=True)
+                got = isd.frequency_response(structure_car(m.structure), m.params, f, hz=True)
                 for name in isd.OUTPUTS:
                     np.testing.assert_allclose(got.gain[name], ref.gain[name], rtol=1e-2,
                                                err_msg=f"{m.name} vs {leader.name}")

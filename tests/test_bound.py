@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import isd_control as isd
-from isd_control.models.structures import enumerate_networks
-from isd_control.models.synthesis import realize
+from isd_control.networks.structures import enumerate_networks
+from isd_control.networks.synthesis import realize
 from isd_control.optimization.atlas import optimize_structure
 from isd_control.optimization.bound import PositiveRealClass, optimize_positive_real
 

@@ -7,8 +7,8 @@ import pytest
 
 import isd_control as isd
 from isd_control import Damper, Inerter, Spring, parallel, series
-from isd_control.models.positive_real import ROUNDING_RTOL
-from isd_control.models.synthesis import REALIZATION_RTOL
+from isd_control.networks.positive_real import ROUNDING_RTOL
+from isd_control.networks.synthesis import REALIZATION_RTOL
 
 s = control.tf("s")
 
@@ -128,7 +128,7 @@ def test_residue_elements_of_float_coefficients_are_dropped_and_real_ones_kept()
     # issue 38: bound's realization kept a damper of 5e-8 N s/m beside thousands. An element
     # whose removal moves Y(jω) by less than RESIDUE_RTOL (1e-9) is dropped; one of 0.01
     # N s/m (1e-5 of Y) is a real element and stays
-    from isd_control.models.synthesis import RESIDUE_RTOL
+    from isd_control.networks.synthesis import RESIDUE_RTOL
     w = np.logspace(-2, 4, 80)
     for tiny, kept in ((3.4e-7, 3), (0.01, 4)):
         net = parallel(Spring(22000.0), Damper(tiny), series(Inerter(472.0), Damper(2915.0)))

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 import isd_control as isd
+from isd_control.optimization.atlas import structure_car
 from isd_control import Damper, Inerter, Spring, parallel, series
-from isd_control.models.structures import enumerate_networks
+from isd_control.networks.structures import enumerate_networks
 
 
 def _lyap_rms(A, B, C):
@@ -94,7 +95,7 @@ def test_force_balance_on_the_transfer_functions(n):
     for st in enumerate_networks(n):
         if "c" not in st.kinds.values():
             continue
-        car = st.car()
+        car = structure_car(st)
         vals = car.resolve({p: 400.0 + 250.0 * i for i, p in enumerate(st.parameters)}
                            | ({"k1": 3e4} if "k1" in st.parameters else {}), scalar=True)
         den, internal = car.element_polynomials(vals, input="displacement")

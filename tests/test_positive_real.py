@@ -9,8 +9,8 @@ import pytest
 
 import isd_control as isd
 from isd_control import _rational as rq
-from isd_control.models.positive_real import COEFFICIENT_RTOL, PositiveRealTest, positive_real
-from isd_control.models.structures import enumerate_networks
+from isd_control.networks.positive_real import COEFFICIENT_RTOL, PositiveRealTest, positive_real
+from isd_control.networks.structures import enumerate_networks
 
 
 def _biquadratic_closed_form(a, d):

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 import isd_control as isd
+from isd_control.optimization.atlas import structure_car
 from isd_control import Damper, Inerter, Spring, parallel, series
-from isd_control.models.structures import (OPEN, SHORT, Structure, compact_name, conducts_spring,
+from isd_control.networks.structures import (OPEN, SHORT, Structure, compact_name, conducts_spring,
                                     enumerate_networks, from_network, reduce_tree)
 
 KIND = {"k": Spring("k"), "c": Damper("c"), "b": Inerter("b")}
@@ -175,7 +176,7 @@ def test_an_open_element_is_exactly_the_smaller_structure(tree, zero, reduced):
     values["k1" if "k1" in values else "x"] = 30000.0
     values.pop("x", None)
     values[zero] = 0.0
-    r_big = isd.h2_rms(big.car(), values).as_array()
+    r_big = isd.h2_rms(structure_car(big), values).as_array()
     # the remaining values, renamed in the smaller structure's canonical order
     kept = [p for p in big.parameters if p != zero]
     kinds = big.kinds
@@ -184,7 +185,7 @@ def test_an_open_element_is_exactly_the_smaller_structure(tree, zero, reduced):
         src = [p for p in kept if kinds[p] == kind]
         dst = [p for p in small.parameters if small.kinds[p] == kind]
         mapping.update(zip(dst, src))
-    r_small = isd.h2_rms(small.car(), {d: values[s] for d, s in mapping.items()}).as_array()
+    r_small = isd.h2_rms(structure_car(small), {d: values[s] for d, s in mapping.items()}).as_array()
     np.testing.assert_allclose(r_big, r_small, rtol=1e-12)
 
 

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 import isd_control as isd
-from isd_control.models.positive_real import positive_real
-from isd_control.models.structures import enumerate_networks
-from isd_control.models.synthesis import REALIZATION_RTOL, realize
+from isd_control.networks.positive_real import positive_real
+from isd_control.networks.structures import enumerate_networks
+from isd_control.networks.synthesis import REALIZATION_RTOL, realize
 
 from nodal import nodal, nodal_mp
 
@@ -94,7 +94,7 @@ def test_zero_and_constants():
 
 
 def test_simplest_realization_finds_the_structure_and_its_values():
-    from isd_control.models.synthesis import simplest_realization
+    from isd_control.networks.synthesis import simplest_realization
     matches = simplest_realization("22000/s + 1/(1/(540*s) + 1/1400)", max_elements=4)
     assert [m.name for m in matches] == ["k ∥ (b — c)"]
     values = sorted(getattr(el, {isd.Spring: "k", isd.Damper: "c", isd.Inerter: "b"}[type(el)])
@@ -103,7 +103,7 @@ def test_simplest_realization_finds_the_structure_and_its_values():
 
 
 def test_simplest_realization_of_the_best_five_element_strut():
-    from isd_control.models.synthesis import simplest_realization
+    from isd_control.networks.synthesis import simplest_realization
     best5 = isd.parallel(isd.Spring(2.2e4), isd.series(isd.Inerter(319.0), isd.parallel(
         isd.Damper(1310.0), isd.series(isd.Damper(3700.0), isd.Spring(9342.0)))))
     matches = simplest_realization(best5, max_elements=5, starts=2)
@@ -117,7 +117,7 @@ def test_simplest_realization_of_the_best_five_element_strut():
 
 
 def test_no_small_structure_holds_a_minimum_biquadratic():
-    from isd_control.models.synthesis import simplest_realization
+    from isd_control.networks.synthesis import simplest_realization
     assert simplest_realization("(s^2 + s + 1)/(s^2 + s + 4)", max_elements=3) == []
     with pytest.raises(isd.ParameterError, match="positive real"):
         simplest_realization("1/(s - 1)")
@@ -313,7 +313,7 @@ def test_natural_decimals_are_taken_exactly(c):
 def test_the_printed_polynomials_parse_back():
     # realize prints Y as "1400 s^2 + 22000 s + 57037"; that form (a number before s) parses
     from isd_control.cli import _poly_text
-    from isd_control.models.positive_real import parse_admittance
+    from isd_control.networks.positive_real import parse_admittance
     r = isd.realize("22000/s + 1/(1/(540*s) + 1/1400)")
     num, den = parse_admittance(f"({_poly_text(r.num)}) / ({_poly_text(r.den)})")
     np.testing.assert_allclose(num, r.num, rtol=5e-6)          # 6 significant digits shown

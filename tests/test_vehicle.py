@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 import isd_control as isd
+from isd_control.optimization.atlas import structure_car
 from isd_control.numerics.delayed import delayed_h2
-from isd_control.models.structures import enumerate_networks
+from isd_control.networks.structures import enumerate_networks
 from isd_control.models.vehicle import Vehicle, assemble, cancel_common_s
 
 
@@ -20,7 +21,7 @@ def test_the_assembled_quarter_car_is_the_closed_form(n):
     rng = np.random.default_rng(n)
     w = 1j * np.geomspace(0.1, 1e3, 40)
     for st in enumerate_networks(n):
-        car = st.car()
+        car = structure_car(st)
         typical = {isd.Spring: 22000.0, isd.Damper: 1500.0, isd.Inerter: 300.0}
         given = {el.symbol: typical[type(el)] for el in car.strut.elements()}
         values = {k: float(v) * rng.uniform(0.5, 2.0)

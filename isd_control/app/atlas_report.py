@@ -13,9 +13,9 @@ import os
 
 import numpy as np
 
-from ..models.network import Spring, parallel
+from ..networks.network import Spring, parallel
 from ..models.quarter_car import DEFAULT_VEHICLE, OUTPUTS
-from ..models.synthesis import realize
+from ..networks.synthesis import realize
 from ._report import check_report_folder, md_table, write_report_folder
 
 __all__ = ["atlas_summary", "write_atlas_report", "atlas_report", "bound_rows"]

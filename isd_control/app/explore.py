@@ -16,7 +16,7 @@ import numpy as np
 from ..errors import ParameterError, check_choice, check_mapping
 from ..models.inerter import inertance
 from ..models.layouts import as_vehicle
-from ..models.network import Damper, Inerter, Spring
+from ..networks.network import Damper, Inerter, Spring
 from ..numerics.frequency import frequency_response
 from ..numerics.h2 import h2_rms
 from ..optimization.atlas import DEFAULT_ATLAS_BOUNDS

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterTypeError, check_flag
-from ..models.network import Bridge, Damper, Inerter, Network, Series, Spring
-from ..models.structures import compact_name, ordered_parts
+from ..networks.network import Bridge, Damper, Inerter, Network, Series, Spring
+from ..networks.structures import compact_name, ordered_parts
 
 __all__ = ["NetworkLayout", "network_layout", "network_plot"]
 

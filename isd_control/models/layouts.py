@@ -17,7 +17,7 @@ are data, in :mod:`isd_control.paper_data`.
 
 from ..errors import ParameterError, ParameterTypeError, check_flag, check_mapping
 from ..paper_data import PAPER_DESIGNS
-from .network import Damper, Inerter, Network, Spring, parallel, series
+from ..networks.network import Damper, Inerter, Network, Spring, parallel, series
 from .quarter_car import QuarterCar
 from .vehicle import Vehicle
 
@@ -149,7 +149,7 @@ def strut_car(name, value):
     >>> strut_car("front", "series").name
     'series'
     """
-    from .positive_real import is_control_system
+    from ..networks.positive_real import is_control_system
     if not isinstance(value, (str, Network, QuarterCar)) and not is_control_system(value):
         raise ParameterTypeError(name, value, "must be a layout name, a Network, a QuarterCar "
                                  "or a python-control TransferFunction/StateSpace (the strut's "
@@ -192,8 +192,8 @@ def admittance_car(Y, *, rtol=None):
     >>> car.name
     'k=22000 ∥ (b=540 — c=1400)'
     """
-    from .structures import compact_name
-    from .synthesis import realize
+    from ..networks.structures import compact_name
+    from ..networks.synthesis import realize
     r = realize(Y, rtol=rtol)
     if r.network is None:
         raise ParameterError("strut", Y, "is Y = 0 (no connection): the car's body would "
@@ -231,7 +231,7 @@ def as_car(layout):
         return QuarterCar(layout)
     if isinstance(layout, str):
         return get_layout(layout)
-    from .positive_real import is_control_system
+    from ..networks.positive_real import is_control_system
     if is_control_system(layout):
         return admittance_car(layout)
     if isinstance(layout, Vehicle):

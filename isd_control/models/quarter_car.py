@@ -40,7 +40,7 @@ from ..paper_data import PASSIVE_DAMPING, TABLE1
 from .comfort import WEIGHTINGS
 from .realization import simo_statespace
 from .inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
-from .network import Inerter, Network, Spring
+from ..networks.network import Inerter, Network, Spring
 from .road import RoadModel
 from .vehicle import Description, Output, Strut, Tire, Vehicle
 

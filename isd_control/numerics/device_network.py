@@ -34,7 +34,7 @@ import math
 import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError
-from ..models.network import Bridge, Damper, Inerter, Parallel, Series, Spring
+from ..networks.network import Bridge, Damper, Inerter, Parallel, Series, Spring
 from .devices import Device
 
 __all__ = ["NetworkDeviceModel", "network_graph", "element_devices", "NEWTON_ITERATIONS"]

@@ -21,7 +21,7 @@ from .. import _poly
 from ..errors import (ParameterError, UnsupportedError, check_count, check_finite, check_flag,
                       check_mapping, check_memory, check_number, check_positive)
 from ..models.layouts import as_car, as_vehicle
-from ..models.network import Bridge, Damper, Parallel, Series
+from ..networks.network import Bridge, Damper, Parallel, Series
 from ..models.quarter_car import OUTPUTS, QuarterCar
 
 __all__ = ["FrequencyResponse", "frequency_response", "half_car_frequency_response", "Peak", "PeakPair", "frequency_peaks",

@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import ParameterTypeError, check_mapping, check_nonnegative, check_positive
 from ..models.inerter import FLYWHEEL_MASS
 from ..models.layouts import as_car, as_vehicle
-from ..models.network import Damper, Inerter, Spring
+from ..networks.network import Damper, Inerter, Spring
 from ..models.road import RoadModel
 from .exact import variance_exact_polynomials
 from .recursion import variances_checked

@@ -52,7 +52,7 @@ import numpy as np
 from ..errors import (ParameterError, ParameterTypeError, check_count, check_finite,
                       check_mapping, check_number, check_seed)
 from ..models.layouts import as_car, builtin_strut
-from ..models.network import Inerter
+from ..networks.network import Inerter
 from ..models.road import RoadModel
 from .device_network import NetworkDeviceModel, element_devices
 from .devices import Device, SemiActive, real_number
@@ -682,7 +682,7 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
 def _inerters_replaced(network, make, names, select=None):
     """The network with each inerter (each with select[i] true, i counting the inerters in
     order of appearance) replaced by make(inerter, name), the names appended to `names`."""
-    from ..models.network import Bridge, Parallel, Series, bridge, parallel, series
+    from ..networks.network import Bridge, Parallel, Series, bridge, parallel, series
     count = [0]
 
     def walk(net):
@@ -803,7 +803,7 @@ def linearized_friction(params=None, device=None, road=None, *, layout="series",
     >>> len(linearized_friction(device=Device(friction=50.0), layout="parallel").per_inerter)
     1
     """
-    from ..models.network import Damper, parallel
+    from ..networks.network import Damper, parallel
     from .h2 import h2_rms
     from .loads import strut_loads
     device = Device() if device is None else device
@@ -924,7 +924,7 @@ def linearized_backlash(params=None, device=None, road=None, *, layout="series",
     >>> lin.equivalent_stiffness
     2000000.0
     """
-    from ..models.network import Spring, series
+    from ..networks.network import Spring, series
     device = Device() if device is None else device
     if not isinstance(device, Device):
         raise ParameterTypeError("device", device, "must be a Device")

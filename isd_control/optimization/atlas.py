@@ -1,6 +1,6 @@
 """The structure atlas: every strut k ∥ X of up to n elements, optimized, certified, ranked.
 
-For each structure of :func:`isd_control.models.structures.enumerate_networks` the atlas
+For each structure of :func:`isd_control.networks.structures.enumerate_networks` the atlas
 minimizes the objective (eq. 11 by default) over every parameter of X within the
 device's bounds, by differential evolution (:func:`isd_control.optimize`,
 ``algorithm="de"``) beside the batched multi-start certificate
@@ -32,7 +32,8 @@ from ..errors import (AccuracyWarning, ParameterError, ParameterTypeError, check
                       check_mapping, check_seed)
 from ..models.comfort import check_weighting
 from ..models.inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
-from ..models.structures import (OPEN, SHORT, Structure, compact_name, enumerate_networks,
+from ..models.quarter_car import QuarterCar
+from ..networks.structures import (OPEN, SHORT, Structure, compact_name, enumerate_networks,
                                  reduce_tree)
 from ..numerics.h2 import h2_rms
 from ..numerics.loads import FLYWHEEL_QUANTITIES
@@ -41,6 +42,7 @@ from ..paper_data import PAPER_BOUNDS
 from .objective import Goal, UnifiedObjective, equivalent_geometries, parse_limit, passive_reference
 
 __all__ = ["atlas", "Atlas", "AtlasEntry", "AtlasSettings", "AtBound", "optimize_structure",
+           "structure_car",
            "DEFAULT_ATLAS_BOUNDS",
            "AT_BOUND", "SAME_J", "SAME_RMS", "SAME_ADMITTANCE", "MAX_ATLAS_ELEMENTS", "CERT_MARGIN"]
 
@@ -324,6 +326,27 @@ def _structure_seed(seed, name):
     return int(ss.generate_state(1)[0])
 
 
+def structure_car(structure):
+    """The quarter car of an atlas structure: its strut, named as the structure, its inerters
+    declared eccentric (each given by an eccentric inerter's geometry or its inertance).
+
+    Parameters
+    ----------
+    structure : Structure
+
+    Returns
+    -------
+    QuarterCar
+
+    Examples
+    --------
+    >>> from isd_control.networks.structures import Structure
+    >>> structure_car(Structure.from_tree(("P", ("k", ("S", ("b", "c")))))).eccentric
+    ('b',)
+    """
+    return QuarterCar(structure.strut, name=structure.name, eccentric=structure.inerters)
+
+
 def optimize_structure(structure, *, objective=None, bounds=None, params=None, road=None,
                        seed=0, pop_size=40, stall_generations=50, weighting=None, limits=None,
                        vehicle=None, axles="both"):
@@ -358,7 +381,7 @@ def optimize_structure(structure, *, objective=None, bounds=None, params=None, r
 
     Examples
     --------
-    >>> from isd_control.models.structures import Structure
+    >>> from isd_control.networks.structures import Structure
     >>> e = optimize_structure(Structure.from_tree(("S", ("b", "c"))))
     >>> e.name, e.feasible, round(e.objective, 4)
     ('k ∥ (b — c)', True, 2.7884)
@@ -387,7 +410,7 @@ def _optimize_structure(structure, settings):
     objective, road, weighting = settings.objective, settings.road, settings.weighting
     params = dict(settings.params)
     rng = _bounds(settings.bounds, params)
-    strut_car = structure.car()
+    strut_car = structure_car(structure)
     if settings.vehicle is None:
         car, prefix = strut_car, ""
     else:                                         # the structure on the vehicle's axles
@@ -511,7 +534,7 @@ def _reduction(entry, J_of):
 
 
 def _admittance(entry, omega):
-    values = entry.structure.car().resolve(entry.params)
+    values = structure_car(entry.structure).resolve(entry.params)
     num, den = entry.structure.strut.admittance_polynomials(values)
     s = 1j * omega
     return np.polyval([float(x) for x in num], s) / np.polyval([float(x) for x in den], s)

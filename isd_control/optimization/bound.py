@@ -236,13 +236,13 @@ class PositiveRealClass:
         ([0.0, 1000.0, 0.0], [1.0, 2.0])
         """
         import scipy.linalg
-        from ..models.positive_real import positive_real
+        from ..networks.positive_real import positive_real
         test = positive_real(Z, values)
         if not test:
             raise ParameterError("Z", (test.num, test.den), f"must be positive real: {test.detail}")
         from fractions import Fraction
-        from ..models.network import Network
-        from ..models.positive_real import exact_admittance
+        from ..networks.network import Network
+        from ..networks.positive_real import exact_admittance
         # exactly (rationals): a network's own zeros (a series spring's Z(∞) = 0) stay zeros
         if isinstance(Z, Network):
             N, D = exact_admittance(Z, values)
@@ -590,7 +590,7 @@ class _Problem:
 def _series_start(space, vehicle):
     """The parameters of the series layout's X = b — c (its default values) in `space`,
     clipped to its bounds; None where the class cannot hold it."""
-    from ..models.network import Damper, Inerter, series
+    from ..networks.network import Damper, Inerter, series
     try:
         values = as_car("series").resolve({})
         theta = space.parameters(series(Inerter(float(values["b"])), Damper(float(values["c"]))))

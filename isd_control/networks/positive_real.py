@@ -438,7 +438,7 @@ def admittance_coefficients(Y, values=None):
     Y : Network, control.TransferFunction, control.StateSpace, (num, den) or str
         A strut network (its parameters from `values` or its own numeric elements), a
         SISO system (a state space through ``ss2tf``; as given, not cleaned), two coefficient sequences (highest power first) or a
-        rational expression in s (:func:`~isd_control.models.positive_real.parse_admittance`) [N s/m].
+        rational expression in s (:func:`~isd_control.networks.positive_real.parse_admittance`) [N s/m].
     values : mapping, optional
         Parameter values of a network.
 
@@ -722,11 +722,11 @@ def positive_real(Y, values=None, *, rtol=None):
     ----------
     Y : Network, control.TransferFunction, (num, den) or str
         The admittance [N s/m]: a strut network (with `values`, or numeric elements; its
-        admittance formed in rational arithmetic, :func:`~isd_control.models.positive_real.exact_admittance`), a
+        admittance formed in rational arithmetic, :func:`~isd_control.networks.positive_real.exact_admittance`), a
         python-control SISO TransferFunction or StateSpace (its float rounding undone
         within `rtol`), or numerator and denominator coefficients
         (highest power first), taken as the exact rationals the floats are, or a
-        rational expression in s (:func:`~isd_control.models.positive_real.parse_admittance`).
+        rational expression in s (:func:`~isd_control.networks.positive_real.parse_admittance`).
     values : mapping, optional
         Parameter values of a network.
     rtol : float, optional

@@ -36,7 +36,6 @@ import numpy as np
 
 from ..errors import ParameterError, check_count
 from .network import Bridge, Damper, Inerter, Network, Parallel, Series, Spring, parallel, series
-from .quarter_car import QuarterCar
 
 __all__ = ["Structure", "enumerate_networks", "compact_name", "ordered_parts", "kind_order", "conducts_spring",
            "from_network", "reduce_tree", "OPEN", "SHORT", "MAX_NETWORK_ELEMENTS"]
@@ -221,10 +220,6 @@ class Structure:
         Y = self.network.admittance(values)
         num = np.trim_zeros(np.asarray(Y.num[0][0], dtype=float), "f")
         return max(len(num), len(Y.den[0][0])) - 1
-
-    def car(self):
-        """The :class:`QuarterCar` of the structure, its inerters declared eccentric."""
-        return QuarterCar(self.strut, name=self.name, eccentric=self.inerters)
 
     def __str__(self):
         return self.name

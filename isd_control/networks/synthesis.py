@@ -987,7 +987,7 @@ def simplest_realization(Y, values=None, *, max_elements=5, max_inerters=1, seed
         Starts per structure (element values in log coordinates around the scales of Y).
     rtol : float
         How closely a structure's admittance must equal Y (the measure of
-        ``Realization.error``): by default :data:`~isd_control.models.synthesis.REALIZATION_RTOL`, exactly to rounding;
+        ``Realization.error``): by default :data:`~isd_control.networks.synthesis.REALIZATION_RTOL`, exactly to rounding;
         a fitted admittance, itself accurate to its fit, needs a looser one.
 
     Returns
