@@ -111,7 +111,7 @@ __all__ = [
     "RMSResult", "h2_rms", "h2_variance_polynomial", "h2_variance_statespace",
     "HalfCar", "HalfCarRMS", "HALF_CAR_OUTPUTS", "HALF_CAR_DEFAULTS", "half_car_h2",
     "FullCar", "FullCarRMS", "FULL_CAR_OUTPUTS", "FULL_CAR_DEFAULTS", "SEAT_DEFAULTS", "SEAT_FACTORS",
-    "half_car_frequency_response", "half_car_monte_carlo", "HalfCarMonteCarlo", "VehicleMonteCarlo",
+    "half_car_frequency_response", "half_car_monte_carlo", "VehicleMonteCarlo",
     "WEIGHTINGS", "weighting_filter", "weighting_coefficients", "COMFORT_BANDS",
     "comfort_reaction", "VibrationDose", "vibration_dose", "RecordComfort", "record_comfort",
     "ElementLoad", "InerterLoad", "StrutLoads", "strut_loads", "ElementSpectra",

@@ -52,7 +52,8 @@ class _Parser(argparse.ArgumentParser):
 
 
 #: The API keyword behind an option whose name differs (the rest share their names).
-_KEYWORD_OPTION = {"pop_size": "pop", "stall_generations": "stall", "n_replicates": "replicates"}
+_KEYWORD_OPTION = {"pop_size": "pop", "stall_generations": "stall", "n_replicates": "replicates",
+                   "v": "speed"}
 
 
 def _error_text(err, options):
@@ -169,6 +170,32 @@ def _axis_spec(item):
 
 def _road(args):
     return RoadModel.iso8608(args.road_class, v=args.speed, gain=args.gain)
+
+
+#: The entry that marks a sweep.npz as written by ``isd-control sweep --out`` (and so one
+#: the next run may replace), and its value.
+SWEEP_MARK = "isd_control_sweep"
+SWEEP_FORMAT = "isd_control sweep 1"
+
+
+def _check_sweep_file(path):
+    """Refuse to replace a ``sweep.npz`` that is not ours: a folder or link in its place, or
+    a file without our mark (the reports' ownership rule), before any work."""
+    if not os.path.lexists(path):
+        return
+    if os.path.islink(path) or not os.path.isfile(path):
+        raise ParameterError("out", os.path.dirname(path), f"holds {os.path.basename(path)} "
+                             "that is not a regular file (a folder or link): move it away or "
+                             "give another folder")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            ours = SWEEP_MARK in data.files and str(data[SWEEP_MARK]) == SWEEP_FORMAT
+    except Exception:                        # not an npz at all
+        ours = False
+    if not ours:
+        raise ParameterError("out", os.path.dirname(path), f"holds a {os.path.basename(path)} "
+                             "that isd-control sweep did not write: it is not replaced (move it "
+                             "away or give another folder)")
 
 
 def _check_output_folder(path, what):
@@ -390,7 +417,13 @@ def _cmd_nonlinear(args):
     control = None
     if args.control != "none":
         from .numerics.devices import SemiActive
-        control = SemiActive(args.control.replace("-", " "), args.mode, gain=args.control_gain)
+        try:
+            control = SemiActive(args.control.replace("-", " "), args.mode, gain=args.control_gain)
+        except ParameterError as err:
+            if err.name != "gain":
+                raise
+            # the law's gain is --control-gain here (--gain is the road's)
+            raise ParameterError("control_gain", err.value, err.allowed) from None
     mc = nonlinear_monte_carlo(args.layout, params, device, road, duration=args.duration,
                                dt=args.dt, seed=args.seed, n_replicates=args.replicates,
                                control=control)
@@ -544,6 +577,7 @@ def _cmd_sweep(args):
     if args.out is not None:                # (an empty --out is refused, not ignored)
         _check_output_folder(args.out, "out")
         out_file = os.path.join(args.out, "sweep.npz")
+        _check_sweep_file(out_file)         # before the sweep: a file of ours or none
     if args.store is not None:
         _check_output_folder(args.store, "store")
     axes = {name: make() for name, _, make in specs}
@@ -565,8 +599,10 @@ def _cmd_sweep(args):
         from ._io import atomic_write_bytes
         os.makedirs(args.out, exist_ok=True)
         buf = io.BytesIO()
-        np.savez(buf, **{f"coord_{d}": res.coords[d] for d in res.dims},
+        np.savez(buf, **{SWEEP_MARK: np.array(SWEEP_FORMAT)},
+                 **{f"coord_{d}": res.coords[d] for d in res.dims},
                  **{k: np.asarray(v) for k, v in res.data.items()})
+        _check_sweep_file(out_file)         # again: it may have appeared meanwhile
         atomic_write_bytes(out_file, buf.getvalue())
         summary["file"] = out_file
     if args.json:

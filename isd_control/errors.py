@@ -19,7 +19,7 @@ __all__ = ["IsdError", "ParameterError", "ParameterTypeError", "UnsupportedError
            "AccuracyWarning", "check_positive", "check_nonnegative",
            "check_finite", "check_count", "check_seed", "check_choice", "check_path", "check_flag",
            "check_mapping", "check_number",
-           "check_memory", "MAX_IN_MEMORY_BYTES"]
+           "check_memory", "check_batch", "MAX_IN_MEMORY_BYTES", "MAX_STARTS", "MAX_GENERATIONS"]
 
 from collections.abc import Mapping
 import math
@@ -248,6 +248,15 @@ def check_nonnegative(name, value, unit=""):
 #: Largest array a call allocates for its result [bytes] (a sweep beyond it needs a store).
 MAX_IN_MEMORY_BYTES = 2 * 1024**3
 
+#: Most local searches one call starts (the bound's certificate, a fit, the simplest
+#: realization): each is a full SLSQP or least-squares run, about 0.1-1 s; 10^4 of them is
+#: hours, beyond is a typing slip.
+MAX_STARTS = 10**4
+
+#: Most generations (iterations) of one evolutionary search (the GA, NSGA-II, differential
+#: evolution): the paper's GA stalls within 100; 10^6 is days.
+MAX_GENERATIONS = 10**6
+
 
 def check_memory(name, value, need, hint=""):
     """Refuse, before allocating, a result of `need` bytes beyond :data:`MAX_IN_MEMORY_BYTES`,
@@ -418,3 +427,51 @@ def check_path(name, value):
         raise ParameterError(name, value, "must not contain control characters (a newline, "
                              "a tab, a NUL byte)")
     return path
+
+
+def check_batch(params, per_design, what="the results"):
+    """Refuse, before any work, a batch of designs whose arrays would need more than
+    :data:`MAX_IN_MEMORY_BYTES`: the parameters' broadcast size times `per_design` bytes (the
+    sweep's rule), naming ``params`` with the shapes given.
+
+    Parameters
+    ----------
+    params : mapping or None
+        The parameters as given (scalars or arrays that broadcast); anything else is left to
+        the caller's own checks.
+    per_design : int
+        Bytes one design needs [bytes].
+    what : str
+        What the memory is for (in the message).
+
+    Returns
+    -------
+    int
+        The number of designs.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> check_batch({"c": np.ones((10, 1)), "e": np.ones(20)}, 64)
+    200
+    >>> try:
+    ...     check_batch({"c": np.ones((10**4, 1)), "e": np.ones(10**4)}, 64)
+    ... except ParameterError as err:
+    ...     print(err.name)
+    params
+    """
+    if not isinstance(params, Mapping) or not params:
+        return 1
+    try:
+        shape = np.broadcast_shapes(*(np.shape(v) for v in params.values()))
+    except Exception:                  # ragged, or shapes that do not broadcast: the caller's
+        return 1
+    size = math.prod(shape)
+    if size * per_design > MAX_IN_MEMORY_BYTES:
+        raise ParameterError("params", {k: np.shape(v) for k, v in params.items()},
+                             f"a batch of {size:,} designs needs {size * per_design / 1024**3:.3g} "
+                             f"GiB for {what}, more than the limit of "
+                             f"{MAX_IN_MEMORY_BYTES / 1024**3:g} GiB (MAX_IN_MEMORY_BYTES); split "
+                             "it, or sweep it with a store")
+    return size
+

@@ -493,3 +493,26 @@ def test_realize_names_what_was_typed(capsys):
     assert "'1400 s^2'" in err and "((" not in err
     assert main(["realize", "22000/s + 1/(1/(540*s) + 1/1400)"]) == 0
     assert "Inerter(540.0)" in capsys.readouterr().out
+
+
+def test_sweep_out_replaces_only_its_own_file_and_checks_before_computing(run, tmp_path):
+    # issue 40: --out overwrote a foreign sweep.npz, and a folder in its place failed only
+    # after the sweep, naming a temporary file
+    argv = ("sweep", "passive", "--axis", "c=500:1500:3", "--no-progress", "--out")
+    out = tmp_path / "a"
+    run(*argv, str(out), check=True)
+    first = (out / "sweep.npz").read_bytes()
+    run(*argv, str(out), check=True)                     # ours: replaced
+    assert (out / "sweep.npz").read_bytes() == first     # (the same sweep, the same bytes)
+    foreign = tmp_path / "b"
+    foreign.mkdir()
+    np.savez(foreign / "sweep.npz", mine=np.arange(3))
+    mine = (foreign / "sweep.npz").read_bytes()
+    r = run(*argv, str(foreign))
+    assert r.returncode == 2 and "did not write" in r.stderr and "Traceback" not in r.stderr
+    assert (foreign / "sweep.npz").read_bytes() == mine
+    folder = tmp_path / "c"
+    (folder / "sweep.npz").mkdir(parents=True)
+    r = run("sweep", "passive", "--axis", "c=500:1500:3000", "--no-progress", "--out", str(folder))
+    assert r.returncode == 2 and "not a regular file" in r.stderr and ".tmp" not in r.stderr
+    assert "minimum" not in r.stdout                     # refused before the sweep ran

@@ -181,8 +181,92 @@ def test_integer_and_float_numpy_scalars_are_numbers():
     (lambda: isd.nonlinear_monte_carlo("series", duration=1e-4, dt=1e-3, n_replicates=2),
      "duration"),
     (lambda: isd.erosion_study(friction="12", monte_carlo=False), "friction"),
+    # budgets checked before any work (each was a raw MemoryError or ran without end)
+    (lambda: isd.optimize_positive_real(starts=10**9), "starts"),
+    (lambda: isd.optimize_positive_real(popsize=10**9), "popsize"),
+    (lambda: isd.optimize_positive_real(maxiter=10**9), "maxiter"),
+    (lambda: isd.simplest_realization("1000/s + 500", starts=10**9), "starts"),
+    (lambda: isd.nonlinear_monte_carlo("series", dt=1e-9), "duration"),
+    (lambda: isd.nonlinear_monte_carlo("series", duration=1e12), "duration"),
+    (lambda: isd.nonlinear_monte_carlo("series", n_replicates=10**9), "duration"),
+    (lambda: isd.nonlinear_monte_carlo("series", {"c": []}, duration=2.0), "c"),
+    (lambda: isd.nonlinear_monte_carlo("series", {"b": 0.0}, duration=2.0), "b"),
+    # road speeds and coherences the numerics cannot honour (LinAlgError, inf, NaN before)
+    (lambda: isd.monte_carlo_rms("series", road=isd.RoadModel(v=1e6), duration=10.0), "v"),
+    (lambda: isd.h2_rms(isd.HalfCar("series", "series"), road=isd.RoadModel(v=1e300)), "v"),
+    (lambda: isd.TwoTrackRoad(isd.RoadModel(), 1e300), "coherence"),
 ])
 def test_issue_40_inputs_are_named_errors(call, name):
     with pytest.raises((isd.ParameterError, isd.ParameterTypeError)) as err:
         call()
     assert err.value.name == name
+
+
+BIG = {"c": np.linspace(1e3, 2e3, 10**4)[:, None], "e": np.linspace(0.01, 0.05, 10**4)[None, :]}
+
+
+@pytest.mark.parametrize("call", [
+    lambda: isd.h2_rms("series", BIG),
+    lambda: isd.h2_rms(isd.HalfCar("series", "series"), {"c": BIG["c"], "b": BIG["e"] * 1e3}),
+    lambda: isd.h2_rms(isd.FullCar("series", "series"), {"c": BIG["c"], "b": BIG["e"] * 1e3}),
+    lambda: isd.strut_loads("series", BIG),
+    lambda: isd.frequency_response("series", BIG),
+    lambda: isd.frequency_response(isd.HalfCar("series", "series"),
+                                   {"c": BIG["c"], "b": BIG["e"] * 1e3}),
+])
+def test_a_batch_beyond_memory_is_refused_before_any_work(call):
+    # 10^8 designs from two broadcast axes of 10^4 (a 160 kB input): refused up front, as
+    # sweep refuses the same grid, naming the shapes given (they ran for minutes before)
+    import time
+    t0 = time.perf_counter()
+    with pytest.raises(isd.ParameterError, match="MAX_IN_MEMORY_BYTES") as err:
+        call()
+    assert err.value.name == "params" and time.perf_counter() - t0 < 2.0
+
+
+def test_the_limits_are_named_constants_and_a_value_at_them_runs():
+    from isd_control.errors import MAX_STARTS
+    from isd_control.models.road import MAX_CORNER_WAVENUMBER, MAX_SPEED
+    # at the limits, a value (finite): the coherence's corner at its limit is the coherent
+    # road to 1e-5 (the difference process's share: (omega / b)^2 over the band)
+    coherent = isd.h2_rms(isd.FullCar("passive", "passive"),
+                          road=isd.TwoTrackRoad(isd.RoadModel(), "coherent")).as_array()
+    corner = isd.h2_rms(isd.FullCar("passive", "passive"),
+                        road=isd.TwoTrackRoad(isd.RoadModel(), MAX_CORNER_WAVENUMBER)).as_array()
+    np.testing.assert_allclose(corner[:2], coherent[:2], rtol=1e-5)
+    fast = isd.h2_rms(isd.HalfCar("series", "series"), road=isd.RoadModel(v=MAX_SPEED))
+    assert np.all(np.isfinite(fast.as_array()))
+    assert MAX_STARTS == 10**4
+
+
+def test_a_tiny_damper_is_finite_on_every_route_as_its_limit_says():
+    # c -> 0: the variance grows as 1/c (the undamped resonance's peak), so RMS(1e-60) /
+    # RMS(1e-20) = 1e20 exactly in the limit; every route was inf at 1e-60 (the exact one
+    # rounded the damper's terms away at 60 digits)
+    for method in ("fast", "exact"):
+        a = isd.h2_rms("passive", {"c": 1e-60}, method=method).as_array()
+        b = isd.h2_rms("passive", {"c": 1e-20}, method=method).as_array()
+        np.testing.assert_allclose(a / b, 1e20, rtol=1e-9)
+
+
+def test_a_bound_against_an_unbounded_passive_reference_is_refused(monkeypatch):
+    # every ratio to an infinite reference is 0: "a strut infinitely better than passive";
+    # refused by name (the reference made unbounded here by its route)
+    import isd_control.optimization.bound as bound
+
+    class Unbounded:
+        def as_array(self):
+            return np.array([np.inf, 0.01, 900.0])
+
+    monkeypatch.setattr(bound, "h2_rms", lambda *a, **k: Unbounded())
+    with pytest.raises(isd.ParameterError, match="passive reference"):
+        isd.optimize_positive_real(degree=1, starts=1, maxiter=5)
+
+
+def test_the_command_line_names_the_option_it_was_given(capsys):
+    from isd_control.cli import main
+    for argv, option in ((["nonlinear", "series", "--control", "skyhook", "--control-gain", "-1",
+                           "--duration", "2"], "--control-gain"),
+                         (["mc", "series", "--speed", "1e6"], "--speed")):
+        assert main(argv) == 2
+        assert f"option {option} = " in capsys.readouterr().err

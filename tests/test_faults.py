@@ -468,3 +468,77 @@ def test_a_forked_child_takes_the_lock_and_claims_of_its_own(tmp_path):
     os.waitpid(pid, 0)
     os.close(r)
     assert st.claim(1)                             # the child is gone: its claim is stale
+
+
+def _dead_pid():
+    """A pid that no process has now (a child that has exited and been reaped)."""
+    proc = subprocess.Popen([sys.executable, "-c", "pass"])
+    proc.wait()
+    return proc.pid
+
+
+def _killed_between_the_renames(tmp_path, tag=None):
+    """The state kill -9 leaves after the swap's first rename: the only copy of the previous
+    report moved aside as .r.old-<dead pid>-*, nothing at r."""
+    out = tmp_path / "r"
+    write_report_folder(out, _report)
+    before = _tree(out)
+    aside = tmp_path / f".r.old-{tag or _dead_pid()}-x1"
+    out.rename(aside)
+    return out, aside, before
+
+
+def _failing_render(F):
+    F.write("report.md", b"half")
+    raise KeyboardInterrupt                       # killed while rendering
+
+
+def test_issue_40_an_empty_folder_made_at_the_name_does_not_cost_the_previous_report(tmp_path):
+    # the audit's sequence: killed between the renames; the user makes an empty folder at
+    # the name; the next run is killed while rendering. Before, that run deleted the only
+    # copy at its start ("an empty folder passes the ownership check") and nothing was left.
+    out, aside, before = _killed_between_the_renames(tmp_path)
+    out.mkdir()
+    with pytest.raises(KeyboardInterrupt):
+        write_report_folder(out, _failing_render)
+    assert _tree(out) == before and not aside.exists()
+    # and a complete new report replaces it as usual
+    write_report_folder(out, lambda F: _report(F, "second"))
+    assert (out / "report.md").read_text() == "second"
+    assert sorted(os.listdir(tmp_path)) == ["r"]
+
+
+def test_issue_40_the_aside_copy_is_kept_beside_a_folder_that_is_not_ours(tmp_path):
+    # someone else's folder at the name: the next run refuses it, and the aside copy (a
+    # complete report of ours) is not deleted either
+    out, aside, before = _killed_between_the_renames(tmp_path)
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    with pytest.raises(isd.ParameterError, match="notes.txt"):
+        write_report_folder(out, _report)
+    assert _tree(aside) == before and (out / "notes.txt").read_text() == "mine"
+
+
+def test_issue_40_planted_links_of_leftover_names_are_removed_not_followed(tmp_path):
+    # a link named like an aside copy was renamed into place; one named like a half-built
+    # folder was never removed: both are unlinked now, their targets untouched
+    target = tmp_path / "elsewhere"
+    target.mkdir()
+    (target / "keep.txt").write_text("keep")
+    pid = _dead_pid()
+    for kind in ("old", "building"):
+        os.symlink(target, tmp_path / f".r.{kind}-{pid}-x2")
+    write_report_folder(tmp_path / "r", _report)
+    assert sorted(os.listdir(tmp_path)) == ["elsewhere", "r"]
+    assert (target / "keep.txt").read_text() == "keep"
+    assert (tmp_path / "r" / "report.md").read_text() == "report"
+
+
+def test_issue_40_a_leftover_of_another_pid_namespace_is_not_judged(tmp_path):
+    # a run in another container on the same folder: its pid means nothing here, so its
+    # build folder is left alone (it was deleted while that run was live)
+    other = tmp_path / f".r.building-{_dead_pid()}-ns1-x3"
+    other.mkdir()
+    (other / "report.md").write_text("theirs, live")
+    write_report_folder(tmp_path / "r", _report)
+    assert (other / "report.md").read_text() == "theirs, live"

@@ -255,3 +255,18 @@ def test_three_readers_of_a_finished_store_at_once(tmp_path):
     # readers of a complete store only read: the results were not rewritten
     after = {f: os.stat(f).st_mtime_ns for f in glob.glob(os.path.join(store, "result_*.npy"))}
     assert after == before
+
+
+def test_a_store_with_one_long_axis_reads_its_own_metadata_back(tmp_path):
+    # issue 40: an axis of about 43,000 values made sweep.json larger than the fixed 1 MiB
+    # read limit, and the store refused itself as damaged on its first run; 10^5 values here
+    c = np.linspace(500.0, 1500.0, 10**5)
+    first = isd.sweep("passive", c=c, store=tmp_path / "s")
+    meta = (tmp_path / "s" / "sweep.json").stat().st_size
+    assert meta > 1 << 20                                   # the case is exercised
+    again = isd.sweep("passive", c=c, store=tmp_path / "s")   # resumed: read back, not refused
+    np.testing.assert_array_equal(np.asarray(again["body_acceleration"]),
+                                  np.asarray(first["body_acceleration"]))
+    # the store's values against the route without a store (chunks assembled, not altered)
+    np.testing.assert_array_equal(np.asarray(first["dynamic_tire_load"]),
+                                  isd.h2_rms("passive", {"c": c}).dynamic_tire_load)

@@ -339,3 +339,24 @@ def test_an_error_names_what_was_typed():
     with pytest.raises(isd.ParameterError) as err:
         isd.realize("1400 s^2")
     assert "'1400 s^2'" in str(err.value) and "pole of order 2 at infinity" in str(err.value)
+
+
+def test_realize_is_exact_up_to_the_largest_degree_it_parses():
+    # issue 40: 26 lossless branches beside a damper ended in "realization bug: Bott-Duffin
+    # branch residue nan" after ~30 s (25 were fine). Now the largest degree an expression
+    # may have (MAX_PARSED_DEGREE = 60: 30 branches) realizes in seconds, and the network
+    # is Y at every frequency by the node equations in 40 digits (tests/nodal.py), an
+    # independent route from the network algebra realize checks itself with
+    import time
+    from isd_control.networks.positive_real import MAX_PARSED_DEGREE
+    n = MAX_PARSED_DEGREE // 2
+    text = "1 + " + " + ".join(f"s/(s^2 + {i})" for i in range(1, n + 1))
+    t0 = time.perf_counter()
+    r = realize(text)
+    assert time.perf_counter() - t0 < 60                  # measured 2 s here (36 s for 26)
+    kinds = [type(el).__name__ for el in r.network.elements()]
+    assert kinds.count("Damper") == 1 and len(kinds) == 2 * n + 1      # Foster form
+    for w in (0.3, 1.5, 2.7, 4.3, 12.0):                # between the poles at sqrt(i)
+        s = 1j * w
+        want = 1 + sum(s / (s * s + i) for i in range(1, n + 1))
+        assert abs(nodal_mp(r.network, s) - want) <= 1e-10 * abs(want)

@@ -10,7 +10,7 @@ else wrote) is refused, naming what is foreign, both before the work starts and 
 just before the swap. A target that is a symbolic link or a read-only folder is
 refused too (the link would be replaced by a folder; the read-only flag says: do not
 touch). :func:`write_report_folder` builds it
-in ``.NAME.building-<pid>-*`` beside the target and renames it into place at the end,
+in ``.NAME.building-<pid>-ns<namespace>-*`` beside the target and renames it into place at the end,
 so that an interrupted run leaves the previous report intact and a finished one is never
 a mix of two runs; leftovers of killed runs (their pid gone) are removed.
 :func:`check_report_folder` refuses a target that is not a report folder, before any
@@ -264,16 +264,14 @@ def write_report_folder(out, render):
     parent = os.path.dirname(out)
     os.makedirs(parent, exist_ok=True)
     _remove_stale(parent, os.path.basename(out))
-    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.building-{os.getpid()}-",
-                           dir=parent)
+    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.building-{_tag()}-", dir=parent)
     try:
         os.chmod(tmp, 0o777 & ~umask())
         render(ReportFolder(tmp))
         old = None
         if os.path.lexists(out):
             check_report_folder(out)          # again: files may have been added meanwhile
-            old = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.old-{os.getpid()}-",
-                                   dir=parent)
+            old = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.old-{_tag()}-", dir=parent)
             os.rmdir(old)
             os.rename(out, old)
         os.rename(tmp, out)
@@ -285,24 +283,65 @@ def write_report_folder(out, render):
     return out
 
 
+def _pid_namespace():
+    """This process's pid namespace (its inode, as /proc names it), or "0" where there is
+    none to read: a pid is only judged dead in the namespace it was taken in."""
+    try:
+        return os.readlink("/proc/self/ns/pid").split("[")[-1].rstrip("]")
+    except OSError:
+        return "0"
+
+
+def _tag():
+    """``<pid>-ns<namespace>``: who builds or moves a report aside (parsed by _owner)."""
+    return f"{os.getpid()}-ns{_pid_namespace()}"
+
+
+def _owner(rest):
+    """(pid, namespace or None) from the part of a leftover's name after its prefix."""
+    pid, _, tail = rest.partition("-")
+    ns = tail.split("-", 1)[0][2:] if tail.startswith("ns") else None
+    return pid, ns
+
+
+def _is_report_of_ours(folder):
+    """A real folder (not a link) holding an unchanged, complete report of ours."""
+    return (os.path.isdir(folder) and not os.path.islink(folder)
+            and report_files(folder) is not None and replace_problem(folder) == "")
+
+
 def _remove_stale(parent, base):
     """Half-built or half-swapped folders of runs that were killed (their pid is gone).
 
-    A half-built folder is removed. The previous report moved aside by a run killed
-    between the two renames of the swap is put back where the report belongs when
-    nothing is there, and removed only when a complete report stands in its place.
+    A half-built folder is removed (a link of that name only unlinked). The previous report
+    moved aside by a run killed between the two renames of the swap is put back where the
+    report belongs when nothing, or an empty folder, is there; it is removed only when a
+    complete report of ours stands in its place, and otherwise left where it is (never
+    deleted beside a folder of someone else's). A leftover of another pid namespace (a
+    container sharing the folder) is not judged: its pid means nothing here.
     """
     out = os.path.join(parent, base)
+    here = _pid_namespace()
     for name in sorted(os.listdir(parent)):
         for kind in ("building", "old"):
             prefix = f".{base}.{kind}-"
             if not name.startswith(prefix):
                 continue
-            pid = name[len(prefix):].split("-", 1)[0]
-            if not pid.isdigit() or pid_alive(pid):
+            pid, ns = _owner(name[len(prefix):])
+            if not pid.isdigit() or (ns is not None and ns != here) or pid_alive(pid):
                 continue
             path = os.path.join(parent, name)
-            if kind == "old" and not os.path.lexists(out):
-                os.rename(path, out)                # the only copy: restore it
-            else:
+            if os.path.islink(path):
+                os.unlink(path)                      # planted, not ours: never followed
+                continue
+            if kind == "building":
+                shutil.rmtree(path, ignore_errors=True)
+            elif not _is_report_of_ours(path):
+                continue                             # not a report of ours: left alone
+            elif not os.path.lexists(out):
+                os.rename(path, out)                 # the only copy: restore it
+            elif os.path.isdir(out) and not os.path.islink(out) and not os.listdir(out):
+                os.rmdir(out)                        # an empty folder made in its place
+                os.rename(path, out)
+            elif _is_report_of_ours(out):
                 shutil.rmtree(path, ignore_errors=True)

@@ -307,8 +307,11 @@ class ChunkStore:
                 pass
             finally:
                 os.remove(tmp)
+        # read back with a limit sized for this sweep's own metadata (its axes' values are in
+        # it: one axis of 43,000 values passed the fixed 1 MiB and the store refused itself)
+        limit = _SMALL + 2 * len(json.dumps(meta, indent=1, default=str).encode())
         try:
-            old = json.loads(read_regular(meta_path, _SMALL))
+            old = json.loads(read_regular(meta_path, limit))
         except (OSError, ValueError):
             raise ParameterError("store", self.path, f"has an unreadable {_META}; use an empty "
                                  "folder") from None

@@ -27,7 +27,19 @@ from ..errors import (ParameterError, ParameterTypeError, check_choice, check_no
 from ..paper_data import EQ10_NOISE_FACTOR, ROAD_CUTOFF
 
 __all__ = ["RoadModel", "ISO8608_CLASSES", "ROAD_GAINS", "TwoTrackRoad", "COHERENCE_MODELS",
-           "ISOTROPIC_COHERENCE_FIT", "isotropic_coherence"]
+           "ISOTROPIC_COHERENCE_FIT", "isotropic_coherence", "MAX_SPEED", "MAX_CORNER_WAVENUMBER"]
+
+#: Highest road speed [m/s] (3600 km/h, beyond any road vehicle): the filter's pole 0.111 v
+#: and the wheelbase delay stay in the range the H2 routes and the simulations resolve
+#: (the Monte Carlo at 1000 m/s: within its standard errors of the exact value, tested);
+#: 10^6 m/s made the quarter car's simulation fail and 10^300 the half car's values inf.
+MAX_SPEED = 1000.0
+
+#: Largest corner wavenumber κ_c [rad/m] of :class:`TwoTrackRoad`: at it the tracks are
+#: coherent to 1e-6 over the vehicle band (heave and pitch against ``"coherent"``:
+#: 2e-6, measured), and beyond it the difference process's realization is rounding only
+#: (κ_c = 1e300 gave NaN): use ``coherence="coherent"``.
+MAX_CORNER_WAVENUMBER = 1e3
 
 #: ISO 8608 road classes: geometric-mean Gq(n0) [m³/cycle] at n0 = 0.1 cycle/m.
 ISO8608_CLASSES = {"A": 16e-6, "B": 64e-6, "C": 256e-6, "D": 1024e-6, "E": 4096e-6,
@@ -83,6 +95,9 @@ class RoadModel:
             if np.ndim(checked) != 0:
                 raise ParameterTypeError(name, value, "must be a single number (sweep roads "
                                          "with sweep(..., v=[...]) instead)")
+            if name == "v" and checked > MAX_SPEED:
+                raise ParameterError("v", value, f"must be at most MAX_SPEED = {MAX_SPEED:g} m/s "
+                                     "(3600 km/h)")
             object.__setattr__(self, name, float(checked))
         check_choice("gain", self.gain, ROAD_GAINS)
 
@@ -286,6 +301,10 @@ class TwoTrackRoad:
                                      "'independent' or a corner wavenumber [rad/m]")
         else:
             check_positive("coherence", c, "rad/m (a corner wavenumber)")
+            if c > MAX_CORNER_WAVENUMBER:
+                raise ParameterError("coherence", c, "a corner wavenumber must be at most "
+                                     f"MAX_CORNER_WAVENUMBER = {MAX_CORNER_WAVENUMBER:g} rad/m "
+                                     "(the tracks are coherent to 1e-6 there: use 'coherent')")
             object.__setattr__(self, "coherence", float(c))
 
     @property

@@ -280,6 +280,11 @@ def _positive_real_roots(p):
     return out
 
 
+def _derivative(p):
+    n = len(p) - 1
+    return [c * (n - i) for i, c in enumerate(p[:-1])]
+
+
 def _float_roots(p):
     return list(np.roots([float(c) for c in p])) if len(p) > 1 else []
 
@@ -301,8 +306,26 @@ def _axis_pair(D):
     if len(D) < 3:
         return None
     # a root far from the axis in floats is far from it: only candidates are located in mp
-    if not any(r.imag > 0 and abs(r.real) <= 1e-6 * abs(r) for r in _float_roots(D)):
+    candidates = [r for r in _float_roots(D) if r.imag > 0 and abs(r.real) <= 1e-6 * abs(r)]
+    if not candidates:
         return None
+    # each candidate polished by Newton's method in mp (O(deg) a step, where locating every
+    # root again costs O(deg^2) an iteration: 26 Foster branches took 36 s), accepted where
+    # it converges to a root on the axis; else every root located
+    D1 = _derivative(D)
+    absD = [abs(c) for c in D]
+    for r in candidates:
+        try:
+            z = mpmath.findroot(lambda x: _val(D, x), mpmath.mpc(r.real, r.imag),
+                                df=lambda x: _val(D1, x), solver="newton", maxsteps=100,
+                                verify=False)
+        except (ValueError, ZeroDivisionError):
+            continue
+        # a root to the working precision: |D(z)| at rounding level of its terms' size
+        if abs(_val(D, z)) > mpmath.mpf(10) ** (10 - DIGITS) * _val(absD, abs(z)):
+            continue
+        if mpmath.im(z) > 0 and abs(mpmath.re(z)) <= _axis() * abs(z):
+            return abs(mpmath.im(z))
     for r in _roots(D):
         if mpmath.im(r) > 0 and abs(mpmath.re(r)) <= _axis() * abs(r):
             return abs(mpmath.im(r))
@@ -325,12 +348,16 @@ def _pole_at_zero(N, D):
 class _Builder:
     """The recursion, counting its steps and elements."""
 
-    def __init__(self, bridges=True):
+    def __init__(self, bridges=True, sigma=1):
         self.bott_duffin = 0
         self.bridges = bridges
         self.bridge_steps = 0
         self.dual = 0
         self.elements = 0
+        # the recursion runs on Y(σ s) (frequency scaled: _frequency_scale); its elements
+        # are Y's with springs times σ and inerters over σ (k/(σs) and bσs), dampers as they
+        # are: exact, σ being a power of two
+        self.sigma = sigma
 
     def element(self, kind, value):
         if not value > 0 or not mpmath.isfinite(value):
@@ -338,6 +365,9 @@ class _Builder:
         self.elements += 1
         if self.elements > _MAX_ELEMENTS:
             raise ParameterError("Y", None, f"needs more than {_MAX_ELEMENTS} elements to realize")
+        if self.sigma != 1:
+            value = value * self.sigma if kind is Spring else (
+                value / self.sigma if kind is Inerter else value)
         return kind(float(value))
 
     def admittance(self, N, D, pair=None):
@@ -643,6 +673,33 @@ def _count(net):
     return 0 if net is None else sum(1 for _ in net.elements())
 
 
+#: Coefficient spread (largest over smallest nonzero) beyond which the recursion runs on
+#: Y(σ s), frequency scaled: the zero tests compare a coefficient with the largest, so a
+#: spread near 1/_ZERO took a leading 1 for a zero (30 Foster branches: the middle
+#: coefficients of Π(s² + i) reach 1e31 beside s^60's 1; "realization bug: Spring of value
+#: -3"). Below it no scaling (the values as before, bit for bit).
+SCALE_SPREAD = 1e15
+
+
+def _frequency_scale(N, D):
+    """σ, a power of two near the geometric mean of D's root magnitudes (|lowest / leading
+    coefficient|^(1/gap)), where N's and D's coefficients spread beyond SCALE_SPREAD; else 1."""
+    mags = [abs(c) for c in N + D if c != 0]
+    if len(D) < 2 or not mags or max(mags) <= SCALE_SPREAD * min(mags):
+        return 1
+    low = max(i for i, c in enumerate(D) if c != 0)
+    if low == 0 or D[0] == 0:
+        return 1
+    root = (abs(D[low]) / abs(D[0])) ** (mpmath.mpf(1) / low)
+    return mpmath.mpf(2) ** int(mpmath.nint(mpmath.log(root, 2)))
+
+
+def _at_scaled_s(p, sigma):
+    """The coefficients of p(σ s) (highest power first)."""
+    n = len(p) - 1
+    return [c * sigma ** (n - i) for i, c in enumerate(p)]
+
+
 def _error(net, num, den):
     """Relative size of N_net D - N D_net: zero iff the network's admittance is N/D, whatever
     common factors the network algebra could not cancel (a Bott-Duffin network's admittance
@@ -727,7 +784,6 @@ def realize(Y, values=None, *, form="auto", rtol=None):
     num, den = np.array(test.num), np.array(test.den)
 
     def build(scope):
-        builder = _Builder(bridges=form != "bott-duffin")
         with mpmath.workdps(DIGITS), scope:
             if isinstance(Y, Network):
                 N, D = exact_admittance(Y, values)
@@ -740,6 +796,10 @@ def realize(Y, values=None, *, form="auto", rtol=None):
                 N, D = (_mpf_poly(p) for p in test.exact_polynomials)
             else:
                 N, D = [mpmath.mpf(float(c)) for c in num], [mpmath.mpf(float(c)) for c in den]
+            sigma = _frequency_scale(N, D)
+            if sigma != 1:
+                N, D = _at_scaled_s(N, sigma), _at_scaled_s(D, sigma)
+            builder = _Builder(bridges=form != "bott-duffin", sigma=sigma)
             if form in ("auto", "bott-duffin") or not N:
                 net = builder.admittance(N, D) if N else None
             else:
@@ -1001,9 +1061,9 @@ def simplest_realization(Y, values=None, *, max_elements=5, max_inerters=1, seed
     >>> [m.name for m in simplest_realization("22000/s + 1/(1/(540*s) + 1/1400)", max_elements=3)]
     ['k ∥ (b — c)']
     """
-    from ..errors import check_count, check_seed
+    from ..errors import MAX_STARTS, check_count, check_seed
     seed = check_seed("seed", seed, generator=False)
-    starts = check_count("starts", starts, 1)
+    starts = check_count("starts", starts, 1, MAX_STARTS)
     max_inerters = check_count("max_inerters", max_inerters, 0)
     from ..errors import check_number
     rtol = check_number("rtol", rtol, low=0.0)

@@ -21,8 +21,8 @@ import warnings
 import numpy as np
 
 from ..errors import (AccuracyWarning, ParameterError, ParameterTypeError, UnsupportedError,
-                      check_choice, check_count,
-                      check_finite, check_mapping, check_memory, check_number, check_seed)
+                      check_batch, check_choice, check_count, check_finite, check_mapping,
+                      check_memory, check_number, check_seed)
 from ..models.comfort import weighting_coefficients
 from ..models.realization import simo_statespace
 from ..models.vehicle import Output, Vehicle, process_realizations, statespace
@@ -444,6 +444,8 @@ def delayed_h2(car, params=None, road=None, *, method="fast", points=None, weigh
     points = car.check_points(check_mapping("points", points))
     weighting = car.check_weighting(weighting)
     params = check_mapping("params", params)
+    # a batch's memory before any work: each parameter, each output's variance and RMS
+    check_batch(params, 8 * (len(params) + 2 * (len(car.outputs) + len(points))))
     # every value a real number or an array of them (a complex body mass, a ragged list: a
     # named error), and a batch of at least one design
     params = {k: check_finite(k, v) for k, v in params.items()}

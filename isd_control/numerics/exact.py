@@ -73,7 +73,18 @@ def variance_exact(car, values, road=None, digits=EXACT_DIGITS, *, cancel=False,
             return den, nums
         mv = {k: mpmath.mpf(float(v)) for k, v in values.items()}
         return car.polynomials(mv, road, weighting=weighting)
-    return variance_exact_polynomials(build, digits)
+    return variance_exact_polynomials(build, digits + _spread_digits(values))
+
+
+def _spread_digits(values):
+    """Extra digits for parameters spanning many decades: their products are summed in the
+    model's coefficients, so a damper of 1e-60 N s/m beside a tire of 2e5 N/m needs 65 more
+    digits than the working precision for its terms not to vanish (c = 1e-60 was unbounded
+    at 60 digits, where the variance is finite)."""
+    mags = [abs(float(v)) for v in values.values() if np.ndim(v) == 0 and float(v) != 0.0]
+    if len(mags) < 2:
+        return 0
+    return int(np.ceil(np.log10(max(mags)) - np.log10(min(mags))))
 
 
 def variance_exact_polynomials(build, digits=EXACT_DIGITS):

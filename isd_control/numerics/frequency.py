@@ -18,8 +18,8 @@ import numpy as np
 import scipy.optimize
 
 from .. import _poly
-from ..errors import (ParameterError, UnsupportedError, check_count, check_finite, check_flag,
-                      check_mapping, check_memory, check_number, check_positive)
+from ..errors import (ParameterError, UnsupportedError, check_batch, check_count, check_finite,
+                      check_flag, check_mapping, check_number, check_positive)
 from ..models.layouts import as_car, as_vehicle
 from ..networks.network import Bridge, Damper, Parallel, Series
 from ..models.quarter_car import OUTPUTS, QuarterCar
@@ -165,6 +165,8 @@ def frequency_response(layout, params=None, omega=None, *, hz=False, weighting=N
         raise UnsupportedError("tracks", tracks, f"the {car.kind} has one track: None")
     if v is not None:
         check_number("v", v, low=0.0, unit="m/s")     # checked; no delay to set
+    # a batch's memory before any work: a complex response per output and frequency
+    check_batch(params, 16 * (len(OUTPUTS) + 2) * w.size, "the responses")
     values = car.resolve(params)
     den, nums = car.polynomials(values, input="displacement", weighting=weighting)
     s = 1j * w
@@ -182,6 +184,7 @@ def _vehicle_response(car, params, w, v, tracks, weighting):
     from .delayed import delayed_frequency_response, flat_batch
     v = 20.0 if v is None else v
     params = check_mapping("params", params)
+    check_batch(params, 16 * (len(car.outputs) + 2) * w.size, "the responses")
     params = {k: check_finite(k, x) for k, x in params.items()}
     if not any(np.ndim(x) for x in params.values()):
         resp, comb, tau = delayed_frequency_response(car, params, w, v=v, tracks=tracks,
@@ -189,7 +192,6 @@ def _vehicle_response(car, params, w, v, tracks, weighting):
         return FrequencyResponse(w, resp, car.kind, _gain_units(car), tau, comb)
     shape, flat = flat_batch(params)
     size = int(np.prod(shape))
-    check_memory("params", params, 16 * size * w.size * len(car.outputs))
     parts = [delayed_frequency_response(car, {k: float(x[i]) for k, x in flat.items()}, w, v=v,
                                         tracks=tracks, weighting=weighting) for i in range(size)]
     resp = {k: np.stack([p[0][k] for p in parts]).reshape(shape + w.shape) for k in parts[0][0]}

@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from ..errors import (ParameterTypeError, UnsupportedError, check_choice,
+from ..errors import (ParameterTypeError, UnsupportedError, check_batch, check_choice,
                       check_count, check_mapping)
 from ..models.layouts import as_vehicle
 from ..models.quarter_car import OUTPUTS, RMSResult
@@ -171,6 +171,9 @@ def h2_rms(layout, params=None, road=None, *, method="fast", lyap_method=None, w
                                        car.name, w)
     values = car.resolve_floats(params) if params is None or type(params) is dict else None
     if values is None:
+        # a batch: its memory checked before it is built (each parameter and each output's
+        # variance and RMS per design)
+        check_batch(params, 8 * (len(car.parameter_names) + 2 * len(OUTPUTS)))
         values = car.resolve(params)
     if method == "fast" and all(type(v) is float for v in values.values()):
         var = one_design(car, values, road, w)

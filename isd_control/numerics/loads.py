@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-from ..errors import ParameterTypeError, check_mapping, check_nonnegative, check_positive
+from ..errors import ParameterTypeError, check_batch, check_mapping, check_nonnegative, check_positive
 from ..models.inerter import FLYWHEEL_MASS
 from ..models.layouts import as_car, as_vehicle
 from ..networks.network import Damper, Inerter, Spring
@@ -228,13 +228,17 @@ def strut_loads(layout, params=None, road=None):
     (['fl', 'fr', 'rl', 'rr'], True)
     """
     vehicle = as_vehicle(layout)
+    params = check_mapping("params", params)
+    # a batch's memory before any work: per design each parameter and, per element, its
+    # variances, RMS values and flywheel quantities
+    elements = sum(len(list(qc.strut.elements())) for _, qc in vehicle.struts)
+    check_batch(params, 8 * (len(params) + 8 * elements))
     if not vehicle.closed_form:
-        return _vehicle_loads(vehicle, check_mapping("params", params), road)
+        return _vehicle_loads(vehicle, params, road)
     car = as_car(layout)
     road = road if road is not None else RoadModel()
     if not isinstance(road, RoadModel):
         raise ParameterTypeError("road", road, "must be a RoadModel")
-    params = check_mapping("params", params)
     values = car.resolve(params)
     return _loads(car, params, values, np.sqrt(element_variances(car, values, road)))
 

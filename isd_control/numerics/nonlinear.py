@@ -50,12 +50,13 @@ import math
 import numpy as np
 
 from ..errors import (ParameterError, ParameterTypeError, check_count, check_finite,
-                      check_mapping, check_number, check_seed)
+                      check_mapping, check_memory, check_number, check_seed)
 from ..models.layouts import as_car, builtin_strut
 from ..networks.network import Inerter
 from ..models.road import RoadModel
 from .device_network import NetworkDeviceModel, element_devices
 from .devices import Device, SemiActive, real_number
+from .streaming import check_samples
 
 __all__ = ["NonlinearRMS", "nonlinear_monte_carlo", "nonlinear_response",
            "LinearizedFriction", "linearized_friction", "LinearizedBacklash", "linearized_backlash",
@@ -346,6 +347,10 @@ def _model(layout, params, device, control=None):
                              "backlash, coupling and clutch are the inerter's")
     if name == "series" and np.any(np.asarray(v["c"]) == 0):
         raise ParameterError("c", v["c"], "the series strut needs a damper > 0 (c = 0 opens it)")
+    if name == "series" and np.any(np.asarray(v["b"]) == 0):
+        raise ParameterError("b", v["b"], "the series strut needs an inerter > 0 (b = 0 opens "
+                             "its branch: the car is undamped; the passive strut is the spring "
+                             "with a damper)")
     if control is not None:
         if control.law == "inerter" and name != "series":
             raise ParameterError("control", control.law, "the semi-active inerter needs the "
@@ -617,11 +622,20 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
         # one recorded sample: no spread, no exceedance rate (they would be NaN)
         raise ParameterError("duration", duration, f"must be at least one step dt = {dt:g} s "
                              "(a record of one sample has no statistics)")
+    for k, v in params.items():
+        if np.size(v) == 0:
+            raise ParameterError(k, v, "is an empty array: a batch needs at least one design")
     shape = np.broadcast_shapes(*(np.shape(v) for v in params.values())) if params else ()
     if len(shape) > 1:
         raise ParameterError("params", {k: np.shape(v) for k, v in params.items()},
                              "designs are one axis (1-D arrays)")
     n_d = shape[0] if shape else 1
+    # the work before it starts: the steps (check_samples' MAX_SAMPLES, as every simulation)
+    # and the road's samples in memory
+    n_steps = (settle + duration) / dt
+    check_samples(settle + duration, dt, reps * n_d)
+    check_memory("duration", duration, 8 * n_d * reps * (n_steps + 1),
+                 f"the road's samples at dt = {dt:g} s for {n_d} design(s) x {reps} replicates")
     batch = {k: np.broadcast_to(np.asarray(v, dtype=float), (n_d,))[:, None]
              for k, v in params.items()}
     model = _model(layout, batch, device, control)

@@ -38,9 +38,23 @@ def check_samples(duration, dt, n_replicates):
                              f"{MAX_SAMPLES:.0e}; shorten it, raise dt or run fewer replicates")
     return int(n)
 
+#: Largest |λ| dt of Van Loan's block exponential: it holds e^{-A dt}, whose terms cancel
+#: against e^{A dt}, so its noise covariance loses about e^{2 |λ| dt} eps (5e-12 at 5).
+#: Beyond, a stable system takes Q_d = X - Φ X Φᵀ (X the stationary covariance), exact and
+#: free of growing terms (a road filter of 2e4 rad/s at dt = 0.01 s: e^{200}).
+VAN_LOAN_MAX = 5.0
+
+
 def _discretize(A, B, dt):
-    """Exact transition Φ and noise covariance Q_d (Van Loan, 1978)."""
+    """Exact transition Φ and noise covariance Q_d (Van Loan, 1978; for a pole fast
+    against the step, :data:`VAN_LOAN_MAX`, the stationary covariance's form)."""
     n = A.shape[0]
+    lam = np.linalg.eigvals(A)
+    if np.max(np.abs(lam)) * dt > VAN_LOAN_MAX and np.all(lam.real < 0):
+        Phi = scipy.linalg.expm(A * dt)
+        X = scipy.linalg.solve_continuous_lyapunov(A, -(B @ B.T))
+        Qd = X - Phi @ X @ Phi.T
+        return Phi, 0.5 * (Qd + Qd.T)
     M = np.zeros((2 * n, 2 * n))
     M[:n, :n] = -A
     M[:n, n:] = B @ B.T

@@ -38,8 +38,8 @@ import numpy as np
 from .. import _poly
 from .. import _rational as rq
 from .._progress import Progress
-from ..errors import (ParameterError, ParameterTypeError, check_count, check_flag, check_mapping,
-                      check_number, check_positive, check_seed)
+from ..errors import (MAX_GENERATIONS, MAX_STARTS, ParameterError, ParameterTypeError, check_count,
+                      check_flag, check_mapping, check_number, check_positive, check_seed)
 from ..models.comfort import check_weighting
 from ..models.layouts import as_car
 from ..models.quarter_car import DEFAULT_VEHICLE, OUTPUTS, PASSIVE_DAMPING, road_polynomials
@@ -48,6 +48,7 @@ from ..numerics.h2 import h2_rms
 from ..numerics.exact import variance_exact_polynomials
 from ..numerics.recursion import variances_checked
 from .atlas import DEFAULT_ATLAS_BOUNDS
+from .ga import MAX_POPULATION
 from .objective import Goal
 
 __all__ = ["PositiveRealClass", "PositiveRealBound", "optimize_positive_real", "MAX_DEGREE",
@@ -547,6 +548,11 @@ class _Problem:
         self.weighting = weighting
         passive = h2_rms("passive", {**vehicle, "c": PASSIVE_DAMPING}, road, weighting=weighting)
         self.passive = passive.as_array()
+        if not np.all(np.isfinite(self.passive) & (self.passive > 0)):
+            # every ratio would be 0 (or undefined): a strut "infinitely better" than passive
+            raise ParameterError("params", dict(vehicle), "the passive reference's RMS values "
+                                 f"are {dict(zip(OUTPUTS, self.passive.tolist()))}: a bound "
+                                 "relative to an unbounded or vanishing reference means nothing")
         self.evaluations = 0
 
     def rms(self, theta):
@@ -649,6 +655,11 @@ def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11
     import scipy.optimize
     import scipy.stats
     t0 = time.perf_counter()
+    # the sizes of the work, before any of it: DE's population is popsize x the class's
+    # parameters, each start a local search
+    maxiter = check_count("maxiter", maxiter, 1, MAX_GENERATIONS)
+    popsize = check_count("popsize", popsize, 5, MAX_POPULATION // 5)
+    starts = check_count("starts", starts, 0, MAX_STARTS)
     as_car(layout_or_car)                 # a quarter car (a half car is refused by name)
     vehicle = dict(DEFAULT_VEHICLE)
     for key, v in check_mapping("params", params).items():
@@ -679,8 +690,7 @@ def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11
                        f"{problem.penalized(xk)[0]:.6g}, {bar.elapsed:.0f} s")
     report.gen = 0
     de = scipy.optimize.differential_evolution(
-        lambda X: problem.penalized(X.T), bounds, maxiter=check_count("maxiter", maxiter, 1),
-        popsize=check_count("popsize", popsize, 5), seed=seed, vectorized=True, polish=False,
+        lambda X: problem.penalized(X.T), bounds, maxiter=maxiter, popsize=popsize, seed=seed, vectorized=True, polish=False,
         tol=1e-10, updating="deferred", callback=report)
     best_x, best_f = de.x, float(de.fun)
 
@@ -740,7 +750,6 @@ def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11
         f_pol = min(f_pol, f)
     # the certificate: local searches from a Sobol sample of the box
     lo, hi = np.array(bounds).T
-    starts = check_count("starts", starts, 0)
     m = max(0, math.ceil(math.log2(max(starts, 1))))
     sample = scipy.stats.qmc.Sobol(len(bounds), seed=seed).random_base2(m)[:starts]
     local_best = f_pol

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import check_count, check_seed
+from ..errors import MAX_STARTS, check_count, check_seed
 
 __all__ = ["Certificate", "certify", "pattern_search", "CERTIFY_XTOL", "CERTIFY_FATOL"]
 
@@ -232,7 +232,7 @@ def certify(objective, *, n_starts=8, n_samples=None, seed=0):
     (True, True, ['b', 'c'])
     """
     from scipy.stats import qmc
-    n_starts = check_count("n_starts", n_starts, 1, 10**4)
+    n_starts = check_count("n_starts", n_starts, 1, MAX_STARTS)
     seed = check_seed("seed", seed, generator=False)
     seed = 0 if seed is None else seed
     from ..numerics.loads import FLYWHEEL_QUANTITIES

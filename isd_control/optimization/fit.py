@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from ..errors import ParameterError, ParameterTypeError, check_count, check_seed
+from ..errors import MAX_STARTS, ParameterError, ParameterTypeError, check_count, check_seed
 from .bound import B_MAX_LIMIT, PositiveRealClass
 
 __all__ = ["AdmittanceFit", "fit_admittance", "PASSIVITY_TOL"]
@@ -139,7 +139,7 @@ def fit_admittance(frequency, response, degree=2, *, kind="admittance", static_s
                              f"-{PASSIVITY_TOL:g} of its magnitude there (a passive admittance has "
                              "Re Y(jω) >= 0 at every frequency)")
     seed = check_seed("seed", seed, generator=False)
-    starts = check_count("starts", starts, 1)
+    starts = check_count("starts", starts, 1, MAX_STARTS)
     # the class in units of the data: frequency at the data's geometric middle, admittance at
     # its median magnitude; b at most the data's |Y|/ω at the lowest frequency, times 100
     w_s = float(np.exp(np.mean(np.log(w))))

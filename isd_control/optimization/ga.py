@@ -16,7 +16,7 @@ from pymoo.core.callback import Callback
 from pymoo.core.termination import Termination
 
 from .._progress import Progress
-from ..errors import (ParameterError, check_choice, check_count, check_flag, check_mapping,
+from ..errors import (MAX_GENERATIONS, ParameterError, check_choice, check_count, check_flag, check_mapping,
                       check_number, check_seed)
 from ..models.inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS
 from ..models.quarter_car import RMSResult
@@ -339,7 +339,7 @@ def optimize(layout, *, params=None, bounds=None, road=None, pop_size=GA_POPULAT
         raise ParameterError("pop_size", pop_size, f"must be at most {MAX_POPULATION:,} "
                              "(the paper: 40); a larger population does not fit in memory")
     stall_generations = check_count("stall_generations", stall_generations, 1)
-    max_generations = check_count("max_generations", max_generations, 1)
+    max_generations = check_count("max_generations", max_generations, 1, MAX_GENERATIONS)
     seed = check_seed("seed", seed, generator=False)
     tol = check_number("tol", tol, low=0.0, low_open=False)
     algorithm = check_choice("algorithm", algorithm, ALGORITHMS)

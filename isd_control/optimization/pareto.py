@@ -6,7 +6,7 @@ import numpy as np
 from pymoo.core.callback import Callback
 
 from .._progress import Progress
-from ..errors import check_count, check_mapping, check_seed
+from ..errors import MAX_GENERATIONS, check_count, check_mapping, check_seed
 from ..models.inerter import FLYWHEEL_MASS, FLYWHEEL_RADIUS, inertance
 from .ga import MAX_POPULATION
 from .objective import UnifiedObjective, pymoo_problem
@@ -74,7 +74,7 @@ def pareto_front(layout, *, params=None, bounds=None, road=None, pop_size=100,
     from pymoo.optimize import minimize
 
     pop_size = check_count("pop_size", pop_size, 4, MAX_POPULATION)
-    n_generations = check_count("n_generations", n_generations, 1, 10**6)
+    n_generations = check_count("n_generations", n_generations, 1, MAX_GENERATIONS)
     seed = check_seed("seed", seed, generator=False)
     objective = UnifiedObjective(layout, check_mapping("params", params), road=road, bounds=bounds)
     bar = Progress(progress, f"NSGA-II {objective.layout.name}")
