@@ -45,8 +45,17 @@ res = isd.sweep("series", None, e=np.linspace(0.0, 0.1, 1000), p=np.linspace(0.0
 wall = time.perf_counter() - t0
 check = float(np.asarray(res["body_acceleration"][-1, -1, -1]))
 disk = sum(os.path.getsize(f) for f in glob.glob(os.path.join(sys.argv[1], "result_*.npy")))
+rss_sweep = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+# what the command line does after it (sweep --store --out): each quantity's minimum, in
+# blocks, and the npz streamed to disk: the peak must not grow by the grid's size
+t0 = time.perf_counter()
+minima = {k: res.minimum(k)[0] for k in res.data}
+with open(os.path.join(sys.argv[1], "out.npz"), "wb") as f:
+    np.savez(f, **{f"coord_{d}": res.coords[d] for d in res.dims}, **res.data)
+summary = time.perf_counter() - t0
 print(json.dumps({"points": int(np.prod(res.shape)), "wall": wall, "check": check, "disk": disk,
-                  "rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024}))
+                  "rss": rss_sweep, "summary": summary, "minimum": minima["body_acceleration"],
+                  "rss_after": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024}))
 """
 
 
@@ -107,7 +116,10 @@ def main(argv=None):
         assert big["check"] == ref, (big["check"], ref)         # the last point, by the scalar route
         print(f"\n{big['points']:,}-point sweep (series, e x p x c) into a store, fresh process: "
               f"{big['wall']:.1f} s, peak resident memory {big['rss'] / 2**20:.0f} MiB "
-              f"(the assembled results are {big['disk'] / 2**20:.0f} MiB on disk, memory-mapped)")
+              f"(the assembled results are {big['disk'] / 2**20:.0f} MiB on disk, memory-mapped); "
+              f"then its summary (the minima, in blocks) and the npz streamed out as "
+              f"`sweep --store --out` does: {big['summary']:.1f} s, peak resident memory "
+              f"{big['rss_after'] / 2**20:.0f} MiB")
 
 
 if __name__ == "__main__":

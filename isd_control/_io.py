@@ -122,11 +122,17 @@ def atomic_write_bytes(path, data):
     name (never through a planted link), and the rename replaces whatever is at `path`
     (a link is replaced, not followed).
     """
+    atomic_write_stream(path, lambda f: f.write(data))
+
+
+def atomic_write_stream(path, write):
+    """:func:`atomic_write_bytes` for content written piece by piece: ``write(f)`` writes
+    into the temporary file object `f` (a large array streamed, never whole in memory)."""
     d = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(dir=d, prefix=".tmp_")
     try:
         with os.fdopen(fd, "wb") as f:
-            f.write(data)
+            write(f)
             f.flush()
             os.fchmod(f.fileno(), 0o666 & ~umask())
             os.fsync(f.fileno())

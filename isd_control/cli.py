@@ -585,25 +585,19 @@ def _cmd_sweep(args):
                 weighting=args.weighting, **axes)
     summary = {"layout": res.layout, "dims": list(res.dims), "shape": list(res.shape),
                "minimum": {}}
-    for k, v in res.data.items():
-        arr = np.asarray(v)
-        finite = np.isfinite(arr)
-        at = res.argmin(k) if finite.any() else {}
-        summary["minimum"][k] = {"value": float(arr[finite].min()) if finite.any() else None,
-                                 "at": {d: _coord(x) for d, x in at.items()}}
+    for k in res.data:
+        value, at = res.minimum(k)           # in blocks: a store's arrays stay on disk
+        summary["minimum"][k] = {"value": value, "at": {d: _coord(x) for d, x in at.items()}}
     summary["minimum"] = _labelled(summary["minimum"], args.weighting)
     summary["weighting"] = args.weighting
     if out_file:
-        import io
-
-        from ._io import atomic_write_bytes
+        from ._io import atomic_write_stream
         os.makedirs(args.out, exist_ok=True)
-        buf = io.BytesIO()
-        np.savez(buf, **{SWEEP_MARK: np.array(SWEEP_FORMAT)},
-                 **{f"coord_{d}": res.coords[d] for d in res.dims},
-                 **{k: np.asarray(v) for k, v in res.data.items()})
         _check_sweep_file(out_file)         # again: it may have appeared meanwhile
-        atomic_write_bytes(out_file, buf.getvalue())
+        # streamed into the file beside it (numpy writes each array in buffered pieces: a
+        # store's memory-mapped arrays are not read whole into memory), then renamed
+        atomic_write_stream(out_file, lambda f: res.write_npz(
+            f, extra={SWEEP_MARK: np.array(SWEEP_FORMAT)}))
         summary["file"] = out_file
     if args.json:
         print(to_json(summary))

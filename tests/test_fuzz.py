@@ -202,3 +202,71 @@ def test_the_keyword_table_covers_the_public_api():
         if name not in TABLE and name not in elsewhere:
             missing.append(name)
     assert not missing, missing
+
+
+# ---- the admittance parser on generated expressions (issue 40) ---------------------------
+# An expression tree of numbers (integers, decimals, exponent forms), s, + - * /, integer
+# powers and parentheses, to depth 6: parse_admittance either gives N/D equal to the tree
+# evaluated directly in complex arithmetic at a test point, or a named error; never another
+# exception.
+
+_NUMBER = st.one_of(st.integers(0, 10**6).map(str),
+                    st.decimals(min_value=0, max_value=1e4, places=3, allow_nan=False,
+                                allow_infinity=False).map(str),
+                    st.tuples(st.integers(1, 9), st.integers(-6, 6)).map(lambda t: f"{t[0]}e{t[1]}"))
+_LEAF = st.one_of(_NUMBER, st.just("s"))
+
+
+def _compose(children):
+    return st.one_of(
+        st.tuples(children, st.sampled_from(["+", "-", "*", "/"]), children).map(
+            lambda t: f"({t[0]} {t[1]} {t[2]})"),
+        st.tuples(children, st.integers(-3, 3)).map(lambda t: f"({t[0]})^{t[1]}"),
+        children.map(lambda c: f"-{c}"))
+
+
+def _deep(depth):
+    """Trees of at least `depth` levels of operations (hypothesis's recursive strategy left
+    most of its examples a dozen characters long)."""
+    tree = _LEAF
+    for _ in range(depth):
+        tree = _compose(tree)
+    return tree
+
+
+_EXPRESSION = st.one_of(st.recursive(_LEAF, _compose, max_leaves=40),
+                        st.integers(3, 7).flatmap(_deep))
+
+
+def _direct(text, s):
+    """The expression evaluated by Python's complex arithmetic (^ as **), or None."""
+    try:
+        with np.errstate(all="raise"):
+            v = eval(text.replace("^", "**"), {"__builtins__": {}}, {"s": s})  # noqa: S307
+    except (ZeroDivisionError, OverflowError, FloatingPointError, ArithmeticError):
+        return None
+    v = complex(v)
+    return v if math.isfinite(v.real) and math.isfinite(v.imag) else None
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=list(HealthCheck),
+          database=None, derandomize=True)
+@given(text=_EXPRESSION)
+def test_the_parser_on_generated_expressions_is_exact_or_a_named_error(text):
+    from isd_control.networks.positive_real import parse_admittance
+    try:
+        num, den = parse_admittance(text)
+    except NAMED as err:
+        assert f"parameter {err.name!r} = " in str(err)
+        return
+    s = 0.37 + 1.13j                        # away from the roots a generated tree has
+    want = _direct(text, s)
+    d = np.polyval(den, s)
+    if want is None or d == 0 or not np.all(np.isfinite(num)) or not np.all(np.isfinite(den)):
+        return
+    got = np.polyval(num, s) / d
+    # the exact polynomials rounded to float, evaluated once: their rounding against the
+    # direct route's, through the tree's cancellations (up to 40 leaves): a relative 1e-6
+    # of the terms' size
+    scale = max(abs(want), abs(got), 1e-300)
+    assert abs(got - want) <= 1e-6 * scale or abs(want) > 1e250, (text, got, want)

@@ -222,3 +222,25 @@ def test_the_quadratic_shortcut_agrees_with_the_sturm_route():
         _, P1 = rq.strip_x(rq.even_to_x(E))
         sturm = P1[0] > 0 and rq.sturm_count(rq.squarefree_odd_part(P1), 0) == 0
         assert positive_real((a, d)).positive_real == (rq.strictly_hurwitz(rq.add(N, D)) and sturm)
+
+
+def test_roots_of_a_high_degree_system_are_not_taken_for_a_split_zero():
+    # issue 40: a positive-real expression of degree 28, as python-control float coefficients,
+    # had its three smallest pole pairs (at 1, 1.4, 1.7 rad/s of 3.7) "reassembled" into a
+    # multiple root at zero: a 28 % move reported as rounding, the verdict on another Y
+    import control
+    text = "1 + " + " + ".join(f"s/(s^2 + {i})" for i in range(1, 15))
+    exact = isd.positive_real(text)
+    Y = control.tf([float(c) for c in exact.num], [float(c) for c in exact.den])
+    test = isd.positive_real(Y)
+    assert test and test.rounding <= isd.ROUNDING_RTOL
+    # the cleaned coefficients are Y's: the same poles (14 pairs at sqrt(i)), none at zero
+    num, den, moved = isd.clean_rounding(Y.num[0][0], Y.den[0][0])
+    poles = np.sort(np.abs(np.roots(den)))
+    # (np.roots of a degree-28 float polynomial: its roots' conditioning leaves ~1e-8)
+    np.testing.assert_allclose(poles, np.repeat(np.sqrt(np.arange(1, 15)), 2), rtol=1e-6)
+    # a genuine split double root at zero is still reassembled: s^2 (s + 1), its double
+    # root split by 1e-12 in the coefficients into +-1e-6
+    split = np.poly([1e-6, -1e-6, -1.0])
+    _, den2, moved2 = isd.clean_rounding([1.0, 3.0, 1.0], split)
+    assert np.allclose(den2, [1.0, 1.0, 0.0, 0.0]) and 0 < moved2 < 1e-5

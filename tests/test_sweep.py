@@ -107,3 +107,51 @@ def test_bad_axes(kwargs, name):
         isd.sweep("series", **kwargs)
 
 
+
+
+def test_a_store_backed_sweep_is_summarized_in_blocks_with_the_in_memory_answer(tmp_path):
+    # issue 40: the command line's summary read every array whole (np.isfinite and a copy
+    # of the finite values: 9 bytes a point) and --out built the whole file in memory. The
+    # minimum is now taken in blocks of SUMMARY_BLOCK values from the store's memory-mapped
+    # arrays: the same value and point as the in-memory sweep, in bounded memory
+    import tracemalloc
+    from isd_control.app import sweeps as sweeps_mod
+    c = np.linspace(0.0, 3000.0, 2001)              # c = 0 at the start: inf there
+    e = np.linspace(0.0, 0.1, 500)
+    disk = isd.sweep("series", {"p": 0.015}, c=c, e=e, store=tmp_path / "s")
+    mem = isd.sweep("series", {"p": 0.015}, c=c, e=e)
+    assert isinstance(disk["body_acceleration"], np.memmap)
+    for k in mem.data:
+        # the minimum against numpy's over the whole in-memory array
+        arr = np.asarray(mem[k])
+        want = float(arr[np.isfinite(arr)].min())
+        value, at = disk.minimum(k)
+        assert value == want and at == mem.minimum(k)[1]
+    tracemalloc.start()
+    disk.minimum("dynamic_tire_load")
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    # a block read from the file (8 bytes a value), its mask (1) and the masked copy (8):
+    # 17 bytes x SUMMARY_BLOCK and no more; the grid itself is only 8 MB a quantity, so the
+    # bound is shown on a block of 4,096 values too (then ~70 kB, not the grid's 8 MB)
+    assert peak < 20 * sweeps_mod.SUMMARY_BLOCK
+    small = 1 << 12
+    old, sweeps_mod.SUMMARY_BLOCK = sweeps_mod.SUMMARY_BLOCK, small
+    try:
+        tracemalloc.start()
+        value, _ = disk.minimum("dynamic_tire_load")
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+    finally:
+        sweeps_mod.SUMMARY_BLOCK = old
+    assert value == mem.minimum("dynamic_tire_load")[0] and peak < 64 * small
+    # the file --out writes, streamed from the store, is the in-memory sweep's byte for byte,
+    # and numpy reads it back
+    import io
+    a, b = io.BytesIO(), io.BytesIO()
+    disk.write_npz(a)
+    mem.write_npz(b)
+    assert a.getvalue() == b.getvalue()
+    with np.load(io.BytesIO(a.getvalue())) as z:
+        np.testing.assert_array_equal(z["dynamic_tire_load"], mem["dynamic_tire_load"])
+        np.testing.assert_array_equal(z["coord_c"], c)

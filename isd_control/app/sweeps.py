@@ -39,6 +39,10 @@ __all__ = ["SweepResult", "sweep", "check_sweep_size", "ROAD_AXES", "MAX_IN_MEMO
 #: Axes that change the road rather than the car.
 ROAD_AXES = ("v", "gq", "road_class")
 
+#: Values a summary of a sweep reads at a time (:meth:`SweepResult.minimum`): 8 MiB of
+#: float64, whatever the grid's size.
+SUMMARY_BLOCK = 1 << 20
+
 
 @dataclass(frozen=True)
 class SweepResult:
@@ -77,9 +81,101 @@ class SweepResult:
         return tuple(len(self.coords[d]) for d in self.dims)
 
     def argmin(self, name):
-        """The grid point (dict axis -> value) where `name` is smallest."""
-        idx = np.unravel_index(np.nanargmin(self.data[name]), self.shape)
+        """The grid point (dict axis -> value) where `name` is smallest (NaN ignored)."""
+        _, at = self._smallest(name, finite=False)
+        if at is None:
+            raise ParameterError(name, "all NaN", "has no value to take the minimum of")
+        return self._point(at)
+
+    def minimum(self, name):
+        """The smallest finite value of `name` and its grid point, block by block (a
+        store-backed sweep's memory-mapped arrays are never read whole into memory).
+
+        Returns
+        -------
+        (float, dict) or (None, dict)
+            The value and the point (axis -> value); None and {} where no value is finite.
+
+        Examples
+        --------
+        >>> res = sweep("passive", c=[0.0, 500.0, 2000.0])     # c = 0: unbounded, inf
+        >>> res.minimum("suspension_working_space")[1]
+        {'c': np.float64(2000.0)}
+        """
+        value, at = self._smallest(name, finite=True)
+        return (None, {}) if at is None else (value, self._point(at))
+
+    def _point(self, flat_index):
+        idx = np.unravel_index(flat_index, self.shape)
         return {d: self.coords[d][i] for d, i in zip(self.dims, idx)}
+
+    def blocks(self, name):
+        """`name`'s values in C order, :data:`SUMMARY_BLOCK` at a time (float arrays). A
+        store's memory-mapped array is read from its file, not through the map, so that the
+        pages read do not stay in the process's resident memory.
+
+        Examples
+        --------
+        >>> res = sweep("passive", c=[500.0, 1000.0])
+        >>> [b.shape for b in res.blocks("dynamic_tire_load")]
+        [(2,)]
+        """
+        arr = self.data[name]
+        if isinstance(arr, np.memmap) and arr.filename and arr.flags.c_contiguous:
+            n, size = int(arr.size), arr.dtype.itemsize
+            with open(arr.filename, "rb") as f:
+                for start in range(0, n, SUMMARY_BLOCK):
+                    f.seek(arr.offset + start * size)
+                    yield np.fromfile(f, dtype=arr.dtype, count=min(SUMMARY_BLOCK, n - start))
+            return
+        flat = np.asarray(arr).reshape(-1)
+        for start in range(0, flat.size, SUMMARY_BLOCK):
+            yield np.asarray(flat[start:start + SUMMARY_BLOCK], dtype=float)
+
+    def write_npz(self, f, extra=None):
+        """The sweep as an ``.npz`` (``coord_<axis>`` and each quantity, plus `extra`) written
+        into the binary file object `f`, each array streamed block by block (its memory
+        bounded by :data:`SUMMARY_BLOCK`, whatever the grid).
+
+        Examples
+        --------
+        >>> import io
+        >>> buf = io.BytesIO()
+        >>> sweep("passive", c=[500.0, 1000.0]).write_npz(buf)
+        >>> sorted(np.load(io.BytesIO(buf.getvalue())).files)[:2]
+        ['body_acceleration', 'coord_c']
+        """
+        import zipfile
+        fmt = np.lib.format
+        arrays = {**(extra or {}), **{f"coord_{d}": np.asarray(self.coords[d]) for d in self.dims}}
+        def entry(key):                      # a fixed time stamp: the same sweep, the same bytes
+            return zipfile.ZipInfo(f"{key}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+
+        with zipfile.ZipFile(f, "w", zipfile.ZIP_STORED, allowZip64=True) as z:
+            for key, value in arrays.items():
+                with z.open(entry(key), "w", force_zip64=True) as out:
+                    fmt.write_array(out, np.asarray(value), allow_pickle=False)
+            for key in self.data:
+                arr = self.data[key]
+                header = {"descr": fmt.dtype_to_descr(np.dtype(arr.dtype)), "fortran_order": False,
+                          "shape": tuple(np.shape(arr))}
+                with z.open(entry(key), "w", force_zip64=True) as out:
+                    fmt.write_array_header_2_0(out, header)
+                    for block in self.blocks(key):
+                        out.write(np.ascontiguousarray(block, dtype=arr.dtype).tobytes())
+
+    def _smallest(self, name, finite):
+        """(value, flat index) of the smallest entry (finite ones, or all but NaN), read in
+        blocks of :data:`SUMMARY_BLOCK` values; (None, None) where there is none."""
+        best, at, start = None, None, 0
+        for block in self.blocks(name):
+            ok = np.isfinite(block) if finite else ~np.isnan(block)
+            if ok.any():
+                i = int(np.argmin(np.where(ok, block, np.inf))) if finite else int(np.nanargmin(block))
+                if best is None or block[i] < best:
+                    best, at = float(block[i]), start + i
+            start += block.size
+        return best, at
 
     def to_xarray(self):
         """The result as an ``xarray.Dataset`` (needs xarray installed)."""

@@ -81,11 +81,19 @@ def _rtol(rtol):
     return float(rtol)
 
 
+#: The highest multiplicity of a root at zero :func:`clean_rounding` reassembles from its
+#: split: beyond it COEFFICIENT_RTOL^(1/m) reaches a fair part of the roots' scale (0.44 at
+#: m = 28), where genuine roots lie (a positive-real admittance has at most simple roots
+#: at zero; 4 leaves room for products of a few).
+MAX_ZERO_MULTIPLICITY = 4
+
+
 def clean_rounding(num, den, rtol=ROUNDING_RTOL):
     """The admittance that float coefficients stand for, their rounding undone.
 
     The roots of N and D are compared: the m smallest roots of N (or of D) within
-    ``COEFFICIENT_RTOL ** (1/m)`` of zero (relative to the largest root) are an m-fold
+    ``COEFFICIENT_RTOL ** (1/m)`` of zero (relative to the largest root), of one size
+    (within a factor 10) and m at most :data:`MAX_ZERO_MULTIPLICITY`, are an m-fold
     root at zero (a multiple root is split by the m-th root of its coefficients' error,
     so at that precision they cannot be told apart from it); a zero and a pole within
     ``rtol`` (relative to their size) are one common factor and cancel; a root within
@@ -138,8 +146,12 @@ def clean_rounding(num, den, rtol=ROUNDING_RTOL):
         nonlocal moved
         order = sorted(range(len(roots)), key=lambda i: abs(roots[i]))
         m = 0
-        for j in range(1, len(order) + 1):
-            if all(abs(roots[i]) <= COEFFICIENT_RTOL ** (1.0 / j) * size for i in order[:j]):
+        for j in range(1, min(len(order), MAX_ZERO_MULTIPLICITY) + 1):
+            near = [abs(roots[i]) for i in order[:j]]
+            # split from one root, they lie on a circle: of one size (within a factor 10;
+            # distinct roots 1, 1.4, 1.7 of thirty were taken for a 3-fold zero before)
+            if max(near) <= COEFFICIENT_RTOL ** (1.0 / j) * size and \
+                    (j == 1 or max(near) <= 10 * min(near)):
                 m = j
         for i in order[:m]:
             moved = max(moved, abs(roots[i]) / size)
