@@ -89,6 +89,11 @@ TABLE = {
                          ["e", "p", "m", "r"], False),
     "RoadModel": (lambda **kw: isd.RoadModel(**kw), ["gq", "v", "n0", "cutoff", "gain"], False),
     "TwoTrackRoad": (lambda **kw: isd.TwoTrackRoad(**kw), ["road", "coherence"], False),
+    # the vehicles, built and evaluated (a value a constructor accepts must compute)
+    "FullCar": (lambda **kw: isd.h2_rms(isd.FullCar(**{"front": "passive", "rear": "series", **kw})),
+                ["front", "rear", "defaults", "name", "seat"], False),
+    "HalfCar": (lambda **kw: isd.h2_rms(isd.HalfCar(**{"front": "passive", "rear": "series", **kw})),
+                ["front", "rear", "defaults", "name"], False),
     "isotropic_coherence": (lambda **kw: isd.isotropic_coherence(**{"x": 1.0, **kw}), ["x"],
                             False),
     "Device": (lambda **kw: isd.Device(**kw),

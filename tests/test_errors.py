@@ -195,6 +195,9 @@ def test_integer_and_float_numpy_scalars_are_numbers():
     (lambda: isd.monte_carlo_rms("series", road=isd.RoadModel(v=1e6), duration=10.0), "v"),
     (lambda: isd.h2_rms(isd.HalfCar("series", "series"), road=isd.RoadModel(v=1e300)), "v"),
     (lambda: isd.TwoTrackRoad(isd.RoadModel(), 1e300), "coherence"),
+    # found by the keyword fuzz's new vehicle entries: a raw "truth value of an array"
+    (lambda: isd.HalfCar("passive", "series", name=np.array([1.0, 2.0])), "name"),
+    (lambda: isd.FullCar("passive", "series", name=np.array([1.0, 2.0])), "name"),
 ])
 def test_issue_40_inputs_are_named_errors(call, name):
     with pytest.raises((isd.ParameterError, isd.ParameterTypeError)) as err:

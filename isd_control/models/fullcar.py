@@ -165,6 +165,8 @@ class FullCar(StrutVehicle):
             object.__setattr__(self, side, strut_car(side, getattr(self, side)))
         object.__setattr__(self, "defaults", tuple(sorted(
             check_mapping("defaults", self.defaults, pairs=True).items())))
+        if not isinstance(self.name, str):
+            raise ParameterTypeError("name", self.name, "must be a string (the car's label)")
         if not self.name:
             object.__setattr__(self, "name", f"full car ({self.front.name} / {self.rear.name})")
 

@@ -120,6 +120,8 @@ class HalfCar(StrutVehicle):
         for side in ("front", "rear"):
             object.__setattr__(self, side, strut_car(side, getattr(self, side)))
         object.__setattr__(self, "defaults", tuple(sorted(check_mapping("defaults", self.defaults, pairs=True).items())))
+        if not isinstance(self.name, str):
+            raise ParameterTypeError("name", self.name, "must be a string (the car's label)")
         if not self.name:
             object.__setattr__(self, "name", f"half car ({self.front.name} / {self.rear.name})")
 
