@@ -244,3 +244,25 @@ def test_roots_of_a_high_degree_system_are_not_taken_for_a_split_zero():
     split = np.poly([1e-6, -1e-6, -1.0])
     _, den2, moved2 = isd.clean_rounding([1.0, 3.0, 1.0], split)
     assert np.allclose(den2, [1.0, 1.0, 0.0, 0.0]) and 0 < moved2 < 1e-5
+
+
+def test_float_coefficients_beyond_their_degree_limit_are_refused_before_work():
+    # issue 40: a degree-50 system of float coefficients took 236 s to be judged "not
+    # positive real, a pole at 0.12 + 4.9j in the right half-plane" (its float roots'
+    # error; the expression it came from is PR). Refused by name at once now, and the same
+    # admittance typed as an expression (exact) is judged and realized
+    import time
+    from isd_control.networks.positive_real import MAX_FLOAT_DEGREE
+    text = "1 + " + " + ".join(f"s/(s^2 + {i})" for i in range(1, 26))
+    exact = isd.positive_real(text)
+    assert exact and len(exact.den) - 1 == 50 > MAX_FLOAT_DEGREE
+    Y = control.tf([float(c) for c in exact.num], [float(c) for c in exact.den])
+    t0 = time.perf_counter()
+    for call in (lambda: isd.positive_real(Y), lambda: isd.realize(Y)):
+        with pytest.raises(isd.ParameterError, match="MAX_FLOAT_DEGREE"):
+            call()
+    assert time.perf_counter() - t0 < 5
+    # integer coefficients are short rationals: the limit does not apply to them
+    big = isd.positive_real(([float(c) for c in np.poly(-np.arange(1.0, 33.0))],
+                             [float(c) for c in np.poly(-np.arange(2.0, 34.0))]))
+    assert big.condition is not None

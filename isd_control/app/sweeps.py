@@ -110,7 +110,7 @@ class SweepResult:
         return {d: self.coords[d][i] for d, i in zip(self.dims, idx)}
 
     def blocks(self, name):
-        """`name`'s values in C order, :data:`SUMMARY_BLOCK` at a time (float arrays). A
+        """`name`'s values in C order, ``SUMMARY_BLOCK`` at a time (float arrays). A
         store's memory-mapped array is read from its file, not through the map, so that the
         pages read do not stay in the process's resident memory.
 
@@ -135,7 +135,7 @@ class SweepResult:
     def write_npz(self, f, extra=None):
         """The sweep as an ``.npz`` (``coord_<axis>`` and each quantity, plus `extra`) written
         into the binary file object `f`, each array streamed block by block (its memory
-        bounded by :data:`SUMMARY_BLOCK`, whatever the grid).
+        bounded by ``SUMMARY_BLOCK``, whatever the grid).
 
         Examples
         --------
@@ -166,7 +166,7 @@ class SweepResult:
 
     def _smallest(self, name, finite):
         """(value, flat index) of the smallest entry (finite ones, or all but NaN), read in
-        blocks of :data:`SUMMARY_BLOCK` values; (None, None) where there is none."""
+        blocks of ``SUMMARY_BLOCK`` values; (None, None) where there is none."""
         best, at, start = None, None, 0
         for block in self.blocks(name):
             ok = np.isfinite(block) if finite else ~np.isnan(block)

@@ -459,7 +459,7 @@ class FullCar(StrutVehicle):
 
     def model(self, resolved, road=None, *, points=None):
         """Not available: the full car has two independent road processes, whose outputs
-        :meth:`noise_realizations` gives (the polynomial model is the half car's)."""
+        ``noise_realizations`` gives (the polynomial model is the half car's)."""
         raise ParameterError("car", self, "the full car's model is its realization per road "
                              "process (noise_realizations)")
 

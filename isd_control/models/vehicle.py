@@ -104,7 +104,7 @@ class Vehicle:
     #: True where the outputs are one road input's closed-form polynomials (the quarter car:
     #: :meth:`~isd_control.QuarterCar.polynomials`, the batched polynomial pipeline and its
     #: compiled evaluators); False (the default): the numerics take the vehicle through its
-    #: description, road processes and realizations (:mod:`isd_control.numerics.delayed`).
+    #: description, road processes and realizations (``isd_control.numerics.delayed``).
     closed_form = False
     outputs = ()
     output_units = {}
@@ -218,7 +218,7 @@ class Vehicle:
         return self.iso_weighting if weighting == "iso" and self.iso_weighting else weighting
 
     #: The filter ``weighting="iso"`` stands for on a vehicle of one acceleration (None: the
-    #: vehicle weights each of its outputs by :meth:`weighting_of`).
+    #: vehicle weights each of its outputs by ``weighting_of``).
     iso_weighting = None
 
     def road_delays(self, resolved, v):
@@ -276,19 +276,19 @@ class Vehicle:
     def noise_realizations(self, resolved, road, *, points=None, weighting=None):
         """The state-space realizations whose output variances add up to the vehicle's, one
         per independent road process: the physical realization of :meth:`assembly`
-        (:func:`statespace`) driven by :meth:`noise_processes`' filters, one copy per delay
-        (:func:`process_realizations`). None where the vehicle gives no road processes (the
+        (``statespace``) driven by ``noise_processes``' filters, one copy per delay
+        (``process_realizations``). None where the vehicle gives no road processes (the
         delayed route then realizes :meth:`model`'s polynomials).
 
         Parameters
         ----------
         resolved : tuple
-            :meth:`resolve`'s output, one design.
+            ``resolve``'s output, one design.
         road : RoadModel or TwoTrackRoad
         points : mapping, optional
             Body points (label -> x [m]).
         weighting : {None, "iso"}
-            Each output weighted as :meth:`weighting_of` says.
+            Each output weighted as ``weighting_of`` says.
 
         Returns
         -------

@@ -36,7 +36,7 @@ from .network import Bridge, Damper, Inerter, Network, Parallel, Series, Spring
 
 __all__ = ["PositiveRealTest", "positive_real", "admittance_coefficients", "exact_admittance",
            "minimum_real_part", "parse_admittance", "clean_rounding", "ROUNDING_RTOL", "COEFFICIENT_RTOL",
-           "is_control_system", "MAX_PARSED_DEGREE", "MAX_EXPRESSION_LENGTH"]
+           "is_control_system", "MAX_PARSED_DEGREE", "MAX_EXPRESSION_LENGTH", "MAX_FLOAT_DEGREE"]
 
 #: The relative tolerance within which the float coefficients of a python-control
 #: TransferFunction or StateSpace are taken to mean an exact admittance
@@ -88,12 +88,35 @@ def _rtol(rtol):
 MAX_ZERO_MULTIPLICITY = 4
 
 
+#: Highest degree of an admittance given by fractional float coefficients (a python-control
+#: system or coefficient arrays; integer coefficients, an expression or a Network are short
+#: rationals and may reach MAX_PARSED_DEGREE).
+#: The exact test takes each float as the rational it is (53-bit mantissas): its Sturm and
+#: Routh chains grow with the degree squared in digits (measured: degree 30 in 10 s, 40 in
+#: 48 s, 50 in 236 s), and at such degrees the roots of float coefficients are not what was
+#: meant anyway (the floats' rounding moves them by up to 1e-8 relative at degree 40).
+MAX_FLOAT_DEGREE = 30
+
+
+def _check_float_degree(Y, num, den):
+    num, den = (np.trim_zeros(np.asarray(p, dtype=float), "f") for p in (num, den))
+    degree = max(len(num), len(den)) - 1
+    # integer coefficients are short rationals (the exact route is as fast as for an
+    # expression's): only fractional floats are held to the limit
+    integral = all(float(c).is_integer() for c in np.concatenate([num, den]))
+    if degree > MAX_FLOAT_DEGREE and not integral:
+        raise ParameterError("Y", f"float coefficients of degree {degree}",
+                             f"must be of degree at most MAX_FLOAT_DEGREE = {MAX_FLOAT_DEGREE}: "
+                             "beyond it their rounding decides as much as Y does; give Y as an "
+                             "expression (its decimals are exact) or a Network")
+
+
 def clean_rounding(num, den, rtol=ROUNDING_RTOL):
     """The admittance that float coefficients stand for, their rounding undone.
 
     The roots of N and D are compared: the m smallest roots of N (or of D) within
     ``COEFFICIENT_RTOL ** (1/m)`` of zero (relative to the largest root), of one size
-    (within a factor 10) and m at most :data:`MAX_ZERO_MULTIPLICITY`, are an m-fold
+    (within a factor 10) and m at most ``MAX_ZERO_MULTIPLICITY``, are an m-fold
     root at zero (a multiple root is split by the m-th root of its coefficients' error,
     so at that precision they cannot be told apart from it); a zero and a pole within
     ``rtol`` (relative to their size) are one common factor and cancel; a root within
@@ -792,9 +815,11 @@ def positive_real(Y, values=None, *, rtol=None):
         num_f, den_f, moved = clean_rounding(*_control_coefficients(Y), rtol)
         if not np.any(den_f):
             raise ParameterError("Y", Y, "has a zero denominator")
+        _check_float_degree(Y, num_f, den_f)
         N, D = rq.poly(num_f), rq.poly(den_f)
     else:
         num_f, den_f = admittance_coefficients(Y, values)
+        _check_float_degree(Y, num_f, den_f)
         N, D = rq.poly(num_f), rq.poly(den_f)
         if not D:
             raise ParameterError("den", _floats(den_f), "must not be zero")

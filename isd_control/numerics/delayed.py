@@ -598,7 +598,7 @@ def half_car_h2(car, params=None, road=None, *, method="fast", points=None, weig
     points : mapping, optional
     weighting : {None, "iso"}
     workers : int, optional
-        As :func:`delayed_h2`'s.
+        As ``delayed_h2``'s.
 
     Returns
     -------
@@ -786,7 +786,7 @@ def delayed_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_pe
     """Exact random-road simulation of the half car (or the full car), the rear road the
     front one delayed (the route of :func:`isd_control.monte_carlo_rms` for them).
 
-    The model of :func:`delayed_h2` realized once, driven by the front road's noise; the
+    The model of ``delayed_h2`` realized once, driven by the front road's noise; the
     rear wheel sees the same realization τ later, so every output is y(t) = C_f x(t) +
     C_r x(t - τ), sampled at dt = τ / `steps_per_delay` (exact at the samples: the Van Loan
     recursion of :func:`isd_control.numerics.streaming.stream_outputs`). A vehicle with
@@ -887,7 +887,7 @@ def strut_element_variances(car, params=None, road=None):
     (the rows of δ, δ' and δ'') and a strictly proper rest, realized over D and driven by
     δ, one copy per delay and road process, appended to the vehicle's realization; the
     variances of the independent processes add (:func:`statespace_variances`, balanced and
-    checked for rounding like :func:`delayed_h2`).
+    checked for rounding like ``delayed_h2``).
 
     Parameters
     ----------
@@ -1078,7 +1078,7 @@ def delayed_simulation(car, params=None, road=None, duration=10.0, *, steps_per_
 def half_car_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_per_delay=130,
                          seed=None, n_replicates=20):
     """Deprecated: :func:`isd_control.monte_carlo_rms` takes every vehicle (its ``dt``
-    rounded to divide the delay; :func:`delayed_monte_carlo` takes ``steps_per_delay``).
+    rounded to divide the delay; ``numerics.delayed.delayed_monte_carlo`` takes ``steps_per_delay``).
 
     Parameters
     ----------
@@ -1090,7 +1090,7 @@ def half_car_monte_carlo(car, params=None, road=None, duration=200.0, *, steps_p
     steps_per_delay : int
     seed : int, optional
     n_replicates : int
-        As :func:`delayed_monte_carlo`'s.
+        As ``numerics.delayed.delayed_monte_carlo``'s.
 
     Returns
     -------

@@ -81,7 +81,7 @@ class FrequencyResponse:
     @property
     def gain(self):
         """dict of str to ndarray: ``|G(jω)|`` per output (the combined ones last), units in
-        :attr:`units`."""
+        ``units``."""
         return {**{k: np.abs(v) for k, v in self.response.items()}, **self.combined}
 
     def to_frd(self):
@@ -350,7 +350,7 @@ def frequency_peaks(layout, params=None, *, f_min=0.05, f_max=200.0, n_grid=4000
     dict of str to PeakPair
         Keyed by the vehicle's outputs (the quarter car's :data:`OUTPUTS`); a half or full
         car's bands split at the geometric mean of its lowest and highest modal frequency
-        (the damped modes' |λ|/2π). Each pair has ``.low`` and ``.high`` peaks
+        (the damped modes' eigenvalue magnitudes over 2π). Each pair has ``.low`` and ``.high`` peaks
         with ``.frequency_hz`` [Hz] and ``.gain`` (units :data:`GAIN_UNITS`).
         A band with no local maximum (no resonance there) gives its largest
         value, flagged ``is_local_maximum=False``; an undamped mode (a pole on

@@ -431,7 +431,7 @@ def nonlinear_response(layout, params=None, device=None, t=None, zr=None, *, con
     Parameters
     ----------
     layout : str, Network or QuarterCar
-        Any strut: the passive and the series strut (by structure: :func:`~isd_control.models.layouts.builtin_strut`) run their written-out models,
+        Any strut: the passive and the series strut (by structure: ``models.layouts.builtin_strut``) run their written-out models,
         every other layout, network or car its node equations
         (``isd_control.numerics.device_network``), with the device on each of its
         inerters and dampers.
@@ -568,7 +568,7 @@ def nonlinear_monte_carlo(layout, params=None, device=None, road=None, duration=
     Parameters
     ----------
     layout : str, Network or QuarterCar
-        Any strut: the passive and the series strut (by structure: :func:`~isd_control.models.layouts.builtin_strut`) run their written-out models,
+        Any strut: the passive and the series strut (by structure: ``models.layouts.builtin_strut``) run their written-out models,
         every other layout, network or car its node equations
         (``isd_control.numerics.device_network``), with the device on each of its
         inerters and dampers.

@@ -360,9 +360,8 @@ def monte_carlo_rms(layout, params=None, road=None, duration=200.0, dt=0.01, *, 
     Parameters
     ----------
     layout : str, Network, QuarterCar, HalfCar or FullCar
-        A half or full car goes to :func:`isd_control.numerics.delayed.delayed_monte_carlo`
-        (dt rounded to divide the wheelbase delay; its result a
-        :class:`~isd_control.numerics.delayed.VehicleMonteCarlo`).
+        A half or full car goes to ``numerics.delayed.delayed_monte_carlo`` (dt rounded to
+        divide the wheelbase delay; its result a :class:`~isd_control.VehicleMonteCarlo`).
     params : mapping, optional
         Scalar parameters.
     road : RoadModel, optional
