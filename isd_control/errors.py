@@ -462,6 +462,8 @@ def check_batch(params, per_design, what="the results"):
     """
     if not isinstance(params, Mapping) or not params:
         return 1
+    if all(type(v) in (int, float) for v in params.values()):
+        return 1                              # one design of plain numbers: no batch
     try:
         shape = np.broadcast_shapes(*(np.shape(v) for v in params.values()))
     except Exception:                  # ragged, or shapes that do not broadcast: the caller's

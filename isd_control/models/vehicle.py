@@ -62,7 +62,7 @@ import functools
 import numpy as np
 
 from .. import _poly
-from ..errors import ParameterError
+from ..errors import ParameterError, UnsupportedError, check_choice
 
 __all__ = ["Vehicle", "StrutVehicle", "RMSRecord", "Description", "Strut", "Tire", "Output", "assemble",
            "cancel_common_s", "statespace", "statespace_batch", "process_realizations"]
@@ -205,7 +205,8 @@ class Vehicle:
         >>> isd.HalfCar("passive", "passive").check_weighting("iso")
         'iso'
         """
-        from ..errors import UnsupportedError, check_choice
+        if weighting is None:                  # the common case, first (the scalar h2_rms)
+            return None
         allowed = ", ".join(map(repr, self.weightings))
         try:
             known = any(weighting == w and type(weighting) is type(w)
