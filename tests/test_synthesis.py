@@ -326,6 +326,10 @@ def test_the_printed_polynomials_parse_back():
     ("1/" + "(s+1)*" * 70 + "1", "degree"),
     ("s" + " + s" * 6000, "characters"),
     ("1/(s - s)", "divides by zero"),
+    # issue 40: a RecursionError, an OverflowError before
+    ("-" * 5000 + "s", "'admittance'"),
+    ("+".join(["s"] * 1000), "nested too deep"),
+    ("1" * 400 + "*s", "'Y'|digits|range"),
 ])
 def test_a_parsed_admittance_is_bounded_before_work(text, match):
     import time
@@ -360,3 +364,27 @@ def test_realize_is_exact_up_to_the_largest_degree_it_parses():
         s = 1j * w
         want = 1 + sum(s / (s * s + i) for i in range(1, n + 1))
         assert abs(nodal_mp(r.network, s) - want) <= 1e-10 * abs(want)
+
+
+def test_compact_name_of_a_bridge_inside_a_series_network():
+    # issue 40: realize returns bridges nested in series and parallel networks, and
+    # compact_name failed on them
+    net = isd.series(isd.Spring("k0"), isd.bridge(isd.Spring("k1"), isd.Damper("c1"),
+                                                   isd.Inerter("b1"), isd.Spring("k2"),
+                                                   isd.Damper("c2")))
+    assert isd.compact_name(net) == "k0 — bridge(k1, c1; b1, k2; c2)"
+
+
+def test_a_non_ascii_expression_in_a_c_locale_is_a_usage_error(tmp_path):
+    # issue 40: in a C locale any non-ASCII character of a realize expression was an
+    # internal UnicodeEncodeError; it is a one-line named error, exit 2
+    import os
+    import subprocess
+    import sys
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("LC_", "LANG", "PYTHONIOENCODING"))}
+    env.update(LC_ALL="C", LANG="C", PYTHONUTF8="0")
+    exe = os.path.join(os.path.dirname(sys.executable), "isd-control")     # as a user types it
+    proc = subprocess.run([exe, "realize", "1 + 2·s"], env=env, capture_output=True, cwd=tmp_path)
+    proc.stderr = proc.stderr.decode("ascii", "replace")
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert "parameter 'admittance'" in proc.stderr
