@@ -356,3 +356,21 @@ def test_the_high_precision_realization_route_against_a_closed_form():
     assert got == pytest.approx((2 + 2 * np.exp(-a * tau)) / (2 * a), rel=1e-14)
     # an unstable realization is unbounded
     assert statespace_variances_exact(-A, B, [C], [0.0])[0] == np.inf
+
+
+def test_a_mode_float64_puts_on_the_axis_is_reported_unbounded_with_a_warning():
+    # issue 40: a wheelbase of 20 km (inside the parameters' range) returned inf for every
+    # output without a word: a pitch mode of 2e8 rad/s beside wheel hops at 65 rad/s, whose
+    # real part float64 puts at +2e-8. Unbounded is what float64 can say; it says so
+    car = isd.HalfCar("passive", "passive")
+    with pytest.warns(AccuracyWarning, match="imaginary axis"):
+        r = isd.h2_rms(car, {"lf": 1e4, "lr": 1e4})
+    assert np.all(np.isinf(r.as_array()))
+    # with the pitch inertia that decouples the axles the same car is two quarter cars,
+    # float64 resolves it, and no warning is given (the quarter car's 60-digit route agrees)
+    d = isd.HALF_CAR_DEFAULTS
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", AccuracyWarning)
+        r = isd.h2_rms(car, {"lf": 1e4, "lr": 1e4, "iy": d["ms"] * 1e8})
+    q = isd.h2_rms("passive", {"ms": d["ms"] / 2, "mu": d["muf"], "kt": d["ktf"]}, method="exact")
+    assert r.front_body_acceleration == pytest.approx(q.body_acceleration, rel=1e-9)

@@ -108,6 +108,18 @@ def vouched_variances(parts, delays, lyap, names):
         scale[rows_of] += c
         level[rows_of] += lv
     bad, bound = _unvouched(var, scale, level)
+    if not bad.size and not np.all(np.isfinite(var)) and any(_marginal(part[0]) for part in parts):
+        # float64 puts a mode on or past the imaginary axis by less than its rounding's
+        # reach: an undamped mode (c = 0), or a lightly damped one float64 cannot resolve
+        # (a pitch of 2e8 rad/s beside wheel hops at 65 rad/s: Re λ = +2e-8). Unbounded is
+        # the answer float64 can give; said so, not silently (the 40-digit eigenvalues that
+        # would tell cost seconds a design)
+        warnings.warn("a mode lies on the imaginary axis to float64's precision (|Re λ| <= "
+                      "1e-6 of the largest |λ|): the variance is reported unbounded (inf); it "
+                      "is, if the mode is undamped, else a very lightly damped mode float64 "
+                      "cannot resolve (a stiff element beside slow ones)", AccuracyWarning,
+                      stacklevel=4)
+        return np.maximum(var, 0.0)
     if bad.size:
         from .exact import statespace_variances_exact
         try:
@@ -533,6 +545,15 @@ def flat_batch(params):
                              "arrays do not broadcast together") from None
     return shape, {k: np.broadcast_to(np.asarray(v, dtype=float), shape).reshape(-1)
                    for k, v in params.items()}
+
+
+def _marginal(A):
+    """Whether A's eigenvalues that float64 puts on or right of the imaginary axis are there
+    within rounding of the largest (|Re λ| <= 1e-6 max |λ|): possibly stable."""
+    lam = np.linalg.eigvals(A)
+    top = np.max(np.abs(lam)) if lam.size else 0.0
+    right = lam[lam.real >= 0]
+    return right.size > 0 and bool(np.all(right.real <= 1e-6 * top))
 
 
 def _unvouched(var, scale, level):
