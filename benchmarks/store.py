@@ -51,7 +51,7 @@ rss_sweep = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 t0 = time.perf_counter()
 minima = {k: res.minimum(k)[0] for k in res.data}
 with open(os.path.join(sys.argv[1], "out.npz"), "wb") as f:
-    np.savez(f, **{f"coord_{d}": res.coords[d] for d in res.dims}, **res.data)
+    res.write_npz(f)
 summary = time.perf_counter() - t0
 print(json.dumps({"points": int(np.prod(res.shape)), "wall": wall, "check": check, "disk": disk,
                   "rss": rss_sweep, "summary": summary, "minimum": minima["body_acceleration"],
