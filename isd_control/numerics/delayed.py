@@ -289,14 +289,16 @@ def _eig_chunk(A, B, C, D, poles, processes, groups, tau):
     lam, V = np.linalg.eig(A)
     stable = np.all(lam.real < 0, axis=1)
     mu = poles.astype(complex)                          # (S, m): eig_variances broadcast it
+    # the eigenvectors' norms ‖x_i‖ and the left ones' ‖y_i‖ (rows of V⁻¹), taken once:
     # cond(V) estimated by ‖V‖_F ‖V⁻¹‖_F (an upper bound, within a factor n of it)
     Vinv = np.linalg.inv(V)
-    ok = np.linalg.norm(V, axis=(1, 2)) * np.linalg.norm(Vinv, axis=(1, 2)) <= EIG_COND_MAX
+    col, row = np.linalg.norm(V, axis=1), np.linalg.norm(Vinv, axis=2)
+    ok = np.sqrt(np.sum(col * col, axis=1)) * np.sqrt(np.sum(row * row, axis=1)) <= EIG_COND_MAX
     # each eigenvalue's rounding, κ_i eps max|λ| (κ_i = ‖x_i‖ ‖y_i‖, its condition number),
     # against its distance |Re λ_i| from the axis that the variance's terms 1/(λ_i + λ̄_j)
     # divide by: a stiff element beside slow modes (struts of 1e10 N/m: 0.19, the batch then
     # 8e-4 off) goes to the one-design route
-    kappa = np.linalg.norm(V, axis=1) * np.linalg.norm(Vinv, axis=2)
+    kappa = col * row
     with np.errstate(divide="ignore", invalid="ignore"):
         spread = np.max(kappa * np.max(np.abs(lam), axis=1)[:, None] / np.abs(lam.real), axis=1)
     ok &= np.finfo(float).eps * spread <= EIG_ROUNDING_MAX
