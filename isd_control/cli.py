@@ -484,18 +484,25 @@ def _cmd_comfort(args):
     print(f"  {'VDV estimate 1.4 a_w T^(1/4)':34s} {_num(dose.estimated, 4)} m/s^1.75")
 
 
+def _vehicle_and_road(args):
+    """--vehicle's car with the layout on every strut, and its road (the full car's: two
+    isotropic tracks of the one-track road)."""
+    if args.vehicle == "quarter":
+        return args.layout, _road(args)
+    from .models.fullcar import FullCar
+    from .models.halfcar import HalfCar
+    from .models.road import TwoTrackRoad
+    full = args.vehicle == "full"
+    car = (FullCar if full else HalfCar)(args.layout, args.layout)
+    return car, (TwoTrackRoad(_road(args)) if full else _road(args))
+
+
 def _cmd_loads(args):
     from .numerics.loads import strut_loads
+    car, road = _vehicle_and_road(args)
+    loads = strut_loads(car, _parse_set(args.set), road)
     if args.vehicle == "quarter":
-        loads = {"": strut_loads(args.layout, _parse_set(args.set), _road(args))}
-    else:
-        from .models.fullcar import FullCar
-        from .models.halfcar import HalfCar
-        from .models.road import TwoTrackRoad
-        full = args.vehicle == "full"
-        car = (FullCar if full else HalfCar)(args.layout, args.layout)
-        loads = strut_loads(car, _parse_set(args.set),
-                            TwoTrackRoad(_road(args)) if full else _road(args))
+        loads = {"": loads}
     d = {strut: {str(k): v for k, v in ld.as_dict().items()} for strut, ld in loads.items()}
     if args.json:
         print(to_json(d[""] if args.vehicle == "quarter" else d))
@@ -505,6 +512,28 @@ def _cmd_loads(args):
             print(f"{strut} strut:")
         for key, v in elements.items():
             _print_load(key, v)
+
+
+def _cmd_active(args):
+    from .optimization.active import active_suspension
+    car, road = _vehicle_and_road(args)
+    r = active_suspension(car, _parse_set(args.set), road, feedback=args.feedback,
+                          force_weight=args.force_weight)
+    d = r.as_dict()
+    if args.json:
+        print(to_json(d))
+        return
+    print(f"{r.vehicle}, H2-optimal active ({r.feedback} feedback), the actuator beside "
+          f"the {args.layout} strut")
+    print(f"  route: {r.route}")
+    print(f"  goal: {r.goal}: J = {_num(r.J)}")
+    for k, v in r.rms.items():
+        ratio = f"   ratio {r.ratios[k]:.4f}" if k in r.ratios else ""
+        print(f"  {k:32s} {_num(v)} {r.units[k]}{ratio}")
+    for a, f, mp, rp in zip(r.actuators, r.force_rms, r.mean_power, r.rms_power):
+        name = a.rstrip("_") or "actuator"
+        print(f"  {name:8s} force {_num(f, 5)} N RMS, mean power {_num(mp, 4)} W, "
+              f"RMS power {_num(rp, 4)} W")
 
 
 def _print_load(key, v):
@@ -951,6 +980,23 @@ def build_parser():
                    help="frequency weighting (default Wk: vertical, seated)")
     s.add_argument("--duration", type=_positive_float, default=3600.0,
                    help="exposure for the vibration dose value [s] (default 3600)")
+    _add_json(s)
+    s = command("active", _cmd_active, "the H2-optimal active suspension of a vehicle (an "
+                "actuator across each strut; LQR or LQG from the measured accelerations and "
+                "deflections), its weights chosen for eq. (11): the limit beside the passive "
+                "struts, with its forces and power")
+    _add_design(s)
+    _add_road(s)
+    s.add_argument("--feedback", choices=("state", "output"), default="state",
+                   help="state: full-state feedback, the road under each wheel known; "
+                        "output: from measured accelerations and deflections with sensor "
+                        "noise (default state)")
+    s.add_argument("--force-weight", type=float, default=0.0,
+                   help="weight on each actuator's mean square force [1/N^2] (default 0: "
+                        "the force is free, the limit)")
+    s.add_argument("--vehicle", choices=("quarter", "half", "full"), default="quarter",
+                   help="quarter car (default), or the half or full car with the layout on "
+                        "every strut and an actuator beside each")
     _add_json(s)
     s = command("loads", _cmd_loads, "RMS force and velocity of every strut element, flywheel "
                 "speed and unbalance force of one design")

@@ -535,6 +535,11 @@ class Description:
     struts : tuple of Strut
     tires : tuple of Tire
     outputs : tuple of Output
+    forces : tuple of tuple of float, optional
+        Force inputs (an actuator across a strut, say): each a row g of the coordinates
+        along which a force u [N] acts (generalized force g u, the strut's ``attach`` for
+        an actuator in parallel with it). :func:`statespace` gives them as inputs after
+        the road inputs; :func:`assemble` does not take them.
     """
 
     coordinates: tuple
@@ -543,6 +548,7 @@ class Description:
     struts: tuple
     tires: tuple
     outputs: tuple
+    forces: tuple = ()
 
 
 def _is_zero(p):
@@ -732,11 +738,12 @@ def statespace(description):
     Returns
     -------
     A : ndarray, (n, n)
-    B : ndarray, (n, number of road inputs)
-        x' = A x + B r, r the road displacements [m].
+    B : ndarray, (n, number of road inputs + number of forces)
+        x' = A x + B (r, u), r the road displacements [m], then the description's force
+        inputs u [N] (none unless it has ``forces``).
     C : ndarray, (number of outputs, n)
-    D : ndarray, (number of outputs, number of road inputs)
-        y = C x + D r.
+    D : ndarray, (number of outputs, number of road inputs + number of forces)
+        y = C x + D (r, u).
 
     Examples
     --------
@@ -770,7 +777,8 @@ def statespace_batch(description, size):
         realization is not the batch's, it needs its own (:func:`statespace`).
     """
     d = description
-    n, n_in = len(d.coordinates), len(d.inputs)
+    n, n_road = len(d.coordinates), len(d.inputs)
+    n_in = n_road + len(d.forces)           # road inputs, then force inputs
 
     def b(x):
         return np.broadcast_to(np.asarray(x, dtype=float), (size,))
@@ -780,10 +788,12 @@ def statespace_batch(description, size):
         for j in range(n):
             if np.any(np.asarray(d.mass[i][j]) != 0):
                 M[:, i, j] = b(d.mass[i][j])
-    Kr = np.zeros((size, n, n_in))
+    Kr = np.zeros((size, n, n_in))          # generalized force per input: tires, then forces
     for t in d.tires:
         K[:, t.coordinate, t.coordinate] += b(t.stiffness)
         Kr[:, t.coordinate, t.input] += b(t.stiffness)
+    for j, attach in enumerate(d.forces):
+        Kr[:, :, n_road + j] = np.stack([b(a) for a in attach], axis=1)
     parts, ok = [], np.ones(size, bool)
     for st in d.struts:
         g = np.stack([b(a) for a in st.attach], axis=1)                    # (size, n)
