@@ -11,6 +11,7 @@ from isd_control.networks.structures import enumerate_networks
 from isd_control.networks.synthesis import realize
 from isd_control.optimization.atlas import optimize_structure
 from isd_control.optimization.bound import PositiveRealClass, optimize_positive_real
+from isd_control.optimization.objective import FEASIBILITY_TOL
 
 
 def _structure(name):
@@ -122,6 +123,18 @@ def test_degree_one_without_inertance_at_infinity_is_the_series_layout():
     # J is flat at the optimum: b and c agree with the atlas's to about 1e-4
     assert big["Inerter"] == pytest.approx(atlas_route.params["b"], rel=1e-3)
     assert big["Damper"] == pytest.approx(atlas_route.params["c"], rel=1e-3)
+
+
+def test_the_readmes_bound_meets_its_constraints_and_its_j_is_its_ratios_sum():
+    # the README's `bound --degree 1 --starts 8` (the defaults otherwise): SLSQP had ended
+    # 1.7e-8 above a ratio of 1, so the bound was reported infeasible with J = 102.76 (the
+    # punishment); moved onto the constraint, it is feasible, J the sum of the ratios, and
+    # below the series layout's optimum by the atlas's route (an independent search)
+    res = optimize_positive_real(degree=1, starts=8)
+    assert res.feasible and max(res.ratios.values()) <= 1.0 + FEASIBILITY_TOL
+    assert res.objective == pytest.approx(sum(res.ratios.values()), rel=1e-15)
+    series = optimize_structure(_structure("k ∥ (b — c)"))
+    assert res.objective <= series.objective * (1 + 1e-8)
 
 
 @pytest.mark.slow

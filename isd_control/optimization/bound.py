@@ -736,6 +736,24 @@ def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11
                 lo_t = mid
         return x + hi_t * (x0 - x)
 
+    def onto_constraints(x):
+        """`x` moved onto its violated constraints by Gauss-Newton steps of least norm
+        (ratio = 1 - 1e-10): SLSQP's tolerance on them can exceed FEASIBILITY_TOL (the
+        README's degree-1 bound ended 1.7e-8 above a ratio of 1, reported infeasible, J
+        punished to 102.8); the step is of the size of the miss, and so is J's change."""
+        mask = np.asarray(goal.constrained)
+        lo_b, hi_b = np.array(bounds).T
+        for _ in range(8):
+            R = problem.ratios(x)[0]
+            if goal.feasible(R) or not np.all(np.isfinite(R)):
+                return x
+            over = mask & (R > 1.0 - 1e-10)
+            h = 1e-7 * np.maximum(1.0, np.abs(x))
+            Jac = ((problem.ratios(x + np.diag(h)) - R) / h[:, None]).T[over]
+            step = np.linalg.lstsq(Jac, (1.0 - 1e-10) - R[over], rcond=None)[0]
+            x = np.clip(x + step, lo_b, hi_b)
+        return x
+
     polished, f_pol = local(best_x)
     if f_pol < best_f:
         best_x, best_f = polished, f_pol
@@ -760,6 +778,7 @@ def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11
             best_x, best_f = x, f
         bar.update(f"local start {i + 1}/{len(sample)}, best J {best_f:.6g}, "
                    f"{bar.elapsed:.0f} s", final=i + 1 == len(sample))
+    best_x = onto_constraints(best_x)
     R = problem.ratios(best_x)[0]
     rms = R * problem.passive
     numZ, den = space.polynomials(best_x)
