@@ -267,3 +267,105 @@ def test_bad_input_is_named():
         active_suspension(isd.FullCar("passive", "passive"),
                           road=isd.TwoTrackRoad(coherence="coherent"),
                           weights={"roll_acceleration": 1.0, "heave_acceleration": 1.0})
+
+
+def _cost(r, weights):
+    return sum(w * r.ratios[k] ** 2 for k, w in weights.items())
+
+
+def test_zero_preview_on_the_quarter_car_is_no_preview():
+    # a sensor at the wheel knows what the road filter's state already says: the same
+    # design (no chains), evaluated by the preview route (its own closed loop and groups)
+    plain = active_suspension("passive", weights=W3)
+    zero = active_suspension("passive", weights=W3, preview=0.0)
+    for k in W3:
+        assert zero.rms[k] == pytest.approx(plain.rms[k], rel=1e-10)
+    assert zero.lq_cost == pytest.approx(plain.lq_cost, rel=1e-12)
+
+
+def test_preview_lowers_the_cost_until_the_road_is_forgotten():
+    # more of the road known, a lower cost (the design model's, and the exact delay's
+    # evaluation), levelling off beyond the road's correlation time 1/a = 0.45 s: from
+    # 0.4 s to 0.8 s it moves by less than 1 % of what the first 0.1 s gained (sections of
+    # 10 ms: 160 of them for 0.8 s)
+    costs, design = [], []
+    for tp in (0.0, 0.05, 0.1, 0.2, 0.4, 0.8):
+        r = active_suspension("passive", weights=W3, preview=tp, preview_step=1e-2)
+        costs.append(_cost(r, W3))
+        design.append(r.lq_cost)
+    assert all(a > b for a, b in zip(design, design[1:]))
+    assert all(a > b for a, b in zip(costs[:5], costs[1:5]))
+    assert abs(costs[5] - costs[4]) < 0.01 * (costs[0] - costs[2])
+    # the half car: the rear's road a wheelbase later, known from the front, is worth
+    # something even without a look-ahead sensor
+    hw = {k: 1.0 for k in isd.HalfCar("passive", "passive").goal_outputs}
+    car = isd.HalfCar("passive", "passive")
+    none = active_suspension(car, weights=hw)
+    wheelbase = active_suspension(car, weights=hw, preview=0.0)
+    assert _cost(wheelbase, hw) < 0.95 * _cost(none, hw)
+
+
+def test_the_preview_chains_converge_on_the_exact_delay():
+    # the design runs on all-pass chains, the evaluation on the exact delay: the gap
+    # between the chains' cost and the exact delay's shrinks as the sections do
+    gaps = []
+    for step in (1e-2, 5e-3, 2.5e-3):
+        r = active_suspension("passive", weights=W3, preview=0.1, preview_step=step)
+        gaps.append(_cost(r, W3) - r.lq_cost)
+    assert all(g > 0 for g in gaps)              # the exact delay is not what was designed for
+    assert gaps[0] > gaps[1] > gaps[2]
+    assert gaps[1] < 2e-3 * r.lq_cost            # PREVIEW_STEP's: within 0.2 %
+
+
+def test_the_preview_closed_loop_against_a_frequency_integral_with_the_delay():
+    # the sensor's road and the wheel's (the same road 0.1 s later, e^(-jω τ) exactly)
+    # through the closed loop, integrated over frequency, against the Lyapunov route with
+    # the delay's e^(Aτ) that active_suspension takes (quadrature to 1e-6)
+    tp = 0.1
+    r = active_suspension("passive", weights=W3, preview=tp)
+    plant, resolved, road = active_plant("passive")
+    plan = active.road_plan(isd.as_car("passive"), resolved, road, tp)
+    n = plant.A.shape[0]
+    m = len(plan.source_delay)
+    K = -np.hstack([np.asarray(r.controller.D), np.asarray(r.controller.C)])
+    (A, B, C, D), _ = active_closed_loop(plant, ("state", K), plan)
+    assert A.shape[0] == n + r.controller.nstates and m == 1
+    q, a = plant.gain, plant.pole
+    k = 0                                       # the body acceleration
+
+    def gain2(w):
+        H = C[k] @ np.linalg.solve(1j * w * np.eye(A.shape[0]) - A, B) + D[k]
+        return abs((H[0] + H[1] * np.exp(-1j * w * tp)) * q / (1j * w + a)) ** 2
+
+    edges = np.concatenate([[0.0, 0.5, 2.0, 5.0], np.arange(10.0, 2001.0, 10.0), [1e4, 1e5]])
+    total = sum(scipy.integrate.quad(gain2, lo, hi, limit=200, epsabs=0, epsrel=1e-10)[0]
+                for lo, hi in zip(edges, edges[1:]))
+    total += scipy.integrate.quad(lambda t: gain2(1e5 / t) * 1e5 / t ** 2, 0.0, 1.0,
+                                  limit=200)[0]
+    want = r.rms["body_acceleration"] ** 2
+    assert abs(total / np.pi - want) < 1e-6 * want, (total / np.pi, want)
+
+
+def test_a_cost_that_leaves_a_wheel_free_is_named():
+    # heave and pitch weighted, the front wheel not at all, forces free: the body can be
+    # held still while the front wheel hops undamped at no cost (no stabilizing optimum)
+    hw = {"heave_acceleration": 1.0, "pitch_acceleration": 1.0,
+          "rear_suspension_working_space": 1.0, "rear_dynamic_tire_load": 1.0}
+    with pytest.raises(isd.ParameterError, match="weights.*no stabilizing optimum"):
+        active_suspension(isd.HalfCar("passive", "passive"), weights=hw)
+    # priced forces make it well posed
+    r = active_suspension(isd.HalfCar("passive", "passive"), weights=hw, force_weight=1e-6)
+    assert r.ratios["heave_acceleration"] < 1.0
+
+
+def test_preview_input_is_named():
+    with pytest.raises(isd.UnsupportedError, match="preview"):
+        active_suspension("passive", weights=W3, feedback="output", preview=0.1)
+    with pytest.raises(isd.ParameterError, match="preview"):
+        active_suspension("passive", weights=W3, preview=-0.1)
+    with pytest.raises(isd.ParameterError, match="MAX_PREVIEW"):
+        active_suspension("passive", weights=W3, preview=1e3)
+    with pytest.raises(isd.ParameterError, match="MIN_PREVIEW_STEP"):
+        active_suspension("passive", weights=W3, preview=0.1, preview_step=1e-6)
+    with pytest.raises(isd.ParameterTypeError, match="preview"):
+        active_suspension("passive", weights=W3, preview="long")

@@ -155,6 +155,7 @@ class FullCar(StrutVehicle):
     kind = "full car"
     weightings = (None, "iso")
     road_inputs = CORNERS
+    road_tracks = (0, 1, 0, 1)              # fl and rl on the left track, fr and rr the right
     strut_exclude = CAR_KEYS
 
     def __post_init__(self):

@@ -114,6 +114,7 @@ class HalfCar(StrutVehicle):
     goal_outputs = HALF_CAR_GOAL_OUTPUTS
     weightings = (None, "iso")
     road_inputs = ("front", "rear")
+    road_tracks = (0, 0)
     strut_exclude = CAR_KEYS
 
     def __post_init__(self):

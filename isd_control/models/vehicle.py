@@ -93,6 +93,9 @@ class Vehicle:
         The ``weighting=`` values the vehicle takes (None first).
     road_inputs : tuple of str
         One name per road input, the first the leading wheel's.
+    road_tracks : tuple of int
+        The wheel track of each road input (0: the left or only one, 1: the right): the
+        inputs of one track see one profile, each a delay behind the first.
     combined_outputs : mapping
         Output -> ((row output, factor), ...): an output that is no response of its own but
         the root of Σ (factor · RMS of the row output)² (ISO 2631-1's vibration total value
@@ -111,6 +114,7 @@ class Vehicle:
     goal_outputs = ()
     weightings = (None,)
     road_inputs = ("road",)
+    road_tracks = (0,)
     combined_outputs = {}
 
     @property
@@ -863,7 +867,8 @@ def process_realizations(realization, poles, processes, groups):
         Per process: its filter Σ_j r_j / (s - μ_j) of unit white noise, and its weight at
         each road input.
     groups : sequence of ndarray
-        Two 0/1 masks over the road inputs: undelayed, delayed.
+        0/1 masks over the road inputs, one per delay (a vehicle's two: undelayed,
+        delayed; a look-ahead sensor's preview adds one).
 
     Returns
     -------
@@ -898,11 +903,12 @@ def process_realizations(realization, poles, processes, groups):
             blocks.append(Ag)
             inputs.append(np.concatenate([np.zeros((n, 1)), Bf]))
             outs.append(np.concatenate([C, (D @ w)[:, None] @ Cf], axis=1))
-        size = n + m
-        Az = np.zeros((2 * size, 2 * size))
-        Az[:size, :size], Az[size:, size:] = blocks
+        size, k = n + m, len(groups)
+        Az = np.zeros((k * size, k * size))
+        for g, block in enumerate(blocks):
+            Az[g * size:(g + 1) * size, g * size:(g + 1) * size] = block
         Bz = np.concatenate(inputs)
-        Cs = [np.concatenate([outs[0], np.zeros_like(outs[0])], axis=1),
-              np.concatenate([np.zeros_like(outs[1]), outs[1]], axis=1)]
+        Cs = [np.concatenate([outs[g] if h == g else np.zeros_like(outs[g]) for h in range(k)],
+                             axis=1) for g in range(k)]
         parts.append((Az, Bz, Cs))
     return parts

@@ -202,7 +202,7 @@ class Device:
 
 
 #: The control laws of :class:`SemiActive`.
-SEMI_ACTIVE_LAWS = ("skyhook", "groundhook", "inerter", "ideal skyhook")
+SEMI_ACTIVE_LAWS = ("skyhook", "groundhook", "inerter", "ideal skyhook", "clipped")
 
 
 @dataclass(frozen=True)
@@ -220,7 +220,10 @@ class SemiActive:
         (v_s v_c > 0), else b_min (a choice: the inerter branch then opposes the body's
         motion), ignoring the momentum of the switch; ``"ideal skyhook"``: the linear
         reference, an active force -`gain` v_s on the body beside the passive strut (exact
-        H2: :func:`skyhook_h2`).
+        H2: :func:`skyhook_h2`); ``"clipped"`` (the passive strut): the clipped-optimal
+        damper, the force u* = -f · (z_s, v_s, z_u, v_u, z_r) of an active state feedback
+        `feedback` given where the damper can give it (c = -u*/v_c within c_min..c_max:
+        continuous, smoothed over `velocity`, whatever `mode`).
     mode : {"on-off", "continuous"}
         On-off: c_max or c_min (b_max or b_min), switched smoothly over `velocity`;
         continuous: c = clip(gain v_s v_c / (v_c² + velocity²), c_min, c_max).
@@ -232,6 +235,9 @@ class SemiActive:
         The inertance's range [kg] (law ``"inerter"``), 0 < b_min <= b_max.
     velocity : float
         [m/s], the switch's smoothing.
+    feedback : tuple of float
+        Law ``"clipped"``: f, the active force's gains on (z_s [N/m], v_s [N s/m], z_u,
+        v_u, z_r) (:func:`isd_control.semi_active_suspension` designs them).
 
     Examples
     --------
@@ -247,6 +253,7 @@ class SemiActive:
     b_min: float = 100.0
     b_max: float = 1000.0
     velocity: float = 1e-3
+    feedback: tuple = ()
 
     def __post_init__(self):
         if not isinstance(self.law, str) or self.law not in SEMI_ACTIVE_LAWS:
@@ -261,6 +268,23 @@ class SemiActive:
             raise ParameterError("c_min", self.c_min, f"must be <= c_max = {self.c_max:g}")
         if self.b_min > self.b_max:
             raise ParameterError("b_min", self.b_min, f"must be <= b_max = {self.b_max:g}")
+        if self.law == "clipped":
+            f = self.feedback
+            if isinstance(f, (str, bytes)) or np.shape(f) != (5,):
+                raise ParameterError("feedback", f, "the clipped law needs five gains, on "
+                                     "(z_s, v_s, z_u, v_u, z_r)")
+            gains = []
+            for i, x in enumerate(f):
+                if isinstance(x, bool) or not isinstance(x, (int, float, np.floating,
+                                                             np.integer)):
+                    raise ParameterTypeError(f"feedback[{i}]", x, "must be a real number")
+                if not math.isfinite(float(x)):
+                    raise ParameterError(f"feedback[{i}]", x, "must be finite")
+                gains.append(float(x))
+            object.__setattr__(self, "feedback", tuple(gains))
+        elif self.feedback != ():
+            raise ParameterError("feedback", self.feedback, f"is the clipped law's (law "
+                                 f"{self.law!r} takes none)")
 
     def switch(self, a, b):
         """0..1: on where a b > 0 (smoothed over the square of ``velocity``)."""
@@ -272,6 +296,13 @@ class SemiActive:
         if self.mode == "on-off":
             return self.c_min + (self.c_max - self.c_min) * self.switch(ref, vc)
         return np.clip(self.gain * ref * vc / (vc * vc + self.velocity ** 2), self.c_min, self.c_max)
+
+    def clipped_damping(self, zs, vs, zu, vu, zr, vc):
+        """The clipped-optimal damper's coefficient c(t) [N s/m]: -u* v_c / (v_c² + v²)
+        within c_min..c_max, u* the active force on the body (law ``"clipped"``)."""
+        f = self.feedback
+        u = -(f[0] * zs + f[1] * vs + f[2] * zu + f[3] * vu + f[4] * zr)
+        return np.clip(-u * vc / (vc * vc + self.velocity ** 2), self.c_min, self.c_max)
 
     def inertance(self, vs, vc):
         """The inertance b(t) [kg] for the law ``"inerter"``."""

@@ -240,6 +240,8 @@ class _Model:
                 Fc = self.damper(ddelta)
                 if ctl is not None:
                     extra = ctl.gain * vs
+            elif ctl.law == "clipped":
+                Fc = ctl.clipped_damping(zs, vs, zu, vu, zr, ddelta) * ddelta
             else:
                 Fc = ctl.damping(vs, vu, ddelta) * ddelta
         elif self.rigid:
@@ -336,6 +338,10 @@ def _model(layout, params, device, control=None):
     # the written-out models where the strut *is* the passive or the series strut (by its
     # structure and element names, whatever the layout is called or registered as)
     name = builtin_strut(car.strut)
+    if control is not None and control.law == "clipped" and (
+            name != "passive" or not isinstance(device, Device)):
+        raise ParameterError("control", control.law, "the clipped-optimal damper is the "
+                             "passive strut's (its damper set by the active law)")
     if name not in ("passive", "series") or not isinstance(device, Device):
         # any other strut: its node equations (device_network), the same device and laws
         return NetworkDeviceModel(car.strut, car.resolve(params), device, control)

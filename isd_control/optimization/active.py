@@ -52,7 +52,8 @@ from .objective import Goal
 
 __all__ = ["ActiveResult", "active_suspension", "FEEDBACKS", "SENSOR_NOISE",
            "active_closed_loop", "active_plant", "description_plant", "ActivePlant",
-           "lqr_gain", "riccati"]
+           "lqr_gain", "riccati", "RoadPlan", "road_plan", "allpass_delay",
+           "PREVIEW_STEP", "MAX_PREVIEW", "MIN_PREVIEW_STEP"]
 
 #: The controllers :func:`active_suspension` designs.
 FEEDBACKS = ("state", "output")
@@ -77,6 +78,23 @@ RIDGE = 1e-6
 #: used; a gain off by ε is suboptimal only by O(ε²) in the cost. (The Kalman equations of
 #: low sensor noise leave residuals of 3e-6 of their largest term in slycot and in scipy.)
 RICCATI_RESIDUAL = 1e-4
+
+#: The longest section of a preview delay chain [s] (:func:`allpass_delay`): a section's
+#: phase error is (ω h)⁵/720, 3e-6 rad at the wheel hop's 60 rad/s for h = 5 ms (a delay of
+#: τ: ceil(τ/h) sections). The closed loop is evaluated on the exact delay: at a preview of
+#: 0.2 s its cost is within 0.1 % of the chains' design cost (a test), the controller
+#: that close to the preview optimum; each halving of h about halves the gap.
+PREVIEW_STEP = 5e-3
+
+#: A preview design's weights are searched on sections this many times longer, by one
+#: descent of at most PREVIEW_MAXITER steps from the optimum without preview.
+PREVIEW_SEARCH_FACTOR = 4
+PREVIEW_MAXITER = 60
+
+#: The longest preview taken [s] (the road's correlation time 1/a is 0.45 s at 20 m/s).
+MAX_PREVIEW = 10.0
+#: The shortest section taken [s] (its chain's states: τ / step each).
+MIN_PREVIEW_STEP = 1e-3
 
 
 def _lyap(A, Q):
@@ -122,22 +140,145 @@ class ActivePlant:
     pole: float
     gain: float
 
-    def design_model(self):
+    def design_model(self, plan=None):
         """The realization the synthesis uses: the road filter's state under each wheel
-        appended, x_a = (x, x_f), r = q x_f, x_f' = -a x_f + ξ.
+        appended, x_a = (x, x_f), r = q x_f, x_f' = -a x_f + ξ; with a preview `plan`, one
+        filter per source (a look-ahead sensor, or the front wheel of each track) and the
+        other wheels' roads through its all-pass delay chains z: x_a = (x, x_f, z).
+
+        Parameters
+        ----------
+        plan : RoadPlan, optional
+            None: each wheel's road its own independent process, no preview.
 
         Returns
         -------
         Aa, Bw, Bu, Cz, Dzu, Cm, Dmu : ndarray
         """
-        n, m = self.A.shape[0], self.Br.shape[1]
+        n, n_road = self.A.shape[0], self.Br.shape[1]
         q, a = self.gain, self.pole
-        Aa = np.block([[self.A, q * self.Br], [np.zeros((m, n)), -a * np.eye(m)]])
-        Bw = np.vstack([np.zeros((n, m)), np.eye(m)])
-        Bu = np.vstack([self.Bu, np.zeros((m, self.Bu.shape[1]))])
-        Cz = np.hstack([self.C, q * self.Dr])
-        Cm = np.hstack([self.Cm, q * self.Dmr])
+        if plan is None:
+            Rf, Ach, Bch, Rz = np.eye(n_road), np.zeros((0, 0)), np.zeros((0, n_road)), \
+                np.zeros((n_road, 0))
+        else:
+            Rf, Ach, Bch, Rz = plan.chains()
+        m, nz = Rf.shape[1], Ach.shape[0]
+        N = n + m + nz
+        Aa = np.zeros((N, N))
+        Aa[:n, :n] = self.A
+        Aa[:n, n:n + m] = q * self.Br @ Rf
+        Aa[:n, n + m:] = self.Br @ Rz
+        Aa[n:n + m, n:n + m] = -a * np.eye(m)
+        Aa[n + m:, n:n + m] = q * Bch
+        Aa[n + m:, n + m:] = Ach
+        Bw = np.zeros((N, m))
+        Bw[n:n + m] = np.eye(m)
+        Bu = np.vstack([self.Bu, np.zeros((m + nz, self.Bu.shape[1]))])
+        Cz = np.hstack([self.C, q * self.Dr @ Rf, self.Dr @ Rz])
+        Cm = np.hstack([self.Cm, q * self.Dmr @ Rf, self.Dmr @ Rz])
         return Aa, Bw, Bu, Cz, self.Du, Cm, self.Dmu
+
+
+def allpass_delay(delay, sections):
+    """A realization of e^(-s τ) by `sections` second-order Padé sections in series,
+    ((1 - s h/2 + (s h)²/12) / (1 + s h/2 + (s h)²/12))^N with h = τ/N: all-pass (the gain
+    exact at every frequency), the phase within (ω h)⁵/720 per section where ω h < 1.
+
+    Parameters
+    ----------
+    delay : float
+        τ [s], > 0.
+    sections : int
+
+    Returns
+    -------
+    A, B, C, D : ndarray
+
+    Examples
+    --------
+    >>> A, B, C, D = allpass_delay(0.1, 4)
+    >>> H = (C @ np.linalg.solve(10j * np.eye(8) - A, B) + D)[0, 0]     # at ω = 10 rad/s
+    >>> bool(abs(H - np.exp(-1j)) < 1e-5)      # 4 (ω h)⁵/720 = 5e-6
+    True
+    """
+    from ..models.realization import cascade
+    h = delay / sections
+    return cascade([([h * h / 12, -h / 2, 1.0], [h * h / 12, h / 2, 1.0])] * sections)
+
+
+@dataclass(frozen=True)
+class RoadPlan:
+    """How a preview design sees the road: sources (a filter state each, read by the
+    controller) and each wheel's road as a delayed copy of its track's source.
+
+    Attributes
+    ----------
+    source_of : tuple of int
+        Per road input of the vehicle, its source.
+    lag : tuple of float
+        Per road input, its delay behind its source [s] (0: the source itself).
+    source_delay, input_delay : tuple of float
+        The sources' and the road inputs' delays on the true road [s], from the earliest.
+    source_input : tuple of int
+        Per source, the road input of its track whose process weight it has.
+    step : float
+        The longest all-pass section [s]: a delay τ is ceil(τ / step) sections
+        (:func:`allpass_delay`).
+    """
+
+    source_of: tuple
+    lag: tuple
+    source_delay: tuple
+    input_delay: tuple
+    source_input: tuple
+    step: float
+
+    def chains(self):
+        """(Rf, Ach, Bch, Rz): the road inputs r = Rf r_src + Rz z, the chains' states
+        z' = Ach z + Bch r_src, r_src the sources' roads."""
+        n_in, m = len(self.source_of), len(self.source_delay)
+        Rf = np.zeros((n_in, m))
+        blocks = []
+        for j, (src, lag) in enumerate(zip(self.source_of, self.lag)):
+            if lag == 0:
+                Rf[j, src] = 1.0
+                continue
+            Ac, Bc, Cc, Dc = allpass_delay(lag, max(1, math.ceil(lag / self.step - 1e-9)))
+            Rf[j, src] += Dc[0, 0]
+            blocks.append((j, src, Ac, Bc, Cc))
+        nz = sum(b[2].shape[0] for b in blocks)
+        Ach, Bch, Rz = np.zeros((nz, nz)), np.zeros((nz, m)), np.zeros((n_in, nz))
+        i = 0
+        for j, src, Ac, Bc, Cc in blocks:
+            k = Ac.shape[0]
+            Ach[i:i + k, i:i + k] = Ac
+            Bch[i:i + k, src] = Bc[:, 0]
+            Rz[j, i:i + k] = Cc[0]
+            i += k
+        return Rf, Ach, Bch, Rz
+
+
+def road_plan(car, resolved, road, preview, step=None):
+    """The road as a preview design sees it: None without preview; else a sensor `preview`
+    seconds ahead of each track's first wheel (0: that wheel's road itself, the rear's a
+    wheelbase later still known), the track's other wheels its delayed copies."""
+    if preview is None:
+        return None
+    step = PREVIEW_STEP if step is None else step
+    delays = [float(d) for d in car.road_delays(resolved, _one_track(road).v)]
+    tracks = car.road_tracks
+    lead = {}
+    for j, t in enumerate(tracks):
+        if t not in lead or delays[j] < delays[lead[t]]:
+            lead[t] = j
+    order = sorted(lead)
+    src = {t: i for i, t in enumerate(order)}
+    input_delay = tuple(d + preview for d in delays)
+    source_delay = tuple(delays[lead[t]] for t in order)
+    return RoadPlan(source_of=tuple(src[t] for t in tracks),
+                    lag=tuple(input_delay[j] - source_delay[src[t]] for j, t in enumerate(tracks)),
+                    source_delay=source_delay, input_delay=input_delay,
+                    source_input=tuple(lead[t] for t in order), step=step)
 
 
 def _one_track(road):
@@ -240,7 +381,7 @@ def description_plant(description, road, *, rows=None, actuators=None):
         actuators=actuators, rows=rows, pole=float(road.pole), gain=float(road.noise_gain))
 
 
-def lqr_gain(plant, W, rho):
+def lqr_gain(plant, W, rho, plan=None):
     """The LQR gain on the plant's design model.
 
     Parameters
@@ -250,6 +391,8 @@ def lqr_gain(plant, W, rho):
         One weight per row output, on its mean square [1/unit²].
     rho : float
         The weight on each force's mean square [1/N²].
+    plan : RoadPlan, optional
+        A preview design's road (:meth:`ActivePlant.design_model`).
 
     Returns
     -------
@@ -260,7 +403,7 @@ def lqr_gain(plant, W, rho):
     ridge : float
         The weight [1/N²] added on force combinations no weighted output sees.
     """
-    Aa, Bw, Bu, Cz, Dzu, _, _ = plant.design_model()
+    Aa, Bw, Bu, Cz, Dzu, _, _ = plant.design_model(plan)
     Q = Cz.T @ (W[:, None] * Cz)
     R = Dzu.T @ (W[:, None] * Dzu) + rho * np.eye(Dzu.shape[1])
     N = Cz.T @ (W[:, None] * Dzu)
@@ -276,6 +419,17 @@ def lqr_gain(plant, W, rho):
         # optimum is bounded (the cost moves by that fraction at most)
         ridge = RIDGE * ev.max()
         R = R + ridge * np.eye(R.shape[0])
+    # a cost that leaves a motion free (the body held still by the forces while an
+    # unweighted wheel hops undamped) has no stabilizing optimum: the Hamiltonian's
+    # eigenvalues on the imaginary axis say so before any solver is asked
+    Ri = np.linalg.inv(R)
+    A2 = Aa - Bu @ Ri @ N.T
+    H = np.block([[A2, -Bu @ Ri @ Bu.T], [-(Q - N @ Ri @ N.T), -A2.T]])
+    lam = np.linalg.eigvals(H)
+    if np.min(np.abs(lam.real)) <= 1e-9 * np.max(np.abs(lam)):
+        raise ParameterError("weights", None, "leave a motion free of cost that the forces "
+                             "can leave undamped (no stabilizing optimum): weight every "
+                             "wheel's working space or tire load, or give force_weight > 0")
     S = riccati(Aa, Bu, Q, R, N, "the LQR gain")
     K = np.linalg.solve(R, Bu.T @ S + N.T)
     return np.asarray(K), float(np.trace(Bw.T @ S @ Bw)), ridge
@@ -323,7 +477,7 @@ def riccati(A, B, Q, R, N, what):
                         f"vouch for its solution ({reason})")
 
 
-def active_closed_loop(plant, controller):
+def active_closed_loop(plant, controller, plan=None):
     """The closed loop of the plant and a controller from the measurements to the forces.
 
     Parameters
@@ -332,17 +486,26 @@ def active_closed_loop(plant, controller):
     controller : (Ak, Bk, Ck, Dk) and sensor noise σ, or a gain
         ``((Ak, Bk, Ck, Dk), sigma)``: u = Ck xk + Dk y, xk' = Ak xk + Bk y with y the
         plant's measurements plus σ-weighted white noise; or ``("state", K)``: u = -K x_a,
-        the design model's state (the road filter's x_f = r/q read from the road itself).
+        the design model's state (the road filter's x_f = r/q read from the road itself;
+        with a `plan`, the sources' roads, and the delay chains the controller's states).
+    plan : RoadPlan, optional
+        The preview design's road (``("state", K)`` only).
 
     Returns
     -------
     (A, Br, C, Dr), (Bv, Dv)
-        The closed loop with the road inputs r, its rows: the vehicle's row outputs, the
-        forces u [N], the struts' extension rates [m/s]; and the sensor noise's input and
-        feedthrough matrices (unit white noise).
+        The closed loop with the road inputs r (with a plan: the sources' roads, then the
+        vehicle's road inputs), its rows: the vehicle's row outputs, the forces u [N], the
+        struts' extension rates [m/s]; and the sensor noise's input and feedthrough
+        matrices (unit white noise).
     """
     n, m = plant.A.shape[0], plant.Br.shape[1]
     nu = plant.Bu.shape[1]
+    if plan is not None:
+        if controller[0] != "state":
+            raise UnsupportedError("preview", plan, "is a full-state design's "
+                                   "(feedback='state')")
+        return _preview_loop(plant, controller[1], plan)
     if controller[0] == "state":
         K = controller[1]
         Ux, Uk, Ur = -K[:, :n], np.zeros((nu, 0)), -K[:, n:] / plant.gain
@@ -376,24 +539,58 @@ def active_closed_loop(plant, controller):
     return (A, Br, C, Dr), (Bv, Dv)
 
 
-def _parts(car, resolved, road, realization, noise, rows):
+def _preview_loop(plant, K, plan):
+    """The preview design's closed loop: u = -Kx x - Kf r_src/q - Kz z, the chains
+    z' = Ach z + Bch r_src inside the controller; inputs (r_src, r)."""
+    n, n_road = plant.A.shape[0], plant.Br.shape[1]
+    nu = plant.Bu.shape[1]
+    _, Ach, Bch, _ = plan.chains()
+    m, nz = Bch.shape[1], Ach.shape[0]
+    Kx, Kf, Kz = K[:, :n], K[:, n:n + m], K[:, n + m:]
+    Ux = np.hstack([-Kx, -Kz])                     # u over the states (x, z)
+    Ue = np.hstack([-Kf / plant.gain, np.zeros((nu, n_road))])   # and over (r_src, r)
+    A = np.zeros((n + nz, n + nz))
+    A[:n, :n] = plant.A
+    A[n:, n:] = Ach
+    A[:n] += plant.Bu @ Ux
+    B = np.zeros((n + nz, m + n_road))
+    B[:n, m:] = plant.Br
+    B[n:, :m] = Bch
+    B[:n] += plant.Bu @ Ue
+    Cx = np.hstack([plant.C, np.zeros((plant.C.shape[0], nz))])
+    Dx = np.hstack([np.zeros((plant.C.shape[0], m)), plant.Dr])
+    Cv = np.hstack([plant.Cv, np.zeros((plant.Cv.shape[0], nz))])
+    C = np.vstack([Cx + plant.Du @ Ux, Ux, Cv])
+    Dr = np.vstack([Dx + plant.Du @ Ue, Ue, np.zeros((plant.Cv.shape[0], m + n_road))])
+    return (A, B, C, Dr), (np.zeros((n + nz, 0)), np.zeros((C.shape[0], 0)))
+
+
+def _parts(car, resolved, road, realization, noise, rows, plan=None):
     """The closed loop's realizations per independent process (the road's, the sensor
-    noise's), the rows `rows` of its outputs; and their delays."""
+    noise's), the rows `rows` of its outputs; and their delays (one output matrix per
+    distinct delay of the loop's road inputs)."""
     A, Br, C, Dr = realization
     C, Dr = C[rows], Dr[rows]
     processes = car.noise_processes(resolved, road)
     if processes is None:                 # one road input, undelayed
         processes = (np.array([-road.pole]), [(np.array([road.noise_gain]), np.ones(1))],
-                     (np.ones(1), np.zeros(1)), 0.0)
-    poles, procs, groups, tau = processes
+                     None, 0.0)
+    poles, procs, _, _ = processes
+    delays = [float(d) for d in car.road_delays(resolved, _one_track(road).v)]
+    if plan is not None:                  # the sources' roads, then the vehicle's
+        pick = list(plan.source_input)
+        procs = [(r, np.concatenate([np.asarray(w)[pick], w])) for r, w in procs]
+        delays = list(plan.source_delay) + list(plan.input_delay)
+    levels = sorted(set(delays))
+    groups = [np.array([float(d == t) for d in delays]) for t in levels]
     parts = process_realizations((A, Br, C, Dr), poles, procs, groups)
     Bv, Dv = noise
     if Bv.shape[1]:
         if np.any(Dv[rows] != 0):
             raise ParameterError("controller", None, "feeds sensor noise straight through "
                                  "to an output: its variance is unbounded")
-        parts.append((A, Bv, [C, np.zeros_like(C)]))
-    return parts, (0.0, float(tau))
+        parts.append((A, Bv, [C] + [np.zeros_like(C)] * (len(levels) - 1)))
+    return parts, tuple(levels)
 
 
 @dataclass(frozen=True)
@@ -405,6 +602,8 @@ class ActiveResult:
     vehicle : str
         The vehicle's kind.
     feedback : {"state", "output"}
+    preview : float or None
+        The look-ahead time [s] the design knew the road for (None: no preview).
     rms : dict
         Output -> RMS value of the closed loop on the vehicle's road (units in `units`).
     units : dict
@@ -427,15 +626,18 @@ class ActiveResult:
         √E[(u δ')²] [W] (u and δ' jointly Gaussian: √(σ_u² σ_δ'² + 2 E[u δ']²)).
     lq_cost : float
         The design model's optimal cost tr(Bwᵀ S Bw) of the Riccati solution S (the
-        closed loop's J_LQ on the quarter car, whose design model is its road).
+        closed loop's J_LQ on the quarter car without preview, whose design model is its
+        road).
     controller : control.StateSpace
-        From the measurements (``"output"``) or the design model's state (``"state"``: a
-        static gain) to the actuator forces, u = y of the system.
+        From the measurements (``"output"``) or the design model's state (``"state"``:
+        the vehicle's states and the road filters' x_f = r/q; a static gain, or with
+        preview the delay chains as its states) to the actuator forces, u = y.
     route : str
     """
 
     vehicle: str
     feedback: str
+    preview: object
     rms: dict
     units: dict
     ratios: dict
@@ -453,7 +655,8 @@ class ActiveResult:
 
     def as_dict(self):
         """The values as plain numbers and lists (JSON-ready), the controller left out."""
-        return {"vehicle": self.vehicle, "feedback": self.feedback, "rms": dict(self.rms),
+        return {"vehicle": self.vehicle, "feedback": self.feedback, "preview": self.preview,
+                "rms": dict(self.rms),
                 "units": dict(self.units), "ratios": dict(self.ratios), "J": self.J,
                 "goal": self.goal, "weights": dict(self.weights),
                 "force_weight": self.force_weight, "actuators": list(self.actuators),
@@ -479,9 +682,11 @@ def _check_sensor_noise(plant, sensor_noise):
 class _Evaluator:
     """One vehicle, road and feedback: the closed loop of given weights, evaluated."""
 
-    def __init__(self, car, params, road, feedback, sigma_spec, force_weight):
+    def __init__(self, car, params, road, feedback, sigma_spec, force_weight, preview=None,
+                 step=None):
         self.car = as_vehicle(car)
         self.plant, self.resolved, self.road = active_plant(self.car, params, road)
+        self.plan = road_plan(self.car, self.resolved, self.road, preview, step)
         self.feedback = feedback
         self.rho = force_weight
         self.sigma = _check_sensor_noise(self.plant, sigma_spec) if feedback == "output" \
@@ -502,7 +707,7 @@ class _Evaluator:
                                  "weights are on ratios to it): these are "
                                  f"{', '.join(f'{k} = {self.ref[k]:g}' for k in bad)}")
         W = np.where(w > 0, w / np.where(w > 0, self.row_ref, 1.0) ** 2, 0.0)
-        K, cost, self.ridge = lqr_gain(self.plant, W, self.rho)
+        K, cost, self.ridge = lqr_gain(self.plant, W, self.rho, self.plan)
         if self.feedback == "state":
             return ("state", K), cost
         L = _kalman(self.plant, self.sigma)
@@ -512,13 +717,14 @@ class _Evaluator:
         return ((Ak, L, -K, np.zeros((K.shape[0], Cm.shape[0]))), self.sigma), cost
 
     def variances(self, controller):
-        realization, noise = active_closed_loop(self.plant, controller)
+        realization, noise = active_closed_loop(self.plant, controller, self.plan)
         k = len(self.plant.rows)
         na = len(self.plant.actuators)
         rows = list(range(k + 2 * na))
         names = list(self.plant.rows) + [f"force {a}" for a in self.plant.actuators] + \
             [f"rate {a}" for a in self.plant.actuators]
-        parts, delays = _parts(self.car, self.resolved, self.road, realization, noise, rows)
+        parts, delays = _parts(self.car, self.resolved, self.road, realization, noise, rows,
+                               self.plan)
         return vouched_variances(parts, delays, _lyap, names), realization, noise
 
     def evaluate(self, weights, *, powers=False):
@@ -542,7 +748,7 @@ class _Evaluator:
             Dsum = Dr[k:k + na] / safe(su)[:, None] + Dr[k + na:] / safe(sd)[:, None]
             Dvs = Dv[k:k + na] / safe(su)[:, None] + Dv[k + na:] / safe(sd)[:, None]
             parts, delays = _parts(self.car, self.resolved, self.road, (A, Br, Csum, Dsum),
-                                   (Bv, Dvs), list(range(na)))
+                                   (Bv, Dvs), list(range(na)), self.plan)
             vs = vouched_variances(parts, delays, _lyap, [f"power {a}" for a in
                                                           self.plant.actuators])
             corr = np.clip((vs - 2.0) / 2.0, -1.0, 1.0)
@@ -552,22 +758,29 @@ class _Evaluator:
         return out
 
 
-def _controller_system(plant, controller):
+def _controller_system(plant, controller, plan=None):
     import control
+    forces = [f"force {a.rstrip('_')}".rstrip() for a in plant.actuators]
     if controller[0] == "state":
         K = controller[1]
-        states = [f"x{i}" for i in range(plant.A.shape[0])] + \
-            [f"road {i}" for i in range(plant.Br.shape[1])]
-        return control.ss(np.zeros((0, 0)), np.zeros((0, K.shape[1])),
-                          np.zeros((K.shape[0], 0)), -K, inputs=states,
-                          outputs=[f"force {a.rstrip('_')}".rstrip() for a in plant.actuators])
+        n = plant.A.shape[0]
+        m = plant.Br.shape[1] if plan is None else len(plan.source_delay)
+        inputs = [f"x{i}" for i in range(n)] + [f"road filter {i}" for i in range(m)]
+        if plan is None:                 # a static gain over the design model's state
+            return control.ss(np.zeros((0, 0)), np.zeros((0, K.shape[1])),
+                              np.zeros((K.shape[0], 0)), -K, inputs=inputs, outputs=forces)
+        # the preview controller: its delay chains driven by the sources' roads q x_f
+        _, Ach, Bch, _ = plan.chains()
+        Bk = np.hstack([np.zeros((Ach.shape[0], n)), plant.gain * Bch])
+        return control.ss(Ach, Bk, -K[:, n + m:], -K[:, :n + m], inputs=inputs,
+                          outputs=forces)
     (Ak, Bk, Ck, Dk), _ = controller
-    return control.ss(Ak, Bk, Ck, Dk, inputs=list(plant.measurements),
-                      outputs=[f"force {a.rstrip('_')}".rstrip() for a in plant.actuators])
+    return control.ss(Ak, Bk, Ck, Dk, inputs=list(plant.measurements), outputs=forces)
 
 
-def active_suspension(car, params=None, road=None, *, feedback="state", weights=None,
-                      objective=None, force_weight=0.0, sensor_noise=None):
+def active_suspension(car, params=None, road=None, *, feedback="state", preview=None,
+                      weights=None, objective=None, force_weight=0.0, sensor_noise=None,
+                      preview_step=PREVIEW_STEP):
     """The H2-optimal active suspension of a vehicle, on its road.
 
     Parameters
@@ -583,6 +796,14 @@ def active_suspension(car, params=None, road=None, *, feedback="state", weights=
         Full-state feedback with the road under each wheel known, or the H2-optimal
         controller of the measurements (every coordinate's acceleration, every strut's
         deflection) with `sensor_noise`.
+    preview : float, optional
+        ``feedback="state"``: the controller knows the road ahead. None: only the road
+        under each wheel (no preview). A time τ_p >= 0 [s]: a sensor reads each track's
+        road τ_p ahead of its first wheel, and every later wheel's road is that one
+        delayed (the half and full car's rear wheels a wheelbase behind: with τ_p = 0,
+        the wheelbase preview alone). The delays enter the design as all-pass chains of
+        sections of at most `preview_step` (:func:`allpass_delay`); the closed loop is
+        evaluated on the exact delays.
     weights : mapping, optional
         Row output -> w_i >= 0, the LQ weight on its mean square over the passive
         vehicle's. Given, the controller is that of these weights; None: the weights
@@ -595,6 +816,8 @@ def active_suspension(car, params=None, road=None, *, feedback="state", weights=
     sensor_noise : mapping, optional
         ``feedback="output"``: σ per measurement kind, ``{"acceleration": σ_a [m/s² √s],
         "deflection": σ_d [m √s]}``; default :data:`SENSOR_NOISE`.
+    preview_step : float
+        The longest section of a preview delay chain [s] (:data:`PREVIEW_STEP`).
 
     Returns
     -------
@@ -625,7 +848,23 @@ def active_suspension(car, params=None, road=None, *, feedback="state", weights=
     if isinstance(force_weight, bool) or not np.ndim(force_weight) == 0:
         raise ParameterTypeError("force_weight", force_weight, "must be a number [1/N²]")
     rho = float(check_nonnegative("force_weight", force_weight, "1/N^2"))
-    ev = _Evaluator(car, params, road, feedback, sensor_noise, rho)
+    if preview is not None:
+        if feedback != "state":
+            raise UnsupportedError("preview", preview, "is a full-state design's "
+                                   "(feedback='state')")
+        if isinstance(preview, bool) or not np.ndim(preview) == 0:
+            raise ParameterTypeError("preview", preview, "must be a time [s] or None")
+        preview = float(check_nonnegative("preview", preview, "s"))
+        if preview > MAX_PREVIEW:
+            raise ParameterError("preview", preview, f"must be at most MAX_PREVIEW = "
+                                 f"{MAX_PREVIEW:g} s (the road's correlation is gone long before)")
+    if isinstance(preview_step, bool) or not np.ndim(preview_step) == 0:
+        raise ParameterTypeError("preview_step", preview_step, "must be a time [s]")
+    preview_step = float(check_nonnegative("preview_step", preview_step, "s"))
+    if not MIN_PREVIEW_STEP <= preview_step:
+        raise ParameterError("preview_step", preview_step, f"must be at least "
+                             f"MIN_PREVIEW_STEP = {MIN_PREVIEW_STEP:g} s")
+    ev = _Evaluator(car, params, road, feedback, sensor_noise, rho, preview, preview_step)
     car = ev.car
     rows = ev.plant.rows
     if weights is not None and objective is not None:
@@ -652,22 +891,46 @@ def active_suspension(car, params=None, road=None, *, feedback="state", weights=
         chosen = {k: float(weights.get(k, 0.0)) for k in rows}
         route = "given weights"
     else:
-        chosen = _search_weights(ev, goal, assess, rows)
-        route = f"weights minimizing {goal.label} (Nelder-Mead, {len(WEIGHT_STARTS)} starts)"
+        # a preview design's weights are searched on chains of PREVIEW_SEARCH_FACTOR times
+        # longer sections (its cost grows with the chains' states cubed), the controller
+        # then designed with the weights found on the chains asked for
+        if preview is None:
+            chosen, _ = _search_weights(ev, goal, assess, rows)
+            route = f"weights minimizing {goal.label} (Nelder-Mead, {len(WEIGHT_STARTS)} starts)"
+        else:
+            # from the optimum without preview (its search is cheap), one descent on the
+            # preview design with chains of PREVIEW_SEARCH_FACTOR times longer sections
+            # (the cost grows with the chains' states cubed); the controller is then that
+            # of the weights found, on the chains asked for
+            plain = _Evaluator(car, params, road, feedback, sensor_noise, rho)
+            _, x0 = _search_weights(plain, goal, assess, rows)
+            coarse = _Evaluator(car, params, road, feedback, sensor_noise, rho, preview,
+                                preview_step * PREVIEW_SEARCH_FACTOR)
+            chosen, _ = _search_weights(coarse, goal, assess, rows, starts=[x0],
+                                        maxiter=PREVIEW_MAXITER)
+            route = (f"weights minimizing {goal.label} (Nelder-Mead from the optimum without "
+                     f"preview, on chains of {preview_step * PREVIEW_SEARCH_FACTOR:g} s "
+                     "sections)")
     got = ev.evaluate(chosen, powers=True)
     ratios, J = assess(got["rms"])
-    kind = "full-state LQR (Riccati by control.care), road under each wheel known" \
-        if feedback == "state" else ("LQG (Kalman filter and LQR, Riccati by control.care), "
-                                     "measured accelerations and deflections")
+    if feedback == "output":
+        kind = ("LQG (Kalman filter and LQR, Riccati by control.care), measured "
+                "accelerations and deflections")
+    elif preview is None:
+        kind = "full-state LQR (Riccati by control.care), road under each wheel known"
+    else:
+        kind = (f"full-state LQR with preview (Riccati by control.care), the road "
+                f"{preview:g} s ahead of the first wheels known, each delay by all-pass "
+                f"sections of at most {preview_step:g} s")
     return ActiveResult(
-        vehicle=car.kind, feedback=feedback, rms=got["rms"],
+        vehicle=car.kind, feedback=feedback, preview=preview, rms=got["rms"],
         units={k: car.output_units[k] for k in car.outputs},
         ratios=dict(zip(goal.outputs, (float(r) for r in ratios))), J=J, goal=goal.label,
         weights=chosen, force_weight=rho, actuators=ev.plant.actuators,
         force_rms=tuple(float(x) for x in np.sqrt(got["force_var"])),
         mean_power=tuple(float(x) for x in got["mean_power"]),
         rms_power=tuple(float(x) for x in got["rms_power"]),
-        lq_cost=got["cost"], controller=_controller_system(ev.plant, got["controller"]),
+        lq_cost=got["cost"], controller=_controller_system(ev.plant, got["controller"], ev.plan),
         route=f"{kind}; closed loop by the vehicle's Lyapunov route; {route}" +
         (f"; forces no weighted output sees priced at {ev.ridge:.3g} per N²" if ev.ridge else "")
         + (f"; left out of the goal (passive RMS 0 on this road): {', '.join(left_out)}"
@@ -684,9 +947,10 @@ def _kind(name):
     return next((k for k in WEIGHT_KINDS if name.endswith(k)), name)
 
 
-def _search_weights(ev, goal, assess, rows):
+def _search_weights(ev, goal, assess, rows, starts=None, maxiter=WEIGHT_MAXITER):
     """The LQ weights of the goal's outputs that minimize its value: one weight per kind
-    of output (:data:`WEIGHT_KINDS`), the first kind's held at 1."""
+    of output (:data:`WEIGHT_KINDS`), the first kind's held at 1; and their log10s (from
+    `starts`: vectors of them, default each of :data:`WEIGHT_STARTS` for all)."""
     import scipy.optimize
     goal_rows = [k for k in goal.outputs if k in rows]
     if not goal_rows:
@@ -708,12 +972,14 @@ def _search_weights(ev, goal, assess, rows):
                 return math.inf
 
     if len(kinds) == 1:
-        return weights_of([])
+        return weights_of([]), np.zeros(0)
+    if starts is None:
+        starts = [np.full(len(kinds) - 1, v) for v in WEIGHT_STARTS]
     best = None
-    for s in WEIGHT_STARTS:
-        r = scipy.optimize.minimize(f, np.full(len(kinds) - 1, s), method="Nelder-Mead",
-                                    options={"maxiter": WEIGHT_MAXITER, "xatol": 1e-4,
+    for x0 in starts:
+        r = scipy.optimize.minimize(f, np.asarray(x0, dtype=float), method="Nelder-Mead",
+                                    options={"maxiter": maxiter, "xatol": 1e-4,
                                              "fatol": 1e-10})
         if best is None or r.fun < best.fun:
             best = r
-    return weights_of(best.x)
+    return weights_of(best.x), best.x
