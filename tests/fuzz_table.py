@@ -162,9 +162,15 @@ TABLE = {
         ["layout_or_car", "degree", "objective", "params", "road", "b_max", "seed", "maxiter",
          "popsize", "starts", "progress", "weighting", "limits"], True),
     "active_suspension": (lambda **kw: isd.active_suspension(**{
-        "car": "passive", "weights": {"body_acceleration": 1.0, "dynamic_tire_load": 1.0},
+        "car": "passive", "weights": {"body_acceleration": 1.0, "dynamic_tire_load": 1.0,
+                                      "suspension_working_space": 1.0},
         **kw}), ["car", "params", "road", "feedback", "preview", "weights", "objective",
                  "force_weight", "sensor_noise", "preview_step"], False),
+    "semi_active_suspension": (lambda **kw: isd.semi_active_suspension(**{
+        "weights": {"body_acceleration": 1.0, "dynamic_tire_load": 1.0,
+                    "suspension_working_space": 1.0}, "duration": 0.5, "n_replicates": 2,
+        **kw}), ["params", "road", "c_min", "c_max", "weights", "objective", "duration",
+                 "dt", "n_replicates", "seed"], True),
     "fit_admittance": (lambda **kw: isd.fit_admittance(**{
         "frequency": np.logspace(0, 2, 8), "response": 1000.0 + 2.2e4 / (1j * np.logspace(0, 2, 8)),
         "degree": 1, "starts": 1, **kw}),

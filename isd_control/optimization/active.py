@@ -419,17 +419,20 @@ def lqr_gain(plant, W, rho, plan=None):
         # optimum is bounded (the cost moves by that fraction at most)
         ridge = RIDGE * ev.max()
         R = R + ridge * np.eye(R.shape[0])
-    # a cost that leaves a motion free (the body held still by the forces while an
-    # unweighted wheel hops undamped) has no stabilizing optimum: the Hamiltonian's
-    # eigenvalues on the imaginary axis say so before any solver is asked
+    # a cost that leaves a motion free (the body's acceleration cancelled while its
+    # position drifts, or held still while an unweighted wheel hops undamped) has no
+    # stabilizing optimum: the Hamiltonian's eigenvalues on the imaginary axis say so
+    # before any solver is asked
     Ri = np.linalg.inv(R)
     A2 = Aa - Bu @ Ri @ N.T
     H = np.block([[A2, -Bu @ Ri @ Bu.T], [-(Q - N @ Ri @ N.T), -A2.T]])
     lam = np.linalg.eigvals(H)
     if np.min(np.abs(lam.real)) <= 1e-9 * np.max(np.abs(lam)):
         raise ParameterError("weights", None, "leave a motion free of cost that the forces "
-                             "can leave undamped (no stabilizing optimum): weight every "
-                             "wheel's working space or tire load, or give force_weight > 0")
+                             "can leave undamped or adrift (no stabilizing optimum: a body "
+                             "whose acceleration alone is weighed drifts off, an unweighted "
+                             "wheel hops): weight the working spaces and tire loads, or give "
+                             "force_weight > 0")
     S = riccati(Aa, Bu, Q, R, N, "the LQR gain")
     K = np.linalg.solve(R, Bu.T @ S + N.T)
     return np.asarray(K), float(np.trace(Bw.T @ S @ Bw)), ridge
@@ -855,6 +858,9 @@ def active_suspension(car, params=None, road=None, *, feedback="state", preview=
         if isinstance(preview, bool) or not np.ndim(preview) == 0:
             raise ParameterTypeError("preview", preview, "must be a time [s] or None")
         preview = float(check_nonnegative("preview", preview, "s"))
+        if 0 < preview < MIN_PREVIEW_STEP:
+            raise ParameterError("preview", preview, f"must be 0 or at least "
+                                 f"MIN_PREVIEW_STEP = {MIN_PREVIEW_STEP:g} s")
         if preview > MAX_PREVIEW:
             raise ParameterError("preview", preview, f"must be at most MAX_PREVIEW = "
                                  f"{MAX_PREVIEW:g} s (the road's correlation is gone long before)")
