@@ -306,13 +306,16 @@ def _vehicle_weighting(args):
 
 
 def _cmd_halfcar_alias(args):
+    # the note after the run: a user's mistake stays one line (the error), never two
+    out = _cmd_halfcar(args)
     _deprecated_command(args, "half")
-    return _cmd_halfcar(args)
+    return out
 
 
 def _cmd_fullcar_alias(args):
+    out = _cmd_fullcar(args)
     _deprecated_command(args, "full")
-    return _cmd_fullcar(args)
+    return out
 
 
 def _cmd_halfcar(args):
@@ -482,6 +485,24 @@ def _cmd_comfort(args):
     print(f"  {'VDV over ' + format(args.duration, 'g') + ' s, exact Gaussian':34s} "
           f"{_num(dose.expected, 4)} m/s^1.75")
     print(f"  {'VDV estimate 1.4 a_w T^(1/4)':34s} {_num(dose.estimated, 4)} m/s^1.75")
+
+
+def _cmd_ladder(args):
+    from .app.ladder_report import ladder_rows
+    from .optimization.ladder import ladder
+    lad = ladder(_parse_set(args.set), _road(args), objective=args.objective,
+                 preview=args.preview, seed=args.seed, quick=args.quick)
+    if args.json:
+        print(to_json({"goal": lad.goal, "rungs": lad.rows()}))
+        return
+    print(f"the ladder: {lad.goal}; the quarter car on ISO 8608 roughness "
+          f"{lad.road.gq:g} m^3 at {lad.road.v:g} m/s")
+    for r in ladder_rows(lad):
+        power = f"   force {r['force_rms']} N RMS, {r['mean_power']} W" if r["force_rms"] else ""
+        print(f"  {r['name']:58s} J = {r['J']}{power}")
+    print("routes:")
+    for r in lad.rungs:
+        print(f"  {r.name}: {r.route}")
 
 
 def _vehicle_and_road(args):
@@ -997,6 +1018,20 @@ def build_parser():
     s.add_argument("--vehicle", choices=("quarter", "half", "full"), default="quarter",
                    help="quarter car (default), or the half or full car with the layout on "
                         "every strut and an actuator beside each")
+    _add_json(s)
+    s = command("ladder", _cmd_ladder, "every kind of suspension of the quarter car on one "
+                "road and goal: passive, the inerter layouts, the best atlas structure, the "
+                "positive-real bound of each degree, semi-active, active and with preview")
+    s.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE",
+                   help="the car's ms, mu, k, kt (SI units)")
+    _add_road(s)
+    s.add_argument("--objective", default=None, help="the goal: eq11 (default), an output "
+                   "name (the others not worse than passive)")
+    s.add_argument("--preview", type=_nonnegative_float, default=0.2,
+                   help="the preview rung's look-ahead [s] (default 0.2)")
+    s.add_argument("--seed", type=_seed, default=0, help="seed of the searches (default 0)")
+    s.add_argument("--quick", action="store_true", help="a smoke run: the bound of degree 1, "
+                   "the atlas of two elements, a short simulation")
     _add_json(s)
     s = command("loads", _cmd_loads, "RMS force and velocity of every strut element, flywheel "
                 "speed and unbalance force of one design")

@@ -42,7 +42,7 @@ import warnings
 import numpy as np
 
 from ..errors import AccuracyError, ParameterError, ParameterTypeError, UnsupportedError, check_choice, \
-    check_mapping, check_nonnegative
+    check_mapping, check_nonnegative, check_number
 from ..models.layouts import as_vehicle
 from ..models.road import TwoTrackRoad
 from ..models.vehicle import Output, process_realizations, statespace
@@ -783,7 +783,7 @@ def _controller_system(plant, controller, plan=None):
 
 def active_suspension(car, params=None, road=None, *, feedback="state", preview=None,
                       weights=None, objective=None, force_weight=0.0, sensor_noise=None,
-                      preview_step=PREVIEW_STEP):
+                      preview_step=PREVIEW_STEP, weight_starts=WEIGHT_STARTS):
     """The H2-optimal active suspension of a vehicle, on its road.
 
     Parameters
@@ -821,6 +821,9 @@ def active_suspension(car, params=None, road=None, *, feedback="state", preview=
         "deflection": σ_d [m √s]}``; default :data:`SENSOR_NOISE`.
     preview_step : float
         The longest section of a preview delay chain [s] (:data:`PREVIEW_STEP`).
+    weight_starts : sequence of float
+        The weights' search starts, each the log10 of every free weight
+        (:data:`WEIGHT_STARTS`).
 
     Returns
     -------
@@ -900,16 +903,17 @@ def active_suspension(car, params=None, road=None, *, feedback="state", preview=
         # a preview design's weights are searched on chains of PREVIEW_SEARCH_FACTOR times
         # longer sections (its cost grows with the chains' states cubed), the controller
         # then designed with the weights found on the chains asked for
+        starts = _check_starts(weight_starts)
         if preview is None:
-            chosen, _ = _search_weights(ev, goal, assess, rows)
-            route = f"weights minimizing {goal.label} (Nelder-Mead, {len(WEIGHT_STARTS)} starts)"
+            chosen, _ = _search_weights(ev, goal, assess, rows, starts)
+            route = f"weights minimizing {goal.label} (Nelder-Mead, {len(starts)} starts)"
         else:
             # from the optimum without preview (its search is cheap), one descent on the
             # preview design with chains of PREVIEW_SEARCH_FACTOR times longer sections
             # (the cost grows with the chains' states cubed); the controller is then that
             # of the weights found, on the chains asked for
             plain = _Evaluator(car, params, road, feedback, sensor_noise, rho)
-            _, x0 = _search_weights(plain, goal, assess, rows)
+            _, x0 = _search_weights(plain, goal, assess, rows, starts)
             coarse = _Evaluator(car, params, road, feedback, sensor_noise, rho, preview,
                                 preview_step * PREVIEW_SEARCH_FACTOR)
             chosen, _ = _search_weights(coarse, goal, assess, rows, starts=[x0],
@@ -953,10 +957,26 @@ def _kind(name):
     return next((k for k in WEIGHT_KINDS if name.endswith(k)), name)
 
 
-def _search_weights(ev, goal, assess, rows, starts=None, maxiter=WEIGHT_MAXITER):
+def _check_starts(weight_starts):
+    """The weights' search starts as floats in [-8, 8] (log10 of a weight), at least one."""
+    if isinstance(weight_starts, (str, bytes)) or np.ndim(weight_starts) != 1 or \
+            not len(weight_starts):
+        raise ParameterTypeError("weight_starts", weight_starts, "must be a sequence of "
+                                 "log10 weights (at least one)")
+    starts = []
+    for i, v in enumerate(weight_starts):
+        v = check_number(f"weight_starts[{i}]", v)
+        if abs(v) > 8:
+            raise ParameterError(f"weight_starts[{i}]", v, "must be within [-8, 8] (the "
+                                 "search's box of log10 weights)")
+        starts.append(v)
+    return starts
+
+
+def _search_weights(ev, goal, assess, rows, starts=WEIGHT_STARTS, maxiter=WEIGHT_MAXITER):
     """The LQ weights of the goal's outputs that minimize its value: one weight per kind
     of output (:data:`WEIGHT_KINDS`), the first kind's held at 1; and their log10s (from
-    `starts`: vectors of them, default each of :data:`WEIGHT_STARTS` for all)."""
+    `starts`: each a level for every free weight, or a vector of them)."""
     import scipy.optimize
     goal_rows = [k for k in goal.outputs if k in rows]
     if not goal_rows:
@@ -979,8 +999,7 @@ def _search_weights(ev, goal, assess, rows, starts=None, maxiter=WEIGHT_MAXITER)
 
     if len(kinds) == 1:
         return weights_of([]), np.zeros(0)
-    if starts is None:
-        starts = [np.full(len(kinds) - 1, v) for v in WEIGHT_STARTS]
+    starts = [np.broadcast_to(np.asarray(x0, dtype=float), (len(kinds) - 1,)) for x0 in starts]
     best = None
     for x0 in starts:
         r = scipy.optimize.minimize(f, np.asarray(x0, dtype=float), method="Nelder-Mead",

@@ -85,6 +85,10 @@ class PaperStudy:
     erosion_atlas : ErosionStudy or None
         The same for the atlas's best strut of three elements (``atlas_erosion``; left
         out of a quick run).
+    ladder : Ladder or None
+        Beyond the paper: every kind of suspension of the paper's car and road on the
+        eq. (11) scale (:func:`isd_control.optimization.ladder.ladder`; a quick run's
+        reduced).
     timings : dict
         Seconds spent in each section of :func:`compute_study` (not part of the report:
         its content is deterministic, its time is not).
@@ -112,6 +116,7 @@ class PaperStudy:
     vehicles: list = ()
     erosion: object = None
     erosion_atlas: object = None
+    ladder: object = None
     timings: dict = dataclasses.field(default_factory=dict, compare=False)
 
 
@@ -205,9 +210,12 @@ def compute_study(*, quick=False, seed=0, progress=False, workers=None):
     if not quick:
         with bar.section("beyond the paper: the atlas's best strut with a real device"):
             erosion_atlas = atlas_erosion(seed=seed, progress=progress, workers=workers)
+    from ..optimization.ladder import ladder
+    with bar.section("beyond the paper: the ladder, passive to active with preview"):
+        rungs = ladder(seed=seed, quick=quick)
     return PaperStudy(settings, table4, float(eq10), results, opt_rows, table5, mc_rows, findings,
                       sweeps, sim, fronts, comfort, loads, vehicles, erosion, erosion_atlas,
-                      dict(bar.timings))
+                      rungs, dict(bar.timings))
 
 
 def _optimization_rows(layout, res, seed):
@@ -497,7 +505,7 @@ def _render(study, F, version):
           f"{Z_NOTE[0].upper()}{Z_NOTE[1:]}.", "",
           "## Section 5 statements", "",
           md_table(study.findings, ["statement", "agrees", "detail"]),
-          ] + _comfort_section(study, figs) + ["## Figures", ""]
+          ] + _comfort_section(study, figs) + _ladder_section(study, F) + ["## Figures", ""]
     captions = {4: "body acceleration, time domain", 5: "suspension working space, time domain",
                 6: "dynamic tire load, time domain", 7: "body acceleration gain",
                 8: "working space gain", 9: "tire load gain", 10: "inertance b(e, p)",
@@ -551,6 +559,26 @@ def _comfort_section(study, figs):
                       "vdv_1h_estimated": ".3f"}, _headers("comfort_iso2631")), "",
             f"![Wk and the body-acceleration gains]({figs['comfort']})", ""] + _loads_section(
                 study, figs) + _vehicles_section(study) + _erosion_section(study, figs)
+
+
+def _ladder_section(study, F):
+    from ..app.ladder_report import ladder_plot, ladder_rows, ladder_table
+    lad = study.ladder
+    if lad is None:
+        return []
+    F.table("ladder", lad.rows(), {"force_rms": "N", "mean_power": "W"})
+    fig = F.figure("ladder", ladder_plot(lad)[0])
+    quick = (" (a quick run: the bound of degree 1, the atlas of two elements, a short "
+             "simulation)" if study.settings.get("quick") else "")
+    return ["## Beyond the paper: the ladder, passive to active with preview", "",
+            f"Every kind of suspension of the paper's car on its road, on the eq. (11) scale"
+            f"{quick}: how much the inerter layouts, the best structure, the best passive strut "
+            "of each degree, a semi-active damper and an ideal actuator each take off the "
+            "passive car's J = 3. The active rungs need the actuator force and power beside "
+            "them (a negative mean power: the actuator takes energy out on average).", "",
+            ladder_table(lad, routes=False), "",
+            "Routes:", ""] + [f"* {r['name']}: {r['route']}" for r in ladder_rows(lad)] + [
+            "", f"![The ladder]({fig})", ""]
 
 
 def _erosion_section(study, figs):
