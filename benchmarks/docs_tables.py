@@ -29,6 +29,7 @@ SECTIONS = {
     "nonlinear": "python benchmarks/nonlinear.py",
     "explore": "python benchmarks/explore.py",
     "bound": "python benchmarks/bound.py",
+    "ladder": "python benchmarks/active.py",
     "atlas6": "python benchmarks/atlas.py --six",
     "ab": "python benchmarks/ab.py --baseline 317b15b --rounds 5",
     "reproduce": "python benchmarks/reproduce.py --baseline e096f50",

@@ -147,3 +147,10 @@ def test_nonlinear_benchmark_runs():
                          capture_output=True, text=True, check=True, timeout=300)
     assert "| linear streaming Monte Carlo (baseline) |" in out.stdout
     assert "| nonlinear RK4, friction 75 N | 16 x 8 |" in out.stdout
+
+
+@pytest.mark.slow
+def test_the_ladder_benchmark_runs():
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", "active.py"),
+                          "--quick"], capture_output=True, text=True, check=True, timeout=300)
+    assert "| passive car, h2_rms (baseline)" in out.stdout and "preview" in out.stdout
