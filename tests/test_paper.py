@@ -205,7 +205,8 @@ def test_reproduce_end_to_end_quick_deterministic_and_verified(tmp_path):
     paper.reproduce(a, quick=True)
     files = sorted(os.listdir(a))
     for t in ("table4_rms", "tables2_3_optimum", "table5_peaks", "monte_carlo_check",
-              "section5_findings", "comfort_iso2631", "device_loads", "vehicles", "erosion"):
+              "section5_findings", "comfort_iso2631", "device_loads", "vehicles", "erosion",
+              "ladder"):
         assert f"{t}.csv" in files and f"{t}.json" in files
     for num in range(4, 17):
         assert any(f.startswith(f"figure_{num:02d}") and f.endswith(".png") for f in files), num
@@ -216,7 +217,8 @@ def test_reproduce_end_to_end_quick_deterministic_and_verified(tmp_path):
                    "the series design worsens the weighted a_w",
                    "Loads on the strut and on the device",
                    "The paper's designs on the half and full car",
-                   "A real device: the erosion of the series benefit", "erosion.png"):
+                   "A real device: the erosion of the series benefit", "erosion.png",
+                   "the ladder, passive to active with preview", "ladder.png"):
         assert needle in report
     rows = json.loads((a / "table4_rms.json").read_text())
     assert all(abs(r["diff_percent"]) < 3 for r in rows)

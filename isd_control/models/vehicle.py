@@ -542,7 +542,7 @@ class Description:
     forces : tuple of tuple of float, optional
         Force inputs (an actuator across a strut, say): each a row g of the coordinates
         along which a force u [N] acts (generalized force g u, the strut's ``attach`` for
-        an actuator in parallel with it). :func:`statespace` gives them as inputs after
+        an actuator in parallel with it). ``statespace`` gives them as inputs after
         the road inputs; :func:`assemble` does not take them.
     """
 

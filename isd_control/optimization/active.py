@@ -805,7 +805,7 @@ def active_suspension(car, params=None, road=None, *, feedback="state", preview=
         road τ_p ahead of its first wheel, and every later wheel's road is that one
         delayed (the half and full car's rear wheels a wheelbase behind: with τ_p = 0,
         the wheelbase preview alone). The delays enter the design as all-pass chains of
-        sections of at most `preview_step` (:func:`allpass_delay`); the closed loop is
+        sections of at most `preview_step` (``allpass_delay``); the closed loop is
         evaluated on the exact delays.
     weights : mapping, optional
         Row output -> w_i >= 0, the LQ weight on its mean square over the passive
@@ -818,12 +818,12 @@ def active_suspension(car, params=None, road=None, *, feedback="state", preview=
         ρ >= 0 [1/N²] on each actuator's mean square (0: the force is free, the limit).
     sensor_noise : mapping, optional
         ``feedback="output"``: σ per measurement kind, ``{"acceleration": σ_a [m/s² √s],
-        "deflection": σ_d [m √s]}``; default :data:`SENSOR_NOISE`.
+        "deflection": σ_d [m √s]}``; default ``SENSOR_NOISE``.
     preview_step : float
-        The longest section of a preview delay chain [s] (:data:`PREVIEW_STEP`).
+        The longest section of a preview delay chain [s] (``PREVIEW_STEP``).
     weight_starts : sequence of float
         The weights' search starts, each the log10 of every free weight
-        (:data:`WEIGHT_STARTS`).
+        (``WEIGHT_STARTS``).
 
     Returns
     -------

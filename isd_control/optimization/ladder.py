@@ -15,7 +15,7 @@ it named:
    with the full state, then with the road ahead known (:func:`isd_control.active_suspension`),
    each with the actuator's RMS force and mean power.
 
-:func:`ladder` computes it; :func:`isd_control.app.ladder_report.ladder_table` renders it.
+:func:`ladder` computes it; :func:`isd_control.ladder_table` renders it.
 """
 
 from dataclasses import dataclass

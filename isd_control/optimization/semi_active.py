@@ -132,7 +132,7 @@ def semi_active_suspension(params=None, road=None, *, c_min=SEMI_ACTIVE_RANGE[0]
     c_min, c_max : float
         The damper's range [N s/m], 0 <= c_min <= c_max.
     weights, objective : optional
-        The active design's, as :func:`~isd_control.optimization.active.active_suspension`
+        The active design's, as :func:`isd_control.active_suspension`
         takes them (default: the weights minimizing eq. (11) for the active car).
     duration, dt, n_replicates, seed
         The simulation's, as :func:`isd_control.nonlinear_monte_carlo` takes them.

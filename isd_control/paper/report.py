@@ -87,7 +87,7 @@ class PaperStudy:
         out of a quick run).
     ladder : Ladder or None
         Beyond the paper: every kind of suspension of the paper's car and road on the
-        eq. (11) scale (:func:`isd_control.optimization.ladder.ladder`; a quick run's
+        eq. (11) scale (:func:`isd_control.ladder`; a quick run's
         reduced).
     timings : dict
         Seconds spent in each section of :func:`compute_study` (not part of the report:
