@@ -166,6 +166,9 @@ TABLE = {
                                       "suspension_working_space": 1.0},
         **kw}), ["car", "params", "road", "feedback", "preview", "weights", "objective",
                  "force_weight", "sensor_noise", "preview_step"], False),
+    "active_tradeoff": (lambda **kw: isd.active_tradeoff(**{"weights": [0.5, 2.0], **kw}),
+                        ["car", "params", "road", "against", "weights", "fixed", "feedback",
+                         "force_weight"], False),
     "semi_active_suspension": (lambda **kw: isd.semi_active_suspension(**{
         "weights": {"body_acceleration": 1.0, "dynamic_tire_load": 1.0,
                     "suspension_working_space": 1.0}, "duration": 0.5, "n_replicates": 2,

@@ -369,3 +369,27 @@ def test_preview_input_is_named():
         active_suspension("passive", weights=W3, preview=0.1, preview_step=1e-6)
     with pytest.raises(isd.ParameterTypeError, match="preview"):
         active_suspension("passive", weights=W3, preview="long")
+
+
+def test_the_tradeoff_is_a_pareto_front_below_the_passive_dampers():
+    # more weight on the working space: less working space, more body acceleration, at
+    # every step (each point the LQ optimum of its weights); every passive damper c lies
+    # above the front: at its working space the front's body acceleration is lower
+    t = isd.active_tradeoff(weights=np.logspace(-1.5, 1.5, 9))
+    sws, acc = t.ratios["suspension_working_space"], t.ratios["body_acceleration"]
+    assert np.all(np.diff(sws) < 0) and np.all(np.diff(acc) > 0)
+    ref = isd.h2_rms("passive").as_dict()
+    c = np.linspace(600.0, 4000.0, 12)
+    p = isd.h2_rms("passive", {"c": c}).as_dict()
+    ps, pa = p["suspension_working_space"] / ref["suspension_working_space"], \
+        p["body_acceleration"] / ref["body_acceleration"]
+    inside = (ps > sws.min()) & (ps < sws.max())
+    assert inside.sum() >= 3
+    front = np.interp(ps[inside], sws[::-1], acc[::-1])
+    assert np.all(front < pa[inside])
+    # each point is active_suspension's for its weights
+    r = active_suspension("passive", weights={**t.fixed, "suspension_working_space":
+                                              float(t.weights[4])})
+    assert r.ratios["suspension_working_space"] == pytest.approx(sws[4], rel=1e-12)
+    with pytest.raises(isd.ParameterError, match="against"):
+        isd.active_tradeoff(against="pitch_acceleration")

@@ -9,11 +9,11 @@ from ._report import md_table
 __all__ = ["ladder_rows", "ladder_table", "ladder_plot"]
 
 _COLS = ["name", "J", "ratio_body_acceleration", "ratio_suspension_working_space",
-         "ratio_dynamic_tire_load", "force_rms", "mean_power", "route"]
+         "ratio_dynamic_tire_load", "force_rms", "mean_power", "rms_power", "route"]
 _HEADERS = {"name": "suspension", "ratio_body_acceleration": "body acc. ratio",
             "ratio_suspension_working_space": "working space ratio",
             "ratio_dynamic_tire_load": "tire load ratio", "force_rms": "actuator force [N RMS]",
-            "mean_power": "mean power [W]"}
+            "mean_power": "mean power [W]", "rms_power": "RMS power [W]"}
 
 
 def ladder_rows(ladder):
@@ -37,7 +37,7 @@ def ladder_rows(ladder):
         if not r.feasible:
             J += " (infeasible: a ratio > 1, punished)"
         row["J"] = J
-        for k in ("force_rms", "mean_power"):
+        for k in ("force_rms", "mean_power", "rms_power"):
             row[k] = "" if row[k] is None else f"{row[k]:.4g}"
         rows.append(row)
     return rows

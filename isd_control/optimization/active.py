@@ -53,7 +53,8 @@ from .objective import Goal
 __all__ = ["ActiveResult", "active_suspension", "FEEDBACKS", "SENSOR_NOISE",
            "active_closed_loop", "active_plant", "description_plant", "ActivePlant",
            "lqr_gain", "riccati", "RoadPlan", "road_plan", "allpass_delay",
-           "PREVIEW_STEP", "MAX_PREVIEW", "MIN_PREVIEW_STEP"]
+           "PREVIEW_STEP", "MAX_PREVIEW", "MIN_PREVIEW_STEP", "ActiveTradeoff",
+           "active_tradeoff", "MAX_TRADEOFF_POINTS"]
 
 #: The controllers :func:`active_suspension` designs.
 FEEDBACKS = ("state", "output")
@@ -90,6 +91,9 @@ PREVIEW_STEP = 5e-3
 #: descent of at most PREVIEW_MAXITER steps from the optimum without preview.
 PREVIEW_SEARCH_FACTOR = 4
 PREVIEW_MAXITER = 60
+
+#: The most points of one trade-off curve (:func:`active_tradeoff`).
+MAX_TRADEOFF_POINTS = 10_000
 
 #: The longest preview taken [s] (the road's correlation time 1/a is 0.45 s at 20 m/s).
 MAX_PREVIEW = 10.0
@@ -851,9 +855,7 @@ def active_suspension(car, params=None, road=None, *, feedback="state", preview=
     'state'
     """
     check_choice("feedback", feedback, FEEDBACKS)
-    if isinstance(force_weight, bool) or not np.ndim(force_weight) == 0:
-        raise ParameterTypeError("force_weight", force_weight, "must be a number [1/N²]")
-    rho = float(check_nonnegative("force_weight", force_weight, "1/N^2"))
+    rho = _force_weight(force_weight)
     if preview is not None:
         if feedback != "state":
             raise UnsupportedError("preview", preview, "is a full-state design's "
@@ -957,6 +959,13 @@ def _kind(name):
     return next((k for k in WEIGHT_KINDS if name.endswith(k)), name)
 
 
+def _force_weight(force_weight):
+    """ρ checked: one number >= 0 [1/N²]."""
+    if isinstance(force_weight, bool) or not np.ndim(force_weight) == 0:
+        raise ParameterTypeError("force_weight", force_weight, "must be a number [1/N²]")
+    return float(check_nonnegative("force_weight", force_weight, "1/N^2"))
+
+
 def _check_starts(weight_starts):
     """The weights' search starts as floats in [-8, 8] (log10 of a weight), at least one."""
     if isinstance(weight_starts, (str, bytes)) or np.ndim(weight_starts) != 1 or \
@@ -1008,3 +1017,90 @@ def _search_weights(ev, goal, assess, rows, starts=WEIGHT_STARTS, maxiter=WEIGHT
         if best is None or r.fun < best.fun:
             best = r
     return weights_of(best.x), best.x
+
+
+@dataclass(frozen=True)
+class ActiveTradeoff:
+    """The active suspension's trade-off: one LQ weight swept, the others held.
+
+    Attributes
+    ----------
+    against : str
+        The row output whose weight is swept.
+    weights : ndarray
+        Its weights (on its mean square over the passive car's).
+    ratios : dict
+        Output -> ndarray of RMS ratios to the passive car, one per weight.
+    force_rms : ndarray
+        The (first) actuator's RMS force [N], one per weight.
+    fixed : dict
+        The other row outputs' weights.
+    """
+
+    against: str
+    weights: np.ndarray
+    ratios: dict
+    force_rms: np.ndarray
+    fixed: dict
+
+
+def active_tradeoff(car="passive", params=None, road=None, *,
+                    against="suspension_working_space", weights=None, fixed=None,
+                    feedback="state", force_weight=0.0):
+    """The trade-off curve of the H2-optimal active suspension: the weight of one output
+    swept, every point the LQ optimum of its weights (a point of the Pareto front of the
+    mean squares).
+
+    Parameters
+    ----------
+    car : str, Network, QuarterCar, HalfCar or FullCar
+    params : mapping, optional
+    road : RoadModel or TwoTrackRoad, optional
+    against : str
+        The row output whose weight is swept (default the working space).
+    weights : array_like, optional
+        Its weights (> 0); default 17 from 1e-2 to 1e2.
+    fixed : mapping, optional
+        The other row outputs' weights; default 1 on each goal output.
+    feedback : {"state", "output"}
+    force_weight : float
+        ρ [1/N²].
+
+    Returns
+    -------
+    ActiveTradeoff
+
+    Examples
+    --------
+    >>> t = active_tradeoff(weights=[0.1, 1.0, 10.0])
+    >>> bool(t.ratios["suspension_working_space"][0] > t.ratios["suspension_working_space"][-1])
+    True
+    """
+    check_choice("feedback", feedback, FEEDBACKS)
+    rho = _force_weight(force_weight)
+    ev = _Evaluator(car, params, road, feedback, None, rho)
+    rows = ev.plant.rows
+    if against not in rows:
+        raise ParameterError("against", against, f"must be a row output: {', '.join(rows)}")
+    w = np.logspace(-2, 2, 17) if weights is None else np.asarray(
+        check_nonnegative("weights", weights), dtype=float).reshape(-1)
+    if not w.size or np.any(w <= 0):
+        raise ParameterError("weights", weights, "must be weights > 0, at least one")
+    if w.size > MAX_TRADEOFF_POINTS:
+        raise ParameterError("weights", weights, f"at most MAX_TRADEOFF_POINTS = "
+                             f"{MAX_TRADEOFF_POINTS} points")
+    base = {k: 1.0 for k in ev.car.goal_outputs if k in rows} if fixed is None else \
+        dict(check_mapping("fixed", fixed))
+    for k, v in base.items():
+        if k not in rows:
+            raise ParameterError("fixed", fixed, f"keys are row outputs: {', '.join(rows)}")
+        check_nonnegative(f"fixed[{k!r}]", v)
+    goal_rows = [k for k in ev.car.goal_outputs if k in rows]
+    out = {k: np.empty(w.size) for k in goal_rows}
+    force = np.empty(w.size)
+    for i, wi in enumerate(w):
+        got = ev.evaluate({**base, against: float(wi)})
+        for k in goal_rows:
+            out[k][i] = got["rms"][k] / ev.ref[k]
+        force[i] = math.sqrt(got["force_var"][0])
+    return ActiveTradeoff(against, w, out, force, {k: v for k, v in base.items() if k != against})

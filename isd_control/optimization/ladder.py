@@ -55,8 +55,9 @@ class Rung:
         Output -> RMS value [m/s², m, N].
     route : str
         How it was computed.
-    force_rms, mean_power : float or None
-        The actuator's RMS force [N] and mean power [W] (active rungs; None otherwise).
+    force_rms, mean_power, rms_power : float or None
+        The actuator's RMS force [N], mean power [W] (negative: it takes energy out) and RMS
+        power [W] (active rungs; None otherwise).
     J_standard_error : float or None
         The semi-active rung's simulation error (None: an exact value).
     feasible : bool
@@ -72,6 +73,7 @@ class Rung:
     route: str
     force_rms: object = None
     mean_power: object = None
+    rms_power: object = None
     J_standard_error: object = None
     feasible: bool = True
 
@@ -80,7 +82,8 @@ class Rung:
         row = {"kind": self.kind, "name": self.name, "J": self.J, "feasible": self.feasible}
         row.update({f"ratio_{k}": v for k, v in self.ratios.items()})
         row.update({"force_rms": self.force_rms, "mean_power": self.mean_power,
-                    "J_standard_error": self.J_standard_error, "route": self.route})
+                    "rms_power": self.rms_power, "J_standard_error": self.J_standard_error,
+                    "route": self.route})
         return row
 
 
@@ -222,5 +225,6 @@ def ladder(params=None, road=None, *, objective=None, degrees=(1, 2, 3), atlas_e
                        J_standard_error=s.J_standard_error))
     for name, a in active.items():
         rungs.append(_rung("active", name, a.rms, passive, goal, a.route,
-                           force_rms=a.force_rms[0], mean_power=a.mean_power[0]))
+                           force_rms=a.force_rms[0], mean_power=a.mean_power[0],
+                           rms_power=a.rms_power[0]))
     return Ladder(tuple(rungs), goal.label, params, road)

@@ -566,7 +566,7 @@ def _ladder_section(study, F):
     lad = study.ladder
     if lad is None:
         return []
-    F.table("ladder", lad.rows(), {"force_rms": "N", "mean_power": "W"})
+    F.table("ladder", lad.rows(), {"force_rms": "N", "mean_power": "W", "rms_power": "W"})
     fig = F.figure("ladder", ladder_plot(lad)[0])
     quick = (" (a quick run: the bound of degree 1, the atlas of two elements, a short "
              "simulation)" if study.settings.get("quick") else "")
