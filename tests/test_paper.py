@@ -205,8 +205,7 @@ def test_reproduce_end_to_end_quick_deterministic_and_verified(tmp_path):
     paper.reproduce(a, quick=True)
     files = sorted(os.listdir(a))
     for t in ("table4_rms", "tables2_3_optimum", "table5_peaks", "monte_carlo_check",
-              "section5_findings", "comfort_iso2631", "device_loads", "vehicles", "erosion",
-              "ladder"):
+              "section5_findings", "comfort_iso2631", "device_loads", "vehicles", "erosion"):
         assert f"{t}.csv" in files and f"{t}.json" in files
     for num in range(4, 17):
         assert any(f.startswith(f"figure_{num:02d}") and f.endswith(".png") for f in files), num
@@ -218,7 +217,7 @@ def test_reproduce_end_to_end_quick_deterministic_and_verified(tmp_path):
                    "Loads on the strut and on the device",
                    "The paper's designs on the half and full car",
                    "A real device: the erosion of the series benefit", "erosion.png",
-                   "the ladder, passive to active with preview", "ladder.png"):
+                   "the ladder, passive to active with preview"):
         assert needle in report
     rows = json.loads((a / "table4_rms.json").read_text())
     assert all(abs(r["diff_percent"]) < 3 for r in rows)
@@ -414,7 +413,21 @@ def test_the_full_reports_every_table_is_written_and_verified(tmp_path, quick_st
                                stop_travel=(0.02,), duration=1.0, dt=1e-3, n_replicates=2)
     # (the atlas strut's section renders the same kind of study: its rows reused, renamed)
     atlas_strut = dataclasses.replace(series, layout="k ∥ (b — (c ∥ k1))")
-    study = dataclasses.replace(quick_study, erosion=series, erosion_atlas=atlas_strut)
+    # the ladder's section with rungs of each shape (an exact one, a simulated one with its
+    # standard error, an active one with force and power), computed cheaply
+    passive = isd.h2_rms("passive").as_dict()
+    a = isd.active_suspension("passive", weights={k: 1.0 for k in isd.OUTPUTS})
+    rung = lambda kind, name, rms, **kw: isd.Rung(  # noqa: E731
+        kind, name, sum(rms[k] / passive[k] for k in isd.OUTPUTS),
+        {k: rms[k] / passive[k] for k in isd.OUTPUTS}, rms, "a route", **kw)
+    lad = isd.Ladder((rung("passive", "passive", passive),
+                      rung("semi-active", "semi", isd.h2_rms("series").as_dict(),
+                           J_standard_error=0.01),
+                      rung("active", "active", a.rms, force_rms=a.force_rms[0],
+                           mean_power=a.mean_power[0], rms_power=a.rms_power[0])),
+                     "eq. (11)", {}, isd.RoadModel())
+    study = dataclasses.replace(quick_study, erosion=series, erosion_atlas=atlas_strut,
+                                ladder=lad)
     path = paper.write_report(study, tmp_path / "full")
     check = verify_report(os.path.dirname(path))
     assert check.ok, check.problems
@@ -429,4 +442,8 @@ def test_the_full_reports_every_table_is_written_and_verified(tmp_path, quick_st
         assert all(("se_body_acceleration" in r) for r in js)
     report = (tmp_path / "full" / "report.md").read_text()
     assert "The atlas's best strut of three elements with a real device" in report
+    assert "ladder.png" in report and "actuator force [N RMS]" in report
+    rows = list(csv.DictReader(open(tmp_path / "full" / "ladder.csv")))
+    assert [r["kind"] for r in rows] == ["passive", "semi-active", "active"]
+    assert rows[0]["force_rms [N]"] == "" and float(rows[2]["force_rms [N]"]) > 0
     assert "p_two_sided" in report and "share one road" in report

@@ -87,8 +87,7 @@ class PaperStudy:
         out of a quick run).
     ladder : Ladder or None
         Beyond the paper: every kind of suspension of the paper's car and road on the
-        eq. (11) scale (:func:`isd_control.ladder`; a quick run's
-        reduced).
+        eq. (11) scale (:func:`isd_control.ladder`; left out of a quick run).
     timings : dict
         Seconds spent in each section of :func:`compute_study` (not part of the report:
         its content is deterministic, its time is not).
@@ -210,9 +209,11 @@ def compute_study(*, quick=False, seed=0, progress=False, workers=None):
     if not quick:
         with bar.section("beyond the paper: the atlas's best strut with a real device"):
             erosion_atlas = atlas_erosion(seed=seed, progress=progress, workers=workers)
-    from ..optimization.ladder import ladder
-    with bar.section("beyond the paper: the ladder, passive to active with preview"):
-        rungs = ladder(seed=seed, quick=quick)
+    rungs = None
+    if not quick:
+        from ..optimization.ladder import ladder
+        with bar.section("beyond the paper: the ladder, passive to active with preview"):
+            rungs = ladder(seed=seed)
     return PaperStudy(settings, table4, float(eq10), results, opt_rows, table5, mc_rows, findings,
                       sweeps, sim, fronts, comfort, loads, vehicles, erosion, erosion_atlas,
                       rungs, dict(bar.timings))
@@ -565,11 +566,12 @@ def _ladder_section(study, F):
     from ..app.ladder_report import ladder_plot, ladder_rows, ladder_table
     lad = study.ladder
     if lad is None:
-        return []
+        return ["## Beyond the paper: the ladder, passive to active with preview", "",
+                "Left out of a quick run (it runs the atlas, the bound of each degree and a "
+                "simulation): `isd-control ladder --quick` computes a reduced one.", ""]
     F.table("ladder", lad.rows(), {"force_rms": "N", "mean_power": "W", "rms_power": "W"})
     fig = F.figure("ladder", ladder_plot(lad)[0])
-    quick = (" (a quick run: the bound of degree 1, the atlas of two elements, a short "
-             "simulation)" if study.settings.get("quick") else "")
+    quick = ""
     return ["## Beyond the paper: the ladder, passive to active with preview", "",
             f"Every kind of suspension of the paper's car on its road, on the eq. (11) scale"
             f"{quick}: how much the inerter layouts, the best structure, the best passive strut "
