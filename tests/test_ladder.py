@@ -68,6 +68,7 @@ def test_the_ladder_renders_and_its_rows_are_plain(quick):
     ({"preview": -1.0}, "preview"), ({"preview": [0.1]}, "preview"),
     ({"seed": -1}, "seed"), ({"quick": "yes"}, "quick"), ({"bound": 3}, "bound"),
     ({"semi_active": [1]}, "semi_active"), ({"objective": "comfort"}, "objective"),
+    ({"kinds": ["bogus"]}, "kinds"), ({"kinds": "active"}, "kinds"),
 ])
 def test_ladder_input_is_named_before_any_work(kwargs, name):
     # each refused at once (the ladder is minutes): the parameter named

@@ -27,6 +27,12 @@ def ladder_rows(ladder):
     Returns
     -------
     list of dict
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> [r["J"] for r in ladder_rows(isd.ladder(kinds=("passive", "layout")))]
+    ['3.0000', '2.8217', '104.6297 (infeasible: a ratio > 1, punished)']
     """
     rows = []
     for r in ladder.rungs:
@@ -55,6 +61,12 @@ def ladder_table(ladder, *, routes=True):
     Returns
     -------
     str
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> print(ladder_table(isd.ladder(kinds=("passive",)), routes=False).splitlines()[2][:40])
+    | passive (c = 1000 N s/m) | 3.0000 | 1.0
     """
     cols = _COLS if routes else _COLS[:-1]
     return md_table(ladder_rows(ladder), cols, {c: ".4f" for c in _COLS[2:5]}, _HEADERS)
@@ -72,6 +84,13 @@ def ladder_plot(ladder, ax=None):
     Returns
     -------
     fig, ax
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> fig, ax = ladder_plot(isd.ladder(kinds=("passive", "layout")))
+    >>> len(ax.patches)
+    3
     """
     import matplotlib.pyplot as plt
     if ax is None:

@@ -640,6 +640,14 @@ class ActiveResult:
         the vehicle's states and the road filters' x_f = r/q; a static gain, or with
         preview the delay chains as its states) to the actuator forces, u = y.
     route : str
+
+    Examples
+    --------
+    >>> import isd_control as isd
+    >>> r = isd.active_suspension("passive", weights={"body_acceleration": 1.0,
+    ...     "suspension_working_space": 1.0, "dynamic_tire_load": 1.0}, feedback="output")
+    >>> r.controller.ninputs, r.controller.noutputs, r.controller.input_labels
+    (3, 1, ['acceleration zs', 'acceleration zu', 'deflection'])
     """
 
     vehicle: str
@@ -1035,6 +1043,12 @@ class ActiveTradeoff:
         The (first) actuator's RMS force [N], one per weight.
     fixed : dict
         The other row outputs' weights.
+
+    Examples
+    --------
+    >>> t = active_tradeoff(weights=[1.0])
+    >>> t.against, sorted(t.fixed)
+    ('suspension_working_space', ['body_acceleration', 'dynamic_tire_load'])
     """
 
     against: str

@@ -22,15 +22,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ParameterError, ParameterTypeError, check_count, check_flag, \
-    check_mapping, check_nonnegative, check_seed
+from ..errors import ParameterError, ParameterTypeError, check_choice, check_count, \
+    check_flag, check_mapping, check_nonnegative, check_seed
 from ..models.layouts import as_car
 from ..models.quarter_car import OUTPUTS
 from ..models.road import RoadModel
 from ..numerics.h2 import h2_rms
 from .objective import Goal
 
-__all__ = ["Rung", "Ladder", "ladder", "LADDER_PREVIEW"]
+__all__ = ["Rung", "Ladder", "ladder", "LADDER_PREVIEW", "RUNG_KINDS"]
 
 #: The look-ahead of the ladder's preview rung [s]: 0.2 s, about half the road's
 #: correlation time at 20 m/s (the gain levels off beyond: tests/test_active.py).
@@ -63,6 +63,12 @@ class Rung:
     feasible : bool
         Whether the goal's constraints hold (eq. (11): every ratio <= 1; else J carries
         the punishment).
+
+    Examples
+    --------
+    >>> r = ladder(kinds=("passive", "layout")).rungs[2]
+    >>> r.name, r.feasible, round(r.ratios["body_acceleration"], 3)
+    ('parallel layout (its defaults)', False, 2.316)
     """
 
     kind: str
@@ -97,6 +103,12 @@ class Ladder:
     goal : str
     params : dict
     road : RoadModel
+
+    Examples
+    --------
+    >>> lad = ladder(kinds=("passive",))
+    >>> lad["passive (c = 1000 N s/m)"].J, len(lad.rows())
+    (3.0, 1)
     """
 
     rungs: tuple
@@ -122,8 +134,13 @@ def _rung(kind, name, rms, passive, goal, route, **extra):
                 **extra)
 
 
+#: The kinds of rung, in the ladder's order.
+RUNG_KINDS = ("passive", "layout", "atlas", "bound", "semi-active", "active")
+
+
 def ladder(params=None, road=None, *, objective=None, degrees=(1, 2, 3), atlas_elements=3,
-           preview=LADDER_PREVIEW, semi_active=None, bound=None, seed=0, quick=False):
+           preview=LADDER_PREVIEW, semi_active=None, bound=None, seed=0, quick=False,
+           kinds=RUNG_KINDS):
     """Every kind of suspension of the quarter car on one road and goal.
 
     Parameters
@@ -147,6 +164,9 @@ def ladder(params=None, road=None, *, objective=None, degrees=(1, 2, 3), atlas_e
     quick : bool
         A smoke run: the bound of degree 1 only from 2 starts, the atlas of two elements,
         the semi-active damper over 2 x 20 s, the active weights from one start.
+    kinds : sequence of str
+        The kinds of rung to compute (:data:`RUNG_KINDS`, default all; the passive one is
+        always there: the reference).
 
     Returns
     -------
@@ -154,9 +174,9 @@ def ladder(params=None, road=None, *, objective=None, degrees=(1, 2, 3), atlas_e
 
     Examples
     --------
-    >>> lad = ladder(quick=True)                     # doctest: +SKIP
-    >>> [r.kind for r in lad.rungs][:2]              # doctest: +SKIP
-    ['passive', 'layout']
+    >>> lad = ladder(kinds=("passive", "layout"))
+    >>> [(r.name, round(r.J, 4)) for r in lad.rungs][:2]
+    [('passive (c = 1000 N s/m)', 3.0), ('series layout (its defaults)', 2.8217)]
     """
     from .active import active_suspension
     from .atlas import atlas
@@ -182,6 +202,11 @@ def ladder(params=None, road=None, *, objective=None, degrees=(1, 2, 3), atlas_e
     if isinstance(preview, bool) or np.ndim(preview) != 0:
         raise ParameterTypeError("preview", preview, "must be a time [s]")
     preview = check_nonnegative("preview", preview, "s")
+    if isinstance(kinds, (str, bytes)) or np.ndim(kinds) != 1:
+        raise ParameterTypeError("kinds", kinds, f"must be a sequence of {', '.join(RUNG_KINDS)}")
+    for k in kinds:
+        check_choice("kinds", k, RUNG_KINDS)
+    kinds = set(kinds)
     search = {}
     if quick:
         degrees, atlas_elements = tuple(d for d in degrees if d == 1) or (1,), 2
@@ -193,37 +218,43 @@ def ladder(params=None, road=None, *, objective=None, degrees=(1, 2, 3), atlas_e
     passive = h2_rms(passive_car, passive_params, road).as_dict()
     rungs = [_rung("passive", "passive (c = 1000 N s/m)", passive, passive, goal,
                    "h2_rms, the reference")]
-    for layout in ("series", "parallel"):
-        rungs.append(_rung("layout", f"{layout} layout (its defaults)",
-                           h2_rms(layout, params, road).as_dict(), passive, goal,
-                           "h2_rms at the registered layout's defaults"))
-    best = atlas(atlas_elements, objective=objective, params=params or None, road=road,
-                 seed=seed).entries[0]
-    rungs.append(_rung("atlas", f"best structure of <= {atlas_elements} elements: {best.name}",
-                       best.rms, passive, goal, "atlas: every structure optimized, h2_rms"))
-    for d in degrees:
+    if "layout" in kinds:
+        for layout in ("series", "parallel"):
+            rungs.append(_rung("layout", f"{layout} layout (its defaults)",
+                               h2_rms(layout, params, road).as_dict(), passive, goal,
+                               "h2_rms at the registered layout's defaults"))
+    if "atlas" in kinds:
+        best = atlas(atlas_elements, objective=objective, params=params or None, road=road,
+                     seed=seed).entries[0]
+        rungs.append(_rung("atlas", f"best structure of <= {atlas_elements} elements: "
+                           f"{best.name}", best.rms, passive, goal,
+                           "atlas: every structure optimized, h2_rms"))
+    for d in degrees if "bound" in kinds else ():
         b = optimize_positive_real("passive", d, objective=objective if objective else "eq11",
                                    params=params or None, road=road, seed=seed, **bound)
         rungs.append(_rung("bound", f"positive-real bound, degree {d}", b.rms, passive, goal,
                            f"optimize_positive_real: best found from {b.starts} local starts "
                            f"(spread {b.gap:.2g})"))
-    active = {name: active_suspension("passive", params, road, objective=objective, **search,
-                                      **kw)
-              for name, kw in (("active, output feedback", {"feedback": "output"}),
-                               ("active, full state", {}),
-                               (f"active, full state, {preview:g} s preview",
-                                {"preview": preview}))}
-    # the clipped damper follows the full-state optimum on the spring alone: the same
-    # closed loop as beside the passive strut (a static strut's force is a state feedback),
-    # so the same weights, not searched again
-    state = active["active, full state"]
-    if "weights" not in semi_active and "objective" not in semi_active:
-        semi_active["weights"] = state.weights
-    s = semi_active_suspension(params, road, seed=seed, **semi_active)
-    rungs.append(_rung("semi-active", "clipped-optimal semi-active damper", s.rms, passive,
-                       goal, s.route + "; the full-state optimum's weights",
-                       J_standard_error=s.J_standard_error))
-    for name, a in active.items():
+    active = {}
+    if kinds & {"active", "semi-active"}:
+        plans = [("active, full state", {})]
+        if "active" in kinds:
+            plans = [("active, output feedback", {"feedback": "output"})] + plans + [
+                (f"active, full state, {preview:g} s preview", {"preview": preview})]
+        active = {name: active_suspension("passive", params, road, objective=objective,
+                                          **search, **kw) for name, kw in plans}
+    if "semi-active" in kinds:
+        # the clipped damper follows the full-state optimum on the spring alone: the same
+        # closed loop as beside the passive strut (a static strut's force is a state
+        # feedback), so the same weights, not searched again
+        state = active["active, full state"]
+        if "weights" not in semi_active and "objective" not in semi_active:
+            semi_active["weights"] = state.weights
+        s = semi_active_suspension(params, road, seed=seed, **semi_active)
+        rungs.append(_rung("semi-active", "clipped-optimal semi-active damper", s.rms, passive,
+                           goal, s.route + "; the full-state optimum's weights",
+                           J_standard_error=s.J_standard_error))
+    for name, a in active.items() if "active" in kinds else ():
         rungs.append(_rung("active", name, a.rms, passive, goal, a.route,
                            force_rms=a.force_rms[0], mean_power=a.mean_power[0],
                            rms_power=a.rms_power[0]))

@@ -95,6 +95,14 @@ class SemiActiveResult:
         (J_passive - J) / (J_passive - J_active): the share of the active gain.
     law : SemiActive
     route : str
+
+    Examples
+    --------
+    >>> r = semi_active_suspension(weights={"body_acceleration": 1.0,
+    ...     "suspension_working_space": 1.0, "dynamic_tire_load": 1.0}, c_min=1000.0,
+    ...     c_max=1000.0, duration=5.0, n_replicates=2)
+    >>> r.law.law, r.law.c_min == r.law.c_max, sorted(r.rms)
+    ('clipped', True, ['body_acceleration', 'dynamic_tire_load', 'suspension_working_space'])
     """
 
     rms: dict
