@@ -26,9 +26,12 @@ The closed loop is evaluated on the vehicle's true road by the routes every pass
 takes (:func:`~isd_control.numerics.delayed.vouched_variances` over
 :func:`~isd_control.models.vehicle.process_realizations`): on the half and full car the
 rear wheels' road is the front's a wheelbase later, and the full car's tracks are
-correlated. The controller is designed on the road model under each wheel alone, without
-that knowledge (no preview): on the quarter car it is the optimum, on the others the
-optimum among controllers that do not use the road ahead.
+correlated. Without ``preview`` the controller is designed on the road model under each
+wheel alone, without that knowledge: on the quarter car it is the optimum, on the others
+the optimum among controllers that do not use the road ahead. With ``preview=τ_p`` it
+knows the road τ_p ahead of each track's first wheel (a look-ahead sensor; 0: the rear
+wheels' road a wheelbase ahead of them, from the front), designed on all-pass delay chains
+(:func:`allpass_delay`) and evaluated on the exact delays.
 
 With ``objective=`` (default ``"eq11"``) the weights w_i are chosen to minimize the goal of
 the ratios (:class:`~isd_control.optimization.objective.Goal`: eq. (11) with its
