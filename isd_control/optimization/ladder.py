@@ -165,7 +165,7 @@ def ladder(params=None, road=None, *, objective=None, degrees=(1, 2, 3), atlas_e
         A smoke run: the bound of degree 1 only from 2 starts, the atlas of two elements,
         the semi-active damper over 2 x 20 s, the active weights from one start.
     kinds : sequence of str
-        The kinds of rung to compute (:data:`RUNG_KINDS`, default all; the passive one is
+        The kinds of rung to compute (``RUNG_KINDS``, default all; the passive one is
         always there: the reference).
 
     Returns
