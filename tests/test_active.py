@@ -393,3 +393,21 @@ def test_the_tradeoff_is_a_pareto_front_below_the_passive_dampers():
     assert r.ratios["suspension_working_space"] == pytest.approx(sws[4], rel=1e-12)
     with pytest.raises(isd.ParameterError, match="against"):
         isd.active_tradeoff(against="pitch_acceleration")
+
+
+def test_any_strut_even_a_python_control_one_gives_the_same_full_state_optimum():
+    # the actuator can cancel any passive force, a strut with internal states too: the
+    # full-state optimum of the quarter car is the same beside every strut (1e-9), here the
+    # series strut given as python-control's TransferFunction and as its network; only the
+    # actuator's share of the force differs
+    import control
+    s = control.tf("s")
+    Y = 22000 / s + 1 / (1 / (540 * s) + 1 / 1400)
+    tf = active_suspension(Y, weights=W3)
+    net = active_suspension("series", {"b": 540.0, "c": 1400.0}, weights=W3)
+    passive = active_suspension("passive", weights=W3)
+    for k in W3:
+        assert tf.rms[k] == pytest.approx(net.rms[k], rel=1e-9)
+        assert tf.rms[k] == pytest.approx(passive.rms[k], rel=1e-9)
+    assert tf.force_rms[0] == pytest.approx(net.force_rms[0], rel=1e-9)
+    assert abs(tf.force_rms[0] - passive.force_rms[0]) > 10.0
