@@ -27,7 +27,7 @@ __all__ = ["Device", "SemiActive", "SEMI_ACTIVE_LAWS", "deadband", "real_number"
 
 def real_number(name, value, kind):
     """`value` as a float, checked: ``kind`` "nonnegative" (finite, >= 0), "positive"
-    (finite, > 0) or "positive or inf".
+    (finite, > 0), "positive or inf" or "finite".
 
     Examples
     --------
@@ -38,11 +38,12 @@ def real_number(name, value, kind):
         raise ParameterTypeError(name, value, "must be a real number")
     v = float(value)
     ok = {"nonnegative": 0 <= v < math.inf, "positive": 0 < v < math.inf,
-          "positive or inf": v > 0 and not math.isnan(v)}[kind]
+          "positive or inf": v > 0 and not math.isnan(v), "finite": math.isfinite(v)}[kind]
     if not ok:
         raise ParameterError(name, value, {"nonnegative": "must be >= 0 (finite)",
                                            "positive": "must be > 0 (finite)",
-                                           "positive or inf": "must be > 0 (inf: none)"}[kind])
+                                           "positive or inf": "must be > 0 (inf: none)",
+                                           "finite": "must be finite"}[kind])
     return v
 
 
@@ -273,15 +274,8 @@ class SemiActive:
             if isinstance(f, (str, bytes)) or np.shape(f) != (5,):
                 raise ParameterError("feedback", f, "the clipped law needs five gains, on "
                                      "(z_s, v_s, z_u, v_u, z_r)")
-            gains = []
-            for i, x in enumerate(f):
-                if isinstance(x, bool) or not isinstance(x, (int, float, np.floating,
-                                                             np.integer)):
-                    raise ParameterTypeError(f"feedback[{i}]", x, "must be a real number")
-                if not math.isfinite(float(x)):
-                    raise ParameterError(f"feedback[{i}]", x, "must be finite")
-                gains.append(float(x))
-            object.__setattr__(self, "feedback", tuple(gains))
+            object.__setattr__(self, "feedback", tuple(
+                real_number(f"feedback[{i}]", x, "finite") for i, x in enumerate(f)))
         elif self.feedback != ():
             raise ParameterError("feedback", self.feedback, f"is the clipped law's (law "
                                  f"{self.law!r} takes none)")
