@@ -5,7 +5,9 @@ Usage (from the repository root)::
     python benchmarks/bound.py [--quick] [--docs docs/performance.md]
 
 For each degree n, `optimize_positive_real` (eq. (11), the paper's car and road, default
-search: differential evolution and 32 local starts) gives the bound J_n, realized by
+search: differential evolution, then descents from the series layout, from every atlas
+structure of up to n + 1 elements the class holds and from 32 Sobol points) gives the best
+found J_n, with the start it descends from, realized by
 `realize` (its element count and method; its H2 values recomputed through python-control).
 Beside it, in the same run, the atlas's route for the structures the bound is compared with
 (`optimize_structure`): the series layout k ∥ (b — c) and the best structure of up to five
@@ -52,11 +54,12 @@ def main(argv=None):
             e = optimize_structure(_structure(name))
             rows.append((name, e.objective, time.perf_counter() - t0))
         base_time = rows[-1][2]
-        print("| strut | J (eq. 11) | feasible | certificate gap | realized as | time [s] | "
-              "time / atlas route |")
-        print("|---|---:|:---:|---:|---|---:|---:|")
+        print("| strut | J (eq. 11) | feasible | best found from | global search minus best "
+              "other start | realized as | time [s] | time / atlas route |")
+        print("|---|---:|:---:|---|---:|---|---:|---:|")
         for name, J, t in rows:
-            print(f"| atlas: {name} | {J:.6f} | yes | | itself | {t:.2f} | {t / base_time:.2f} |")
+            print(f"| atlas: {name} | {J:.6f} | yes | | | itself | {t:.2f} | "
+                  f"{t / base_time:.2f} |")
         for n in degrees:
             t0 = time.perf_counter()
             res = isd.optimize_positive_real(degree=n, seed=0, **search)
@@ -66,11 +69,14 @@ def main(argv=None):
             ctl = isd.h2_rms(strut, method="control").as_array()
             agree = float(np.max(np.abs(ctl / np.array(list(res.rms.values())) - 1)))
             print(f"| PR bound, degree {n} | {res.objective:.6f} | {'yes' if res.feasible else 'no'} | "
-                  f"{res.gap:.3g} | {r.method}, {r.n_elements} elements (H2 via python-control "
+                  f"{res.start} | {res.gap:.3g} | {r.method}, {r.n_elements} elements (H2 via python-control "
                   f"within {agree:.1e}) | {t:.2f} | {t / base_time:.2f} |")
         print()
-        print("The bound of degree n is below every structure k ∥ X whose X has degree <= n "
-              "within its box (the series layout: degree 1; the five-element structure: degree 2).")
+        print("The bound of degree n is never above an atlas structure it starts from (each "
+              "structure of up to n + 1 elements the class holds, at its optimum), and below "
+              "every structure k ∥ X whose X has degree <= n that the search reaches (the series "
+              "layout: degree 1; the five-element structure: degree 2). It is the best found "
+              "from its starts, not a proven optimum.")
 
 
 if __name__ == "__main__":

@@ -5,6 +5,11 @@ into its own section of that page, between the markers ``<!-- begin NAME -->`` a
 ``<!-- end NAME -->``, headed by the command that made it, the date and the machine; the
 page's other text stays. The page is written beside and renamed into place, so it is never
 half-written. Nothing in it is typed by hand.
+
+A section holds one table per kind of CPU (its model and SIMD level, ``cpu_kind()``), each
+after a marker ``<!-- cpu KIND -->``: a run replaces its own CPU's table and keeps the
+others, so a figure is never read as another machine's. (A section written before the
+markers is read as the table of the CPU its header line names.)
 """
 
 import contextlib
@@ -14,7 +19,8 @@ import os
 import platform
 import sys
 
-__all__ = ["machine_description", "write_section", "tee_into_docs", "SECTIONS"]
+__all__ = ["machine_description", "cpu_kind", "blas_description", "write_section",
+           "tee_into_docs", "SECTIONS"]
 
 #: The sections of the page, in order: name -> the command that makes it.
 SECTIONS = {
@@ -56,6 +62,26 @@ def _simd():
     return "AVX-512" if f.get("AVX512F") else ("AVX2" if f.get("AVX2") else "no AVX2")
 
 
+def cpu_kind():
+    """The kind of CPU a figure belongs to: its model and SIMD level, e.g.
+    ``"AMD EPYC (AVX2)"``."""
+    return f"{_cpu_model()} ({_simd()})"
+
+
+def blas_description():
+    """numpy's BLAS and its threads, e.g. ``"openblas 0.3.29, 2 threads"``."""
+    try:
+        from threadpoolctl import threadpool_info
+        info = [i for i in threadpool_info() if i.get("user_api") == "blas"]
+    except Exception:                                 # noqa: BLE001 (informational only)
+        info = []
+    if not info:
+        return "BLAS unknown"
+    i = info[0]
+    return f"{i.get('internal_api', 'BLAS')} {i.get('version') or ''}".strip() + \
+        f", {i.get('num_threads')} threads"
+
+
 def machine_description():
     """The machine and software a measurement ran on, in one line."""
     import control
@@ -67,12 +93,33 @@ def machine_description():
     except (ValueError, OSError, AttributeError):
         mem = ""
     return (f"{_cpu_model()} ({platform.machine()}, {_simd()}), {os.cpu_count()} cores{mem}; "
-            f"Python {platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}, "
-            f"python-control {control.__version__}")
+            f"Python {platform.python_version()}, numpy {np.__version__} ({blas_description()}), "
+            f"scipy {scipy.__version__}, python-control {control.__version__}")
 
 
-def write_section(path, name, text):
-    """Put `text` into section `name` of the page at `path` (created with every section)."""
+_CPU_MARK = "<!-- cpu "
+
+
+def _blocks(body):
+    """{kind: text} of a section's body: its CPU blocks, or one block of the CPU its header
+    line names (a section written before the markers)."""
+    import re
+    if _CPU_MARK not in body:
+        if not body.strip():
+            return {}
+        m = re.search(r", on (.+?) \([^,()]+, ([^()]+)\),", body.split("\n", 1)[0])
+        return {f"{m.group(1)} ({m.group(2)})" if m else "unknown CPU": body.strip("\n") + "\n"}
+    out = {}
+    for part in body.split(_CPU_MARK)[1:]:
+        kind, _, text = part.partition(" -->\n")
+        out[kind] = text.strip("\n") + "\n"
+    return out
+
+
+def write_section(path, name, text, cpu=None):
+    """Put `text` into section `name` of the page at `path` (created with every section), as
+    the table of CPU kind `cpu` (default this machine's, :func:`cpu_kind`); the tables of
+    other CPU kinds in the section stay."""
     if name not in SECTIONS:
         raise ValueError(f"section {name!r} is not one of {sorted(SECTIONS)}")
     try:
@@ -85,10 +132,12 @@ def write_section(path, name, text):
     if begin not in page or end not in page:
         raise ValueError(f"{path} has no markers for section {name!r}")
     when = datetime.date.today().isoformat()
-    body = (f"`{SECTIONS[name]}`, {when}, on {machine_description()}:\n\n"
-            + text.strip("\n") + "\n")
     head, rest = page.split(begin, 1)
-    _, tail = rest.split(end, 1)
+    old, tail = rest.split(end, 1)
+    blocks = _blocks(old)
+    blocks[cpu or cpu_kind()] = (f"`{SECTIONS[name]}`, {when}, on {machine_description()}:\n\n"
+                                 + text.strip("\n") + "\n")
+    body = "\n".join(f"{_CPU_MARK}{kind} -->\n{blocks[kind]}" for kind in sorted(blocks))
     page = head + begin + body + end + tail
     tmp = f"{path}.tmp-{os.getpid()}"
     with open(tmp, "w", encoding="utf-8") as f:

@@ -754,7 +754,8 @@ def _cmd_bound(args):
     res = optimize_positive_real(args.layout, degree=args.degree, objective=args.objective,
                                  params=_parse_set(args.set), road=_road(args), b_max=args.b_max,
                                  seed=args.seed, starts=args.starts, progress=not args.no_progress,
-                                 weighting=args.weighting)
+                                 weighting=args.weighting,
+                                 atlas=None if args.atlas == "none" else "auto")
     real = realize(res.admittance)          # the whole strut, its spring k/s included
     num, den = (np.asarray(x[0][0], float).tolist() for x in (res.admittance.num, res.admittance.den))
     if args.json:
@@ -765,8 +766,10 @@ def _cmd_bound(args):
                        "admittance": {"num": num, "den": den},
                        "poles": [[float(p.real), float(p.imag)] for p in res.poles],
                        "zeros": [[float(z.real), float(z.imag)] for z in res.zeros],
-                       "certificate": {"starts": res.starts, "gap": res.gap,
-                                       "gap_means": _GAP_MEANS},
+                       "search": {"starts": res.starts, "gap": res.gap,
+                                  "gap_means": _GAP_MEANS, "start": res.start,
+                                  "outcomes": dict(res.outcomes),
+                                  "skipped": dict(res.skipped)},
                        "realization": {"network": str(real.network), "n_elements": real.n_elements,
                                        "method": real.method, "error": real.error,
                                        "rounding": real.rounding,
@@ -778,15 +781,20 @@ def _cmd_bound(args):
         print(f"  {_label(k if not args.weighting or k != 'body_acceleration' else 'a_w', args.weighting, True):34s}"
               f" ratio to passive {v:.6g}")
     print(f"  Y(s) = ({_poly_text(num)}) / ({_poly_text(den)})   [N s/m]")
-    print(f"  local starts: {res.starts}, gap {res.gap:.3g} ({_GAP_MEANS})")
+    atlas = sum(k.startswith("atlas ") for k, _ in res.outcomes)
+    print(f"  best found from: the global search, the series layout, {atlas} atlas "
+          f"structures, {res.starts} local starts; it descends from: {res.start}")
+    print(f"  gap {res.gap:.3g} ({_GAP_MEANS})")
     print(f"  realized ({real.method}, {real.n_elements} elements, the spring k included): "
           f"{real.network}")
 
 
 #: What the bound's gap is, printed beside it.
-_GAP_MEANS = ("the global search's polished J minus the best J of the local starts: > 0 "
-              "means a start found a better design than the global search did, 0 that none "
-              "did; the result is the best of all, a best-found value, not a proven optimum")
+_GAP_MEANS = ("the global search's polished J minus the best J of the other starts (the "
+              "series layout, the atlas structures, the local starts): > 0 means a start "
+              "found a better design than the global search did, <= 0 that none did; the "
+              "result is the best of all, never above an atlas structure's optimum, a "
+              "best-found value, not a proven optimum")
 
 
 class _SynthesisForms:
@@ -1093,7 +1101,10 @@ def build_parser():
     _add_weighting(s, "judge")
     s.add_argument("--seed", type=_seed, default=0, help="seed of the search (default 0)")
     s.add_argument("--starts", type=_count, default=32,
-                   help="local starts of the certificate (default 32)")
+                   help="local starts from a Sobol sample (default 32)")
+    s.add_argument("--atlas", choices=("auto", "none"), default="auto",
+                   help="start also from every atlas structure of up to degree + 1 elements "
+                        "at its optimum, so the bound is never above one (default auto)")
     _add_progress(s)
     _add_json(s)
     s = command("realize", _cmd_realize, "a network of springs, dampers and inerters for a "

@@ -158,9 +158,9 @@ TABLE = {
         "Y": "1000 + 22000/s", "max_elements": 2, "starts": 1, **kw}),
         ["Y", "values", "max_elements", "max_inerters", "seed", "starts", "rtol"], True),
     "optimize_positive_real": (lambda **kw: isd.optimize_positive_real(**{
-        "degree": 1, "maxiter": 2, "popsize": 5, "starts": 0, **kw}),
+        "degree": 1, "maxiter": 2, "popsize": 5, "starts": 0, "atlas": None, **kw}),
         ["layout_or_car", "degree", "objective", "params", "road", "b_max", "seed", "maxiter",
-         "popsize", "starts", "progress", "weighting", "limits"], True),
+         "popsize", "starts", "progress", "weighting", "limits", "atlas"], True),
     "active_suspension": (lambda **kw: isd.active_suspension(**{
         "car": "passive", "weights": {"body_acceleration": 1.0, "dynamic_tire_load": 1.0,
                                       "suspension_working_space": 1.0},

@@ -114,10 +114,17 @@ def test_the_performance_page_is_generated_with_the_machine_named():
         page = f.read()
     for name, command in docs_tables.SECTIONS.items():
         body = page.split(f"<!-- begin {name} -->\n", 1)[1].split(f"<!-- end {name} -->", 1)[0]
-        # written by the script: its command, a date and the machine head the section
-        assert body.startswith(f"`{command}`, 20"), (name, body[:80])
-        assert " cores" in body.splitlines()[0] and "numpy " in body.splitlines()[0], name
-        assert "|---" in body, name                       # a table
+        # one table per CPU kind, each written by the script: its command, a date and the
+        # machine (of that kind) head it
+        assert body.startswith("<!-- cpu "), (name, body[:80])
+        for block in body.split("<!-- cpu ")[1:]:
+            kind, text = block.split(" -->\n", 1)
+            first = text.splitlines()[0]
+            assert text.startswith(f"`{command}`, 20"), (name, text[:80])
+            assert " cores" in first and "numpy " in first, name
+            model, simd = kind.rsplit(" (", 1)
+            assert f"on {model} (" in first and simd.rstrip(")") in first, (name, kind)
+            assert "|---" in text, name                   # a table
 
 
 def test_write_section_replaces_only_its_own_section(tmp_path):
@@ -128,6 +135,12 @@ def test_write_section_replaces_only_its_own_section(tmp_path):
     docs_tables.write_section(page, "run", "| a |\n|---|\n| 3 |")
     text = page.read_text()
     assert "| 3 |" in text and "| 1 |" not in text and "| 2 |" in text
+    # another CPU kind's table beside this one's, each replaced only by its own kind
+    docs_tables.write_section(page, "run", "| a |\n|---|\n| 4 |", cpu="Other CPU (AVX-512)")
+    docs_tables.write_section(page, "run", "| a |\n|---|\n| 5 |")
+    run = page.read_text().split("<!-- begin run -->")[1].split("<!-- end run -->")[0]
+    assert "| 4 |" in run and "| 5 |" in run and "| 3 |" not in run
+    assert run.count("<!-- cpu ") == 2 and "<!-- cpu Other CPU (AVX-512) -->" in run
     assert not list(tmp_path.glob("*.tmp-*"))           # written beside, then renamed
     with pytest.raises(ValueError, match="section"):
         docs_tables.write_section(page, "nope", "x")

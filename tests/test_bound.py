@@ -99,12 +99,13 @@ def test_parameters_of_what_is_not_in_the_class_is_a_named_error(Z, match):
     assert "'Z'" in str(info.value)
 
 
-def _check_realization(res, vehicle_k=22000.0):
+def _check_realization(res, vehicle_k=22000.0, params=None, road=None):
     """The optimum realized; its quarter car through python-control gives the bound's RMS."""
     assert isd.positive_real(res.Z)
     r = realize(res.Z)
-    strut = isd.parallel(isd.Spring(vehicle_k), r.network)
-    ctl = isd.h2_rms(strut, method="control").as_array()
+    params = dict(params or {})
+    strut = isd.parallel(isd.Spring(params.pop("k", vehicle_k)), r.network)
+    ctl = isd.h2_rms(strut, params or None, road, method="control").as_array()
     # control.lyap on a model of up to 9 states, against the recursion's: 1e-8
     np.testing.assert_allclose(ctl, list(res.rms.values()), rtol=1e-8)
     return r
@@ -185,3 +186,68 @@ def test_the_atlas_networks_of_a_degree_are_in_the_class(name, degree):
     assert fit.error < 1e-7, (name, fit.error)
     got = np.array([complex(fit.admittance(1j * x)) for x in w])
     np.testing.assert_allclose(got, data, rtol=1e-6)
+
+
+# The literature's quarter car (Smith & Wang 2004; Scheibe & Smith 2009): 250 / 35 kg, a
+# 150 kN/m tire, white-noise road velocity of two-sided roughness κ = 5e-7 m³/cycle at
+# V = 25 m/s; J1 the RMS body acceleration alone, here at a static stiffness of 60 kN/m.
+KAPPA, LIT_V, N0 = 5e-7, 25.0, 0.1
+LIT_CAR = {"ms": 250.0, "mu": 35.0, "k": 60e3, "kt": 150e3}
+
+
+def _literature_road():
+    # the one-sided ISO Gq of a two-sided κ is 2 κ / n0²: the road's noise gain
+    # π n0 √(2 Gq v) is then the literature's 2π √(κ V) (checked in the test below)
+    return isd.RoadModel(gq=2 * KAPPA / N0**2, v=LIT_V, n0=N0, cutoff=0.0)
+
+
+def test_the_literature_road_is_white_velocity_of_gain_two_pi_root_kappa_v():
+    road = _literature_road()
+    assert road.pole == 0.0 and road.variance == float("inf")
+    assert road.noise_gain == pytest.approx(2 * np.pi * np.sqrt(KAPPA * LIT_V), rel=1e-15)
+
+
+@pytest.mark.slow
+def test_the_bound_is_below_every_network_on_the_literatures_car():
+    # issue 42: the global search alone stalled at J1 = 1.549928 for every seed, above the
+    # three-element k ∥ (b — (c ∥ k1)) at 1.548016; an independent multistart found
+    # 1.5426725 in the class (exact PR test passed). Started from the atlas's structures,
+    # the bound reaches it and says which start won
+    goal = {"body_acceleration": 1.0}
+    res = optimize_positive_real(degree=2, b_max=0.0, params=LIT_CAR, road=_literature_road(),
+                                 objective=goal)
+    three = optimize_structure(_structure("k ∥ (b — (c ∥ k1))"), objective=goal,
+                               params=LIT_CAR, road=_literature_road())
+    # 1.548016 (the issue's value of the fixed three-element strut, to its 7 digits)
+    assert three.rms["body_acceleration"] == pytest.approx(1.548016, abs=5e-7)
+    J1 = res.rms["body_acceleration"]
+    assert J1 <= three.rms["body_acceleration"]
+    # the independent search's 1.5426725 is rounded to 8 digits: at most half a unit above
+    assert J1 <= 1.5426725 + 5e-8
+    assert res.start.startswith("atlas "), res.start
+    assert dict(res.outcomes)[res.start] == pytest.approx(res.objective, rel=1e-12)
+    # no start ends below the result, each atlas structure held is among the starts
+    assert min(f for _, f in res.outcomes) == pytest.approx(res.objective, rel=1e-12)
+    assert "atlas k ∥ (b — (c ∥ k1))" in dict(res.outcomes)
+    # a second route: the optimum realized as a network, evaluated by python-control
+    _check_realization(res, params=LIT_CAR, road=_literature_road())
+    assert isd.positive_real(res.admittance)
+
+
+@pytest.mark.slow
+def test_the_degree_three_bound_on_the_paper_car_is_not_above_the_class_point_found_apart():
+    # issue 42: the degree-3 bound was reported as 2.651212 on one CPU while a strut of the
+    # class inside its box reaches J = 2.6433596 (an independent multistart, confirmed by
+    # the exact PR test, the realization, Lyapunov, quadrature and h2_rms). The atlas's
+    # starts carry the search there on any CPU: with a global search of 30 generations and
+    # no Sobol starts at all, the descents from the structures of up to four elements reach it
+    res = optimize_positive_real(degree=3, seed=0, maxiter=30, starts=0)
+    assert res.feasible
+    # 2.6433596 is the issue's value rounded to 8 digits: at most half a unit above it
+    assert res.objective <= 2.6433596 + 5e-8
+    assert res.start.startswith("atlas "), res.start
+    # the best atlas structure of up to four elements is above it (the bound is not one of
+    # them): the 4-element atlas's best, 2.6692 (docs/performance.md's atlas section)
+    atlas_best = min(f for k, f in res.outcomes if k.startswith("atlas "))
+    assert atlas_best == res.objective
+    _check_realization(res)

@@ -467,6 +467,9 @@ def test_bound_json_is_the_api_result(run):
     res = optimize_positive_real(degree=1, b_max=0.0, starts=2)
     assert data["objective"] == res.objective and data["feasible"] is True
     assert data["realization"]["error"] <= 1e-10 and data["inertance_at_infinity"] == 0.0
+    # which start won and every start's J, as the API says (JSON floats round-trip exactly)
+    assert data["search"]["start"] == res.start
+    assert data["search"]["outcomes"] == dict(res.outcomes)
     r = run("bound", "--degree", "0")
     assert r.returncode == 2 and "--degree" in r.stderr
 

@@ -378,5 +378,7 @@ def atlas_report(out, max_elements=4, *, bound_degrees=(), bound_search=None, **
         same["params"] = {k: v for k, v in (same["params"] or {}).items() if k in DEFAULT_VEHICLE}
     from ..errors import check_mapping
     extra = check_mapping("bound_search", bound_search)
-    bounds = [optimize_positive_real(degree=d, **same, **extra) for d in degrees]
+    # each bound starts from the atlas's own optima: never above a structure it holds
+    bounds = [optimize_positive_real(degree=d, **{"atlas": result, **same, **extra})
+              for d in degrees]
     return result, write_atlas_report(result, out, bounds=bounds)

@@ -25,8 +25,12 @@ over the class is therefore a lower bound for every strut network k ∥ X whose 
 <= n within the bounds.
 
 :func:`optimize_positive_real` searches it globally (scipy's differential evolution,
-vectorized over its population on the exact polynomial H2 route) and certifies the
-optimum by a multi-start local search (SLSQP from a Sobol sample), reporting the gap.
+vectorized over its population on the exact polynomial H2 route), then descends (SLSQP) from
+the series layout, from every atlas structure the class holds (each structure's optimum
+mapped into the parametrization by :meth:`~isd_control.PositiveRealClass.parameters`) and
+from a Sobol sample. The result is the best found, never above any of those starts (the
+atlas's optima included); no finite set of starts proves it global, so its spread is
+reported, not a certificate.
 """
 
 from dataclasses import dataclass, field
@@ -38,8 +42,8 @@ import numpy as np
 from .. import _poly
 from .. import _rational as rq
 from .._progress import Progress
-from ..errors import (MAX_GENERATIONS, MAX_STARTS, ParameterError, ParameterTypeError, check_count,
-                      check_flag, check_mapping, check_number, check_positive, check_seed)
+from ..errors import (MAX_GENERATIONS, MAX_STARTS, ParameterError, ParameterTypeError, check_choice,
+                      check_count, check_flag, check_mapping, check_number, check_positive, check_seed)
 from ..models.comfort import check_weighting
 from ..models.layouts import as_car
 from ..models.quarter_car import DEFAULT_VEHICLE, OUTPUTS, PASSIVE_DAMPING, road_polynomials
@@ -494,13 +498,24 @@ class PositiveRealBound:
         The optimal parameter vector of the class.
     space : PositiveRealClass
     gap : float
-        Certificate: the global search's J minus the best multi-start local J (>= 0 up to
-        rounding when the global search found the basin).
+        The global search's J (with its polish) minus the best J of every other start
+        (the series layout, the atlas structures, the Sobol sample): negative where the
+        global search won. A spread of the starts, not a certificate: no number of local
+        starts proves a global optimum, and `objective` is the best found.
     starts : int
-        Local starts of the certificate.
+        Local starts from the Sobol sample.
     evaluations : int
     wall_time : float
         Seconds.
+    start : str
+        Which start the optimum descends from: ``"global search"``, ``"series layout"``,
+        ``"atlas <structure>"`` or ``"local start <i>"``.
+    outcomes : tuple of (str, float)
+        Every start's best J (the goal's penalized J where infeasible), best first: the
+        optimum is at most each of them, the atlas structures' optima included.
+    skipped : tuple of (str, str)
+        Atlas structures the class cannot hold (a larger degree, an inertance at infinity
+        above `b_max`), with why: the bound says nothing about them.
 
     Examples
     --------
@@ -525,6 +540,9 @@ class PositiveRealBound:
     starts: int = 0
     evaluations: int = 0
     wall_time: float = 0.0
+    start: str = ""
+    outcomes: tuple = ()
+    skipped: tuple = ()
 
 
 def _entry(den, nums, i):
@@ -587,6 +605,10 @@ class _Problem:
         """J where feasible, J plus a steep penalty per unit of violation otherwise (smooth
         enough for the search; equal to the goal's J on the feasible set)."""
         R = self.ratios(theta)
+        with np.errstate(invalid="ignore"):           # inf x a zero weight: masked below
+            return self._penalized(R)
+
+    def _penalized(self, R):
         J = self.goal.value(np.where(np.isfinite(R), R, 1e6))
         viol = self.goal.violation(np.where(np.isfinite(R), R, 1e6))
         base = np.where(self.goal.feasible(R), J, (R * self.goal.smooth_weights).sum(-1) + 1e3 * viol)
@@ -606,9 +628,65 @@ def _series_start(space, vehicle):
     return np.clip(theta, lo, hi)
 
 
+def _atlas_starts(space, atlas, max_elements, objective, vehicle, road, seed, weighting, bar):
+    """(label, θ) of every atlas structure in `space`, at its optimum: from the given entries
+    (an :class:`~isd_control.Atlas` or AtlasEntry iterable), or each structure of up to
+    `max_elements` elements optimized here as :func:`~isd_control.atlas` would (its seed,
+    bounds and goal); and the labels of those the class cannot hold, with why."""
+    from ..networks.structures import enumerate_networks
+    from .atlas import optimize_structure
+    held, skipped = [], []
+
+    def fits(structure, values, at_bounds=()):
+        try:
+            return space.parameters(structure.network, values), ""
+        except ParameterError as exc:
+            return None, str(exc).split(": ", 1)[-1]
+        except RuntimeError as exc:
+            # an element at a zero bound to rounding (c2 = 7.8e-13 beside k1 = 8.4e5 on the
+            # paper car) leaves a nearly cancelled pole-zero pair the construction cannot
+            # resolve: the element removed exactly, as the atlas's reduction reads it
+            zero = {a.name for a in at_bounds if a.bound == "0"} & set(values)
+            if zero:
+                return fits(structure, {k: (0.0 if k in zero else v) for k, v in values.items()})
+            return None, str(exc).split(": ", 1)[-1]
+    if atlas is None:
+        rng = np.random.default_rng(0)
+        structures = [s for m in range(1, max_elements + 1) for s in enumerate_networks(m)]
+        for i, s in enumerate(structures):
+            # generic values (an inertance at infinity within b_max), to skip a structure
+            # the class cannot hold before optimizing it
+            generic = {k: float(10 ** rng.uniform(1, 3)) * (
+                min(1.0, space.b_max / 1e4) if kind == "b" and space.b_max > 0 else 1.0)
+                       for k, kind in s.kinds.items()}
+            if fits(s, generic)[0] is None:
+                continue                              # a DC spring path, or too large
+            e = optimize_structure(s, objective=objective, params=vehicle, road=road, seed=seed,
+                                   weighting=weighting)
+            theta, why = fits(s, e.params, e.at_bounds)
+            (held.append((f"atlas {e.name}", theta)) if theta is not None
+             else skipped.append((e.name, why)))
+            bar.update(f"atlas start {i + 1}/{len(structures)}: {e.name}, J {e.objective:.6g}, "
+                       f"{bar.elapsed:.0f} s")
+        return held, skipped
+    entries = getattr(atlas, "entries", atlas)
+    if isinstance(entries, (str, bytes)) or not hasattr(entries, "__iter__"):
+        raise ParameterTypeError("atlas", atlas, "must be 'auto', None, an Atlas or "
+                                 "AtlasEntry values")
+    entries = list(entries)
+    for e in entries:
+        if not hasattr(e, "structure") or not hasattr(e, "params"):
+            raise ParameterTypeError("atlas", atlas, "must be 'auto', None, an Atlas or "
+                                     "AtlasEntry values")
+        theta, why = fits(e.structure, e.params, getattr(e, "at_bounds", ()))
+        held.append((f"atlas {e.name}", theta)) if theta is not None else skipped.append(
+            (e.name, why))
+    return held, skipped
+
+
 def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11", params=None,
                            road=None, b_max=None, seed=0, maxiter=150, popsize=20, starts=32,
-                           progress=False, weighting=None, limits=None):
+                           progress=False, weighting=None, limits=None, atlas="auto"):
     """The best strut of all positive-real admittances of a degree: a bound no network of
     that degree beats.
 
@@ -627,11 +705,12 @@ def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11
     b_max : float, optional
         Largest inertance at infinity [kg] (:class:`PositiveRealClass`).
     seed : int
-        Seed of the global search and of the certificate's Sobol sample.
+        Seed of the global search, of the Sobol sample and of the atlas structures.
     maxiter, popsize : int
         Differential evolution's generations and population (times the dimension).
     starts : int
-        Local starts of the certificate (SLSQP from the best point and a Sobol sample).
+        Local starts (SLSQP) from a Sobol sample of the search box, besides those from the
+        global search's best point, the series layout and the atlas.
     progress : bool
         A line on stderr per 50 generations.
     weighting : {None, "Wk", "Wd", "We"}
@@ -640,6 +719,12 @@ def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11
         or the eccentric inerter's flywheel; a positive-real strut has neither, so none
         applies (its working space is an output: constrain it through `objective`). Given
         non-empty, a named error.
+    atlas : "auto", Atlas, iterable of AtlasEntry or None
+        Structures whose optima are starts, so that the result is never above any of them:
+        ``"auto"`` optimizes every structure X of up to ``degree + 1`` elements that the
+        class holds as :func:`isd_control.atlas` would (the same goal, car, road, seed and
+        default bounds; seconds per structure), an :class:`isd_control.Atlas` gives its
+        entries (those the class holds: ``skipped`` says which not), None none.
 
     Returns
     -------
@@ -680,8 +765,12 @@ def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11
     goal = Goal.parse(objective, OUTPUTS)
     problem = _Problem(space, vehicle, road, goal, weighting)
     bounds = space.bounds
-
+    if isinstance(atlas, str):
+        check_choice("atlas", atlas, ("auto",))
     bar = Progress(progress, f"bound degree {degree}")
+    held, skipped = ([], []) if atlas is None else _atlas_starts(
+        space, None if isinstance(atlas, str) else atlas, degree + 1, objective, vehicle,
+        road, seed, weighting, bar)
 
     def report(xk, convergence=None):
         report.gen += 1
@@ -754,30 +843,41 @@ def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11
             x = np.clip(x + step, lo_b, hi_b)
         return x
 
+    # every start's descent; the best kept, with which start it came from
+    outcomes = {"global search": best_f}
+    best = {"x": best_x, "f": best_f, "start": "global search"}
+
+    def keep(label, x, f):
+        outcomes[label] = min(f, outcomes.get(label, math.inf))
+        if f < best["f"]:
+            best.update(x=x, f=f, start=label)
+
     polished, f_pol = local(best_x)
-    if f_pol < best_f:
-        best_x, best_f = polished, f_pol
+    keep("global search", polished, f_pol)
     # a start at the class's image of the series strut's X = b — c (the registered series
     # layout's defaults): the global search can stall in a local minimum above the plain
     # inerter-damper (it did on some CPUs at small budgets); a descent from it cannot
     x_series = _series_start(space, vehicle)
     if x_series is not None:
-        x, f = local(x_series)
-        if f < best_f:
-            best_x, best_f = x, f
-        f_pol = min(f_pol, f)
-    # the certificate: local searches from a Sobol sample of the box
+        keep("series layout", *local(x_series))
+    # every atlas structure the class holds, at its optimum: the start itself (it may lie
+    # outside the search box, inside the class) and the descent from it, so the result is
+    # never above any of them (the global search alone stalled above a three-element
+    # structure on the literature's car)
+    for label, theta in held:
+        keep(label, theta, float(problem.penalized(theta)[0]))
+        keep(label, *local(theta))
+    # local searches from a Sobol sample of the box
     lo, hi = np.array(bounds).T
     m = max(0, math.ceil(math.log2(max(starts, 1))))
     sample = scipy.stats.qmc.Sobol(len(bounds), seed=seed).random_base2(m)[:starts]
-    local_best = f_pol
     for i, u in enumerate(sample):
-        x, f = local(lo + u * (hi - lo))
-        local_best = min(local_best, f)
-        if f < best_f:
-            best_x, best_f = x, f
-        bar.update(f"local start {i + 1}/{len(sample)}, best J {best_f:.6g}, "
+        keep(f"local start {i + 1}", *local(lo + u * (hi - lo)))
+        bar.update(f"local start {i + 1}/{len(sample)}, best J {best['f']:.6g}, "
                    f"{bar.elapsed:.0f} s", final=i + 1 == len(sample))
+    best_x = best["x"]
+    local_best = min((f for k, f in outcomes.items() if k != "global search"), default=math.inf)
+    f_pol = outcomes["global search"]
     best_x = onto_constraints(best_x)
     R = problem.ratios(best_x)[0]
     rms = R * problem.passive
@@ -792,4 +892,6 @@ def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11
         inertance=float(space.b_max * best_x[-1]), theta=np.asarray(best_x), space=space,
         gap=float(f_pol - local_best) if math.isfinite(local_best) else math.nan,
         starts=len(sample), evaluations=problem.evaluations,
-        wall_time=time.perf_counter() - t0)
+        wall_time=time.perf_counter() - t0, start=best["start"],
+        outcomes=tuple(sorted(outcomes.items(), key=lambda kv: (kv[1], kv[0]))),
+        skipped=tuple(skipped))

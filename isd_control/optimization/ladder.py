@@ -223,18 +223,21 @@ def ladder(params=None, road=None, *, objective=None, degrees=(1, 2, 3), atlas_e
             rungs.append(_rung("layout", f"{layout} layout (its defaults)",
                                h2_rms(layout, params, road).as_dict(), passive, goal,
                                "h2_rms at the registered layout's defaults"))
+    structures = "auto"
     if "atlas" in kinds:
-        best = atlas(atlas_elements, objective=objective, params=params or None, road=road,
-                     seed=seed).entries[0]
+        structures = atlas(atlas_elements, objective=objective, params=params or None,
+                           road=road, seed=seed)
+        best = structures.entries[0]
         rungs.append(_rung("atlas", f"best structure of <= {atlas_elements} elements: "
                            f"{best.name}", best.rms, passive, goal,
                            "atlas: every structure optimized, h2_rms"))
     for d in degrees if "bound" in kinds else ():
         b = optimize_positive_real("passive", d, objective=objective if objective else "eq11",
-                                   params=params or None, road=road, seed=seed, **bound)
+                                   params=params or None, road=road, seed=seed,
+                                   **{"atlas": structures, **bound})
         rungs.append(_rung("bound", f"positive-real bound, degree {d}", b.rms, passive, goal,
-                           f"optimize_positive_real: best found from {b.starts} local starts "
-                           f"(spread {b.gap:.2g})"))
+                           f"optimize_positive_real: best found from the global search, "
+                           f"the atlas and {b.starts} local starts (from {b.start})"))
     active = {}
     if kinds & {"active", "semi-active"}:
         plans = [("active, full state", {})]
