@@ -140,10 +140,12 @@ def test_the_readmes_bound_meets_its_constraints_and_its_j_is_its_ratios_sum():
 
 @pytest.mark.slow
 def test_the_bounds_lie_below_the_atlas_structures_of_their_degree():
-    one = optimize_positive_real(degree=1, seed=0, maxiter=60, popsize=10, starts=2)
+    # the search alone (no atlas starts: those put it below them by construction), on a
+    # small budget, gets below the structures found by the atlas's route
+    one = optimize_positive_real(degree=1, seed=0, maxiter=60, popsize=10, starts=2, atlas=None)
     series = optimize_structure(_structure("k ∥ (b — c)"))
     assert one.feasible and one.objective <= series.objective
-    two = optimize_positive_real(degree=2, seed=0, maxiter=50, popsize=8, starts=2)
+    two = optimize_positive_real(degree=2, seed=0, maxiter=50, popsize=8, starts=2, atlas=None)
     # the best structure of up to five elements (docs/performance.md, the atlas section)
     best5 = optimize_structure(_structure("k ∥ (b — (c1 ∥ (c2 — k1)))"))
     assert two.feasible and two.objective <= best5.objective <= one.objective
@@ -196,15 +198,34 @@ LIT_CAR = {"ms": 250.0, "mu": 35.0, "k": 60e3, "kt": 150e3}
 
 
 def _literature_road():
-    # the one-sided ISO Gq of a two-sided κ is 2 κ / n0²: the road's noise gain
-    # π n0 √(2 Gq v) is then the literature's 2π √(κ V) (checked in the test below)
-    return isd.RoadModel(gq=2 * KAPPA / N0**2, v=LIT_V, n0=N0, cutoff=0.0)
+    return isd.RoadModel.white_velocity(KAPPA, v=LIT_V, n0=N0)
 
 
 def test_the_literature_road_is_white_velocity_of_gain_two_pi_root_kappa_v():
+    # the one-sided ISO Gq of a two-sided κ is 2 κ / n0²: the road's noise gain
+    # π n0 √(2 Gq v) is then the literature's 2π √(κ V), typed here from the papers
     road = _literature_road()
     assert road.pole == 0.0 and road.variance == float("inf")
+    assert road == isd.RoadModel(gq=2 * KAPPA / N0**2, v=LIT_V, n0=N0, cutoff=0.0)
     assert road.noise_gain == pytest.approx(2 * np.pi * np.sqrt(KAPPA * LIT_V), rel=1e-15)
+    # a second route: the literature's J1 = 2π √(κ V) ‖H‖₂, H = z̈s / żr of the passive
+    # car (written here by hand), ‖H‖₂² = (1/π) ∫_0^∞ |H(jω)|² dω by quadrature
+    import scipy.integrate
+    ms, mu, k, kt, c = 250.0, 35.0, 60e3, 150e3, 1000.0
+
+    def H(w):                          # z̈s / żr = s zs/zr; the two-mass car by hand
+        s = 1j * w
+        num = kt * (c * s + k)
+        den = (ms * s**2 + c * s + k) * (mu * s**2 + c * s + k + kt) - (c * s + k) ** 2
+        return s * num / den
+    norm2 = scipy.integrate.quad(lambda w: abs(H(w)) ** 2, 0, np.inf, limit=400, epsabs=0,
+                                 epsrel=1e-11)[0] / np.pi
+    J1 = 2 * np.pi * np.sqrt(KAPPA * LIT_V) * np.sqrt(norm2)
+    got = isd.h2_rms("passive", {**LIT_CAR, "c": c}, road).body_acceleration
+    # quadrature to 1e-11 relative against the exact H2 route
+    assert got == pytest.approx(J1, rel=1e-9)
+    with pytest.raises(isd.ParameterError, match="kappa"):
+        isd.RoadModel.white_velocity(-1.0)
 
 
 @pytest.mark.slow

@@ -116,6 +116,29 @@ class RoadModel:
                                  f"must be one of {', '.join(ISO8608_CLASSES)}")
         return cls(gq=ISO8608_CLASSES[key], v=v, **kwargs)
 
+    @classmethod
+    def white_velocity(cls, kappa, v=25.0, n0=0.1):
+        """The literature's white-noise road velocity: two-sided roughness `kappa`
+        [m³/cycle] at speed `v` [m/s] (Smith & Wang 2004: κ = 5e-7, V = 25 m/s).
+
+        The literature's indices are 2π √(κ V) ‖T‖₂ for T the transfer function from the
+        road velocity: unit-intensity noise through the gain 2π √(κ V). That is this
+        class's road with no low-cut pole (``cutoff=0``) and the one-sided ISO roughness
+        Gq(n0) = 2 κ / n0², since π n0 √(2 Gq v) = 2π √(κ v). (Reading κ as Gq n0²
+        instead makes every RMS value √2 too small.)
+
+        Examples
+        --------
+        >>> road = RoadModel.white_velocity(5e-7)
+        >>> road.pole, round(road.gq, 12), bool(abs(road.noise_gain / (2 * math.pi * math.sqrt(5e-7 * 25)) - 1) < 1e-15)
+        (0.0, 0.0001, True)
+        """
+        kappa = check_positive("kappa", kappa, "m^3/cycle")
+        n0 = check_positive("n0", n0, "cycle/m")
+        if np.ndim(kappa) != 0 or np.ndim(n0) != 0:
+            raise ParameterTypeError("kappa", kappa, "must be a single number")
+        return cls(gq=2.0 * float(kappa) / float(n0) ** 2, v=v, n0=n0, cutoff=0.0)
+
     @functools.cached_property
     def pole(self):
         """float: filter pole a = cutoff · v [rad/s]."""

@@ -64,6 +64,11 @@ MAX_DEGREE = 4
 #: The largest inertance at infinity a search may allow [kg] (a hundred times the atlas's).
 B_MAX_LIMIT = 1e6
 
+#: Two atlas starts whose strut admittances' coefficients (normalized) agree to this are one
+#: start: the descent runs from the first only (the atlas's optima agree to about 1e-10 in
+#: J where structures coincide; their admittances to 1e-5 in flat directions).
+_SAME_START = 1e-4
+
 #: The search box of the log-diagonal of R's factor. Below it the diagonal continues as the
 #: tangent line of exp, zero one unit below the box, so that a singular dissipation R (a
 #: network whose Re Z(jω) vanishes where no storage can dissipate, or a lossless part) is a
@@ -864,9 +869,19 @@ def optimize_positive_real(layout_or_car="passive", degree=1, *, objective="eq11
     # outside the search box, inside the class) and the descent from it, so the result is
     # never above any of them (the global search alone stalled above a three-element
     # structure on the literature's car)
+    # structures whose optima are one admittance (a reduction, an equivalent network: the
+    # atlas groups them) descend once, from the first; each is a start all the same (its
+    # own J among the outcomes)
+    seen = []
     for label, theta in held:
         keep(label, theta, float(problem.penalized(theta)[0]))
-        keep(label, *local(theta))
+        num, den = space.polynomials(theta)
+        z = np.concatenate([num, den])
+        z = z / np.linalg.norm(z)
+        twin = next((lab for lab, other in seen if np.max(np.abs(other - z)) < _SAME_START), None)
+        if twin is None:
+            seen.append((label, z))
+            keep(label, *local(theta))
     # local searches from a Sobol sample of the box
     lo, hi = np.array(bounds).T
     m = max(0, math.ceil(math.log2(max(starts, 1))))
