@@ -157,6 +157,16 @@ TABLE = {
     "simplest_realization": (lambda **kw: isd.simplest_realization(**{
         "Y": "1000 + 22000/s", "max_elements": 2, "starts": 1, **kw}),
         ["Y", "values", "max_elements", "max_inerters", "seed", "starts", "rtol"], True),
+    "Scenario": (lambda **kw: isd.Scenario(**{"name": "a", **kw}),
+                 ["name", "params", "road", "weight"], False),
+    "envelope_objective": (lambda **kw: isd.envelope_objective(**{
+        "layout": "series", "envelope": [isd.Scenario("a")], **kw})([0.046, 1317.0, 0.015]),
+        ["layout", "envelope", "kind", "variables", "objective", "weighting"], False),
+    "optimize_envelope": (lambda **kw: isd.optimize_envelope(**{
+        "layout": "series", "envelope": [isd.Scenario("a")], "maxiter": 1, "popsize": 5,
+        "own": False, **kw}),
+        ["layout", "envelope", "kind", "variables", "objective", "weighting", "own", "seed",
+         "maxiter", "popsize"], False),
     "optimize_positive_real": (lambda **kw: isd.optimize_positive_real(**{
         "degree": 1, "maxiter": 2, "popsize": 5, "starts": 0, "atlas": None, **kw}),
         ["layout_or_car", "degree", "objective", "params", "road", "b_max", "seed", "maxiter",

@@ -205,7 +205,8 @@ def test_reproduce_end_to_end_quick_deterministic_and_verified(tmp_path):
     paper.reproduce(a, quick=True)
     files = sorted(os.listdir(a))
     for t in ("table4_rms", "tables2_3_optimum", "table5_peaks", "monte_carlo_check",
-              "section5_findings", "comfort_iso2631", "device_loads", "vehicles", "erosion"):
+              "section5_findings", "comfort_iso2631", "device_loads", "vehicles", "erosion",
+              "envelope_regret"):
         assert f"{t}.csv" in files and f"{t}.json" in files
     for num in range(4, 17):
         assert any(f.startswith(f"figure_{num:02d}") and f.endswith(".png") for f in files), num
@@ -217,7 +218,8 @@ def test_reproduce_end_to_end_quick_deterministic_and_verified(tmp_path):
                    "Loads on the strut and on the device",
                    "The paper's designs on the half and full car",
                    "A real device: the erosion of the series benefit", "erosion.png",
-                   "the ladder, passive to active with preview"):
+                   "the ladder, passive to active with preview",
+                   "One strut for the envelope"):
         assert needle in report
     rows = json.loads((a / "table4_rms.json").read_text())
     assert all(abs(r["diff_percent"]) < 3 for r in rows)
@@ -447,3 +449,27 @@ def test_the_full_reports_every_table_is_written_and_verified(tmp_path, quick_st
     assert [r["kind"] for r in rows] == ["passive", "semi-active", "active"]
     assert rows[0]["force_rms [N]"] == "" and float(rows[2]["force_rms [N]"]) > 0
     assert "p_two_sided" in report and "share one road" in report
+
+
+def test_the_envelope_section_is_its_regret_table_recomputed(tmp_path, quick_study):
+    # the report's envelope rows against h2_rms alone: each design's J in each scenario is
+    # eq. (11) on the ratios to that scenario's passive car (c = 1000 N s/m), and the
+    # worst-case design is no worse in its worst case than any scenario's own optimum
+    from isd_control.optimization.envelope import regret_table
+    res = quick_study.envelope
+    assert set(res.envelope.names) == {f"{n}, {v:g} m/s" for n in paper.report.ENVELOPE_LOADS
+                                       for v in paper.report.ENVELOPE_SPEEDS}
+    rows = regret_table(res)
+    for s_ in res.envelope.scenarios:
+        r = (isd.h2_rms("series", {**s_.params, **res.x}, s_.road).as_array()
+             / isd.h2_rms("passive", {**s_.params, "c": 1000.0}, s_.road).as_array())
+        J = r.sum() + (100.0 if np.any(r > 1 + 1e-9) else 0.0)
+        assert rows[0][s_.name] == pytest.approx(J, rel=1e-12)
+    # Nelder-Mead ends within ~1e-9 of the min-max J
+    assert all(rows[0]["worst"] <= r["worst"] + 1e-8 for r in rows[1:])
+    out = tmp_path / "report"
+    paper.write_report(quick_study, out)
+    written = json.loads((out / "envelope_regret.json").read_text())
+    assert [w["design"] for w in written] == [r["design"] for r in rows]
+    assert written[0]["worst"] == rows[0]["worst"]
+    assert "One strut for the envelope" in (out / "report.md").read_text()

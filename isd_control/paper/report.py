@@ -37,7 +37,7 @@ from .tables import (design_inertance, design_objective, design_vector, paper_ob
 
 __all__ = ["PaperStudy", "compute_study", "write_report", "reproduce", "check_report_folder",
            "MANIFEST", "comfort_rows", "load_rows", "vehicle_rows", "COMFORT_EXPOSURE",
-           "atlas_erosion"]
+           "atlas_erosion", "paper_envelope", "ENVELOPE_LOADS", "ENVELOPE_SPEEDS"]
 
 _LAYOUTS = ("series", "parallel")
 
@@ -88,6 +88,9 @@ class PaperStudy:
     ladder : Ladder or None
         Beyond the paper: every kind of suspension of the paper's car and road on the
         eq. (11) scale (:func:`isd_control.ladder`; left out of a quick run).
+    envelope : EnvelopeDesign or None
+        Beyond the paper: the series layout's worst-case design over three load cases and
+        two speeds, beside each scenario's own optimum (:func:`isd_control.optimize_envelope`).
     timings : dict
         Seconds spent in each section of :func:`compute_study` (not part of the report:
         its content is deterministic, its time is not).
@@ -116,6 +119,7 @@ class PaperStudy:
     erosion: object = None
     erosion_atlas: object = None
     ladder: object = None
+    envelope: object = None
     timings: dict = dataclasses.field(default_factory=dict, compare=False)
 
 
@@ -214,9 +218,43 @@ def compute_study(*, quick=False, seed=0, progress=False, workers=None):
         from ..optimization.ladder import ladder
         with bar.section("beyond the paper: the ladder, passive to active with preview"):
             rungs = ladder(seed=seed)
+    with bar.section("beyond the paper: one strut for the envelope"):
+        envelope = paper_envelope(seed=seed)
     return PaperStudy(settings, table4, float(eq10), results, opt_rows, table5, mc_rows, findings,
                       sweeps, sim, fronts, comfort, loads, vehicles, erosion, erosion_atlas,
-                      rungs, dict(bar.timings))
+                      rungs, envelope, dict(bar.timings))
+
+
+#: The envelope of the report: Table 1's car empty (280 kg), at its design load (320 kg)
+#: and loaded (420 kg), at a town and a motorway speed on the class C road.
+ENVELOPE_LOADS = {"empty": 280.0, "design": 320.0, "loaded": 420.0}
+ENVELOPE_SPEEDS = (15.0, 30.0)
+
+
+def paper_envelope(seed=0):
+    """The series layout's worst-case (min-max) design over :data:`ENVELOPE_LOADS` x
+    :data:`ENVELOPE_SPEEDS`, its inertance b and damping c varied (only b enters the
+    dynamics), beside each scenario's own optimum.
+
+    Parameters
+    ----------
+    seed : int
+        Of the differential evolution.
+
+    Returns
+    -------
+    EnvelopeDesign
+
+    Examples
+    --------
+    >>> res = paper_envelope()
+    >>> len(res.per_scenario), all(res.feasible.values())
+    (6, True)
+    """
+    from ..optimization.envelope import Envelope, optimize_envelope
+    env = Envelope.grid(loads=ENVELOPE_LOADS, speeds=ENVELOPE_SPEEDS)
+    return optimize_envelope("series", env, kind="worst", seed=seed,
+                             variables={"b": (50.0, 5000.0), "c": (0.0, 4000.0)})
 
 
 def _optimization_rows(layout, res, seed):
@@ -506,7 +544,8 @@ def _render(study, F, version):
           f"{Z_NOTE[0].upper()}{Z_NOTE[1:]}.", "",
           "## Section 5 statements", "",
           md_table(study.findings, ["statement", "agrees", "detail"]),
-          ] + _comfort_section(study, figs) + _ladder_section(study, F) + ["## Figures", ""]
+          ] + _comfort_section(study, figs) + _ladder_section(study, F) + _envelope_section(
+              study, F) + ["## Figures", ""]
     captions = {4: "body acceleration, time domain", 5: "suspension working space, time domain",
                 6: "dynamic tire load, time domain", 7: "body acceleration gain",
                 8: "working space gain", 9: "tire load gain", 10: "inertance b(e, p)",
@@ -581,6 +620,30 @@ def _ladder_section(study, F):
             ladder_table(lad, routes=False), "",
             "Routes:", ""] + [f"* {r['name']}: {r['route']}" for r in ladder_rows(lad)] + [
             "", f"![The ladder]({fig})", ""]
+
+
+def _envelope_section(study, F):
+    from ..optimization.envelope import regret_table
+    res = study.envelope
+    if res is None:
+        return []
+    rows = regret_table(res)
+    F.table("envelope_regret", rows)
+    names = list(res.envelope.names)
+    broken = sum(r["worst"] >= PUNISHMENT for r in rows[1:])
+    where = max(res.regret, key=res.regret.get)
+    return ["## One strut for the envelope (beyond the paper)", "",
+            "The series layout (its inertance b and damping c) for Table 1's car empty, at its "
+            "design load and loaded, at two speeds on the class C road; in each scenario J is "
+            "eq. (11) against that scenario's own passive car. Each row is a design, its J in "
+            f"every scenario: {broken} of the {len(names)} scenarios' own optima are worse "
+            "than passive somewhere else (J above 100: each sits on the edge of its own "
+            "constraints, and the edge moves with the load and the speed). The worst-case "
+            f"design (b = {res.x['b']:.1f} kg, c = {res.x['c']:.0f} N s/m) is feasible in "
+            f"every scenario; its largest regret, {res.regret[where]:.3f} in J, is in "
+            f"'{where}'.", "",
+            md_table(rows, ["design"] + names + ["worst", "max_regret"],
+                     {n: ".4f" for n in names + ["worst", "max_regret"]}), ""]
 
 
 def _erosion_section(study, figs):
