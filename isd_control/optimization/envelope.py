@@ -26,10 +26,11 @@ import os
 
 import numpy as np
 
-from ..errors import (ParameterError, ParameterTypeError, check_choice, check_count,
-                      check_mapping, check_nonnegative, check_seed)
+from ..errors import (MAX_GENERATIONS, ParameterError, ParameterTypeError, check_choice,
+                      check_count, check_mapping, check_nonnegative, check_seed)
 from ..models.quarter_car import DEFAULT_VEHICLE
 from ..models.road import RoadModel
+from .ga import MAX_POPULATION
 from .objective import UnifiedObjective
 
 __all__ = ["Scenario", "Envelope", "EnvelopeDesign", "envelope_objective", "optimize_envelope",
@@ -413,8 +414,8 @@ def optimize_envelope(layout, envelope, *, kind="worst", variables=None, objecti
     """
     envelope = _as_envelope(envelope)
     seed = check_seed("seed", seed, generator=False)
-    maxiter = check_count("maxiter", maxiter, 1, 10_000)
-    popsize = check_count("popsize", popsize, 5, 200)
+    maxiter = check_count("maxiter", maxiter, 1, MAX_GENERATIONS)
+    popsize = check_count("popsize", popsize, 5, MAX_POPULATION // 5)
     if not isinstance(own, bool):
         raise ParameterTypeError("own", own, "must be True or False")
     f = envelope_objective(layout, envelope, kind=kind, variables=variables,

@@ -159,7 +159,8 @@ def ladder(params=None, road=None, *, objective=None, degrees=(1, 2, 3), atlas_e
         The preview rung's look-ahead [s].
     semi_active, bound : mapping, optional
         Keywords of :func:`isd_control.semi_active_suspension` and
-        :func:`isd_control.optimize_positive_real`.
+        :func:`isd_control.optimize_positive_real` (whose atlas starts are the ladder's
+        atlas, when it has that rung: the bound is then never above it).
     seed : int
     quick : bool
         A smoke run: the bound of degree 1 only from 2 starts, the atlas of two elements,

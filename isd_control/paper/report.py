@@ -29,7 +29,7 @@ from ..optimization.ga import optimize
 from ..optimization.objective import UnifiedObjective
 from ..optimization.pareto import pareto_front
 from ..paper_data import (PAPER_BOUNDS, PAPER_DESIGNS, PAPER_INERTANCE, PAPER_TABLE4,
-                          PASSIVE_DAMPING, PUNISHMENT)
+                          PASSIVE_DAMPING, PUNISHMENT, TABLE1)
 from .figures import gain_figure, paper_time_figures, paper_time_simulation, section5_figure
 from .findings import section5_findings, section5_study
 from .tables import (design_inertance, design_objective, design_vector, paper_objective,
@@ -225,9 +225,11 @@ def compute_study(*, quick=False, seed=0, progress=False, workers=None):
                       rungs, envelope, dict(bar.timings))
 
 
-#: The envelope of the report: Table 1's car empty (280 kg), at its design load (320 kg)
-#: and loaded (420 kg), at a town and a motorway speed on the class C road.
-ENVELOPE_LOADS = {"empty": 280.0, "design": 320.0, "loaded": 420.0}
+#: The envelope of the report: Table 1's car with its driver alone (40 kg less), at its
+#: design load (Table 1's sprung mass) and loaded (100 kg more), at a town and a motorway
+#: speed on the class C road.
+ENVELOPE_LOADS = {"empty": TABLE1["ms"] - 40.0, "design": TABLE1["ms"],
+                  "loaded": TABLE1["ms"] + 100.0}
 ENVELOPE_SPEEDS = (15.0, 30.0)
 
 
