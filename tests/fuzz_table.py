@@ -167,6 +167,9 @@ TABLE = {
         "own": False, **kw}),
         ["layout", "envelope", "kind", "variables", "objective", "weighting", "own", "seed",
          "maxiter", "popsize"], False),
+    "stiffness_study": (lambda **kw: isd.stiffness_study(**{
+        "stiffnesses": [6e4], "structures": (), "indices": ("J1",), **kw}),
+        ["stiffnesses", "scenario", "structures", "indices", "bounds", "seed", "progress"], True),
     "optimize_positive_real": (lambda **kw: isd.optimize_positive_real(**{
         "degree": 1, "maxiter": 2, "popsize": 5, "starts": 0, "atlas": None, **kw}),
         ["layout_or_car", "degree", "objective", "params", "road", "b_max", "seed", "maxiter",

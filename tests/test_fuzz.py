@@ -184,7 +184,7 @@ def test_the_keyword_table_covers_the_public_api():
         "road_response", "time_response_plot", "pareto_plot", "atlas_plot", "atlas_summary",
         "load_spectrum_plot", "weighting_coefficients", "StrutLoads", "Variable", "Peak",
         "PeakPair", "PositiveRealClass", "ladder_table", "ladder_plot", "regret_table",
-        "Envelope",
+        "Envelope", "stiffness_plot",
         # a long run at every valid value: its keywords' mistakes are tests/test_ladder.py's
         "ladder",
         # the explorer's widgets: built by explore (in the table)

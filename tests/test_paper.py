@@ -428,8 +428,10 @@ def test_the_full_reports_every_table_is_written_and_verified(tmp_path, quick_st
                       rung("active", "active", a.rms, force_rms=a.force_rms[0],
                            mean_power=a.mean_power[0], rms_power=a.rms_power[0])),
                      "eq. (11)", {}, isd.RoadModel())
+    # the literature's stiffness section, on one stiffness and one structure
+    literature = isd.stiffness_study([60e3], structures=("k ∥ (b — c)",), indices=("J1",))
     study = dataclasses.replace(quick_study, erosion=series, erosion_atlas=atlas_strut,
-                                ladder=lad)
+                                ladder=lad, literature=literature)
     path = paper.write_report(study, tmp_path / "full")
     check = verify_report(os.path.dirname(path))
     assert check.ok, check.problems
@@ -449,6 +451,10 @@ def test_the_full_reports_every_table_is_written_and_verified(tmp_path, quick_st
     assert [r["kind"] for r in rows] == ["passive", "semi-active", "active"]
     assert rows[0]["force_rms [N]"] == "" and float(rows[2]["force_rms [N]"]) > 0
     assert "p_two_sided" in report and "share one road" in report
+    assert "literature_stiffness.png" in report
+    rows = json.loads((tmp_path / "full" / "literature_stiffness.json").read_text())
+    assert [r["structure"] for r in rows] == ["k ∥ c", "k ∥ (b — c)"]
+    assert rows[1]["value"] == literature.rows[1]["value"]
 
 
 def test_the_envelope_section_is_its_regret_table_recomputed(tmp_path, quick_study):

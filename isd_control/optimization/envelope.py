@@ -223,7 +223,10 @@ class Envelope:
             road = { road_class = "C", v = 30.0 }
             weight = 1.0
         """
-        path = os.fspath(path)
+        try:
+            path = os.fspath(path)
+        except TypeError:
+            raise ParameterTypeError("path", path, "must be a path (str or os.PathLike)") from None
         ext = os.path.splitext(path)[1].lower()
         if ext not in (".toml", ".json"):
             raise ParameterError("path", path, "must end in .toml or .json")

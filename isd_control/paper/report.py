@@ -91,6 +91,10 @@ class PaperStudy:
     envelope : EnvelopeDesign or None
         Beyond the paper: the series layout's worst-case design over three load cases and
         two speeds, beside each scenario's own optimum (:func:`isd_control.optimize_envelope`).
+    literature : StiffnessStudy or None
+        Beyond the paper: the literature's quarter car, J1 and J3 optima of the conventional
+        strut and the inerter structures against the static stiffness
+        (:func:`isd_control.stiffness_study`; left out of a quick run).
     timings : dict
         Seconds spent in each section of :func:`compute_study` (not part of the report:
         its content is deterministic, its time is not).
@@ -120,6 +124,7 @@ class PaperStudy:
     erosion_atlas: object = None
     ladder: object = None
     envelope: object = None
+    literature: object = None
     timings: dict = dataclasses.field(default_factory=dict, compare=False)
 
 
@@ -220,9 +225,18 @@ def compute_study(*, quick=False, seed=0, progress=False, workers=None):
             rungs = ladder(seed=seed)
     with bar.section("beyond the paper: one strut for the envelope"):
         envelope = paper_envelope(seed=seed)
+    literature = None
+    if not quick:
+        from ..app.stiffness import stiffness_study
+        with bar.section("beyond the paper: the literature's car against the static stiffness"):
+            literature = stiffness_study(LITERATURE_STIFFNESSES, seed=seed)
     return PaperStudy(settings, table4, float(eq10), results, opt_rows, table5, mc_rows, findings,
                       sweeps, sim, fronts, comfort, loads, vehicles, erosion, erosion_atlas,
-                      rungs, envelope, dict(bar.timings))
+                      rungs, envelope, literature, dict(bar.timings))
+
+
+#: The static stiffnesses of the literature's figures [N/m].
+LITERATURE_STIFFNESSES = (10e3, 20e3, 40e3, 60e3, 80e3, 100e3, 120e3)
 
 
 #: The envelope of the report: Table 1's car with its driver alone (40 kg less), at its
@@ -547,7 +561,7 @@ def _render(study, F, version):
           "## Section 5 statements", "",
           md_table(study.findings, ["statement", "agrees", "detail"]),
           ] + _comfort_section(study, figs) + _ladder_section(study, F) + _envelope_section(
-              study, F) + ["## Figures", ""]
+              study, F) + _literature_section(study, F) + ["## Figures", ""]
     captions = {4: "body acceleration, time domain", 5: "suspension working space, time domain",
                 6: "dynamic tire load, time domain", 7: "body acceleration gain",
                 8: "working space gain", 9: "tire load gain", 10: "inertance b(e, p)",
@@ -646,6 +660,37 @@ def _envelope_section(study, F):
             f"'{where}'.", "",
             md_table(rows, ["design"] + names + ["worst", "max_regret"],
                      {n: ".4f" for n in names + ["worst", "max_regret"]}), ""]
+
+
+def _literature_section(study, F):
+    from ..app.stiffness import CONVENTIONAL, stiffness_plot
+    st = study.literature
+    head = ["## The literature's quarter car against the static stiffness (beyond the paper)", ""]
+    if st is None:
+        return head + ["Left out of a quick run (84 optimizations): "
+                       "`isd.stiffness_study(...)` computes it.", ""]
+    rows = [{**{k: v for k, v in r.items() if k != "params"},
+             "params": "; ".join(f"{k} = {v:.6g}" for k, v in r["params"].items())}
+            for r in st.rows]
+    F.table("literature_stiffness", rows, {"k": "N/m"})
+    fig = F.figure("literature_stiffness", stiffness_plot(st)[0])
+    sc = st.scenario
+    wide = [{"k [kN/m]": f"{k / 1e3:g}", **{
+        f"{i} {n}": next(r["improvement_percent"] for r in st.rows if r["k"] == k
+                         and r["index"] == i and r["structure"] == n)
+        for i in st.indices for n in st.structures if n != CONVENTIONAL}} for k in st.stiffnesses]
+    cols = list(wide[0])
+    return head + [
+        f"The quarter car of Smith & Wang (2004) and Scheibe & Smith (2009), read from the "
+        f"scenario file the package ships ({sc.params['ms']:g} / {sc.params['mu']:g} kg, a "
+        f"{sc.params['kt'] / 1e3:g} kN/m tire, white road velocity at {sc.road.v:g} m/s). For "
+        "each static stiffness, each structure is optimized for J1 (the RMS body "
+        "acceleration) and for J3 (the RMS dynamic tire load) alone, over wide element "
+        "ranges; the improvement over the best conventional strut k ∥ c at the same "
+        "stiffness [%] (the literature's measure; a structure that holds k ∥ c only at a "
+        "limit outside the ranges can be slightly below 0, its `at_bounds` says so):", "",
+        md_table(wide, cols, {c: ".2f" for c in cols[1:]}), "",
+        f"![Improvement against the static stiffness]({fig})", ""]
 
 
 def _erosion_section(study, figs):
