@@ -87,6 +87,8 @@ def test_the_installed_wheel_runs_outside_the_source_tree(dist, tmp_path):
              "assert pathlib.Path(isd.__file__).is_relative_to(pathlib.Path(sys.prefix)), "
              "isd.__file__\n"
              "r = isd.h2_rms('series', {'e': 0.046, 'c': 1317, 'p': 0.015})\n"
+             "from isd_control.app.stiffness import LITERATURE_CAR_FILE\n"
+             "assert isd.Envelope.from_file(LITERATURE_CAR_FILE).scenarios[0].road.cutoff == 0\n"
              "print(isd.__version__, round(r.body_acceleration, 4))\n")
     run = subprocess.run([str(py), "-c", smoke], cwd=tmp_path, capture_output=True, text=True,
                          timeout=300)
