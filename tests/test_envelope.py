@@ -135,6 +135,18 @@ road = { kappa = 5e-7, v = 25.0 }
     assert J == pytest.approx(per @ np.array([0.25, 0.5, 0.25]), rel=1e-15)
 
 
+def test_a_scenario_of_weight_zero_counts_in_the_worst_case_only():
+    # an unbounded J (c = 0: the passive car's body mode undamped) in a scenario of weight 0
+    # leaves the mean finite (inf x 0 would be NaN) and makes the worst case inf
+    env = [Scenario("a"), Scenario("b", {"ms": 400.0}, weight=0.0)]
+    mean = envelope_objective("passive", env, kind="mean", variables={"c": (0.0, 4000.0)})
+    J, per = mean([1000.0])
+    assert J == per[0] and np.isfinite(J)
+    worst = envelope_objective("passive", env, variables={"c": (0.0, 4000.0)})
+    assert worst([0.0])[0] == np.inf
+    assert not np.isnan(mean([0.0])[0])
+
+
 @pytest.mark.parametrize("make, match", [
     (lambda: Scenario("x", {"zz": 1.0}), "x.params.zz"),
     (lambda: Scenario("x", {"ms": -1.0}), "x.params.ms"),

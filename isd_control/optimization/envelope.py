@@ -298,12 +298,12 @@ def envelope_objective(layout, envelope, *, kind="worst", variables=None, object
     objs = envelope.objectives(layout, variables=variables, objective=objective,
                                weighting=weighting)
     w = envelope.weights
+    counted = w > 0              # a scenario of weight 0 is in the worst case, not the mean
 
     def f(X):
         per = np.stack([np.asarray(o(np.asarray(X, dtype=float)), dtype=float) for o in objs],
                        axis=-1)
-        total = per.max(axis=-1) if kind == "worst" else (
-            np.where(np.isfinite(per), per, np.inf) @ w)
+        total = per.max(axis=-1) if kind == "worst" else per[..., counted] @ w[counted]
         return total, per
     f.space, f.objectives, f.kind, f.envelope = objs[0].space, objs, kind, envelope
     return f
