@@ -54,7 +54,7 @@ def _structure(name):
 
 @dataclass(frozen=True)
 class StiffnessStudy:
-    """The result of :func:`stiffness_study`.
+    """The result of :func:`isd_control.stiffness_study`.
 
     Attributes
     ----------
@@ -111,17 +111,17 @@ def stiffness_study(stiffnesses, *, scenario=None, structures=LITERATURE_STRUCTU
         Static stiffnesses k [N/m].
     scenario : Scenario, path or None
         The car and road; a path names a TOML/JSON scenario file of one scenario. Default
-        the literature's quarter car, read from :data:`LITERATURE_CAR_FILE`: 250 / 35 kg,
+        the literature's quarter car, read from ``LITERATURE_CAR_FILE``: 250 / 35 kg,
         a 150 kN/m tire, white road velocity of two-sided roughness κ = 5e-7 m³/cycle at
         25 m/s.
     structures : sequence of str
-        Structure names (the atlas's); :data:`CONVENTIONAL` is always computed (the
+        Structure names (the atlas's); ``CONVENTIONAL`` is always computed (the
         reference).
     indices : sequence of str
-        Keys of :data:`LITERATURE_INDICES` (``"J1"``, ``"J3"``, ``"J5"``).
+        Keys of ``LITERATURE_INDICES`` (``"J1"``, ``"J3"``, ``"J5"``).
     bounds : mapping, optional
         Element ranges by kind (``b`` [kg], ``c`` [N s/m], ``k`` [N/m]); default
-        :data:`WIDE_BOUNDS`.
+        ``WIDE_BOUNDS``.
     seed : int
         Seed of every structure's search.
     progress : bool

@@ -311,7 +311,7 @@ def envelope_objective(layout, envelope, *, kind="worst", variables=None, object
 
 @dataclass(frozen=True)
 class EnvelopeDesign:
-    """The result of :func:`optimize_envelope`.
+    """The result of :func:`isd_control.optimize_envelope`.
 
     Attributes
     ----------
@@ -395,7 +395,7 @@ def optimize_envelope(layout, envelope, *, kind="worst", variables=None, objecti
     kind : {"worst", "mean"}
         Min-max over the scenarios, or the weighted mean.
     variables, objective, weighting
-        As for :func:`envelope_objective`.
+        As for :func:`isd_control.envelope_objective`.
     own : bool
         Also optimize each scenario alone (the regret's reference).
     seed : int
