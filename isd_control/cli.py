@@ -505,6 +505,53 @@ def _cmd_ladder(args):
         print(f"  {r.name}: {r.route}")
 
 
+def _parse_ranges(items, option):
+    """NAME=LO:HI pairs as {name: (lo, hi)}."""
+    out = {}
+    for item in items or []:
+        name, sep, spec = item.partition("=")
+        lo, colon, hi = spec.partition(":")
+        try:
+            if not (sep and colon):
+                raise ValueError
+            out[name.strip()] = (float(lo), float(hi))
+        except ValueError:
+            raise ParameterError(option, item, "takes NAME=LOW:HIGH, e.g. b=50:5000") from None
+    return out
+
+
+def _cmd_envelope(args):
+    from .optimization.envelope import Envelope, optimize_envelope, regret_table
+    if args.file is not None:
+        if args.loads or args.speeds:
+            raise ParameterError("--loads", args.loads, "is for an envelope built on the command "
+                                 "line; with a FILE, the file holds the scenarios")
+        env = Envelope.from_file(args.file)
+    else:
+        loads = _parse_set(args.loads) if args.loads else None
+        env = Envelope.grid(loads=loads, speeds=tuple(args.speeds or (20.0,)),
+                            road_classes=tuple(args.road_class or ("C",)))
+    res = optimize_envelope(args.layout, env, kind=args.kind,
+                            variables=_parse_ranges(args.vary, "--vary") or None,
+                            objective=args.objective, seed=args.seed)
+    rows = regret_table(res)
+    if args.json:
+        print(to_json({"layout": res.layout, "kind": res.kind, "design": res.x,
+                       "objective": res.objective, "per_scenario": res.per_scenario,
+                       "feasible": res.feasible, "regret": res.regret, "table": rows}))
+        return
+    print(f"{res.layout}: the {res.kind}-case design over {len(env.scenarios)} scenarios, each "
+          f"against its own passive car: J = {res.objective:.6g}")
+    print("  design: " + ", ".join(f"{k} = {v:.6g}" for k, v in res.x.items()))
+    for n in env.names:
+        state = "" if res.feasible[n] else "  (worse than passive)"
+        print(f"  {n:30s} J = {res.per_scenario[n]:9.5f}   own optimum "
+              f"{res.own[n][1]:9.5f}   regret {res.regret[n]:8.5f}{state}")
+    worse = sum(r["worst"] >= 100.0 for r in rows[1:])
+    print(f"  {worse} of the {len(env.scenarios)} scenarios' own optima are worse than passive "
+          "in another scenario")
+
+
 def _vehicle_and_road(args):
     """--vehicle's car with the layout on every strut, and its road (the full car's: two
     isotropic tracks of the one-track road)."""
@@ -1026,6 +1073,26 @@ def build_parser():
     s.add_argument("--vehicle", choices=("quarter", "half", "full"), default="quarter",
                    help="quarter car (default), or the half or full car with the layout on "
                         "every strut and an actuator beside each")
+    _add_json(s)
+    s = command("envelope", _cmd_envelope, "one strut for a set of scenarios (load cases, "
+                "speeds, road classes; from a TOML/JSON file or crossed here): the worst-case "
+                "or mean design beside each scenario's own optimum, and the regret")
+    s.add_argument("file", nargs="?", default=None,
+                   help="a TOML or JSON file of [[scenario]] tables (default: --loads x --speeds)")
+    s.add_argument("--layout", default="series", help="the layout (default series)")
+    s.add_argument("--loads", nargs="+", default=[], metavar="NAME=MS",
+                   help="load cases by their sprung mass [kg] (default Table 1's)")
+    s.add_argument("--speeds", nargs="+", type=_positive_float, default=[], metavar="V",
+                   help="speeds [m/s] (default 20)")
+    s.add_argument("--road-class", nargs="+", default=[], metavar="CLASS",
+                   help="ISO 8608 classes (default C)")
+    s.add_argument("--kind", choices=("worst", "mean"), default="worst",
+                   help="the worst case (min-max, default) or the weighted mean")
+    s.add_argument("--vary", nargs="+", default=[], metavar="NAME=LOW:HIGH",
+                   help="the design variables and ranges (default the layout's: e, c, p)")
+    s.add_argument("--objective", default=None, help="the goal in each scenario: eq11 "
+                   "(default) or an output name")
+    s.add_argument("--seed", type=_seed, default=0, help="seed of the search (default 0)")
     _add_json(s)
     s = command("ladder", _cmd_ladder, "every kind of suspension of the quarter car on one "
                 "road and goal: passive, the inerter layouts, the best atlas structure, the "

@@ -519,3 +519,23 @@ def test_sweep_out_replaces_only_its_own_file_and_checks_before_computing(run, t
     r = run("sweep", "passive", "--axis", "c=500:1500:3000", "--no-progress", "--out", str(folder))
     assert r.returncode == 2 and "not a regular file" in r.stderr and ".tmp" not in r.stderr
     assert "minimum" not in r.stdout                     # refused before the sweep ran
+
+
+def test_envelope_from_a_file_is_the_api_result(run, tmp_path):
+    # the command line's envelope is optimize_envelope's on the same file: the same design
+    # and J to the last digit JSON carries
+    from isd_control.optimization.envelope import Envelope, optimize_envelope
+    path = tmp_path / "env.toml"
+    path.write_text('[[scenario]]\nname = "town"\nroad = { road_class = "C", v = 12.0 }\n\n'
+                    '[[scenario]]\nname = "loaded"\nparams = { ms = 420.0 }\n', encoding="utf-8")
+    r = run("envelope", str(path), "--vary", "b=50:5000", "c=0:4000", "--json", check=True)
+    data = json.loads(r.stdout)
+    res = optimize_envelope("series", Envelope.from_file(path),
+                            variables={"b": (50.0, 5000.0), "c": (0.0, 4000.0)})
+    assert data["design"] == res.x and data["objective"] == res.objective
+    assert [row["design"] for row in data["table"]] == ["robust (worst)", "own optimum of town",
+                                                        "own optimum of loaded"]
+    for bad, words in ((["--vary", "b=50"], "--vary"), ([str(tmp_path / "no.toml")], "read"),
+                       ([str(path), "--loads", "a=300"], "--loads")):
+        r = run("envelope", *bad)
+        assert r.returncode == 2 and words in r.stderr and len(r.stderr.splitlines()) == 1, r.stderr
