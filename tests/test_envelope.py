@@ -35,6 +35,12 @@ def _eq11_by_hand(layout, design, scenario):
     return float(r.sum() + (100.0 if np.any(r > 1 + FEASIBILITY_TOL) else 0.0))
 
 
+def test_numpy_numbers_are_numbers():
+    s = Scenario("a", {"ms": np.int64(300), "k": np.float32(2.2e4)}, weight=np.int64(2))
+    assert s.params == {"ms": 300.0, "k": float(np.float32(2.2e4))} and s.weight == 2.0
+    assert all(type(v) is float for v in s.params.values())
+
+
 def test_the_grid_crosses_loads_speeds_and_classes():
     env = Envelope.grid(loads={"a": 300.0, "b": 400.0}, speeds=(10.0, 20.0, 30.0),
                         road_classes=("B", "C"))

@@ -22,6 +22,7 @@ J there minus that scenario's own optimum (:func:`regret_table`).
 from dataclasses import dataclass, field
 import json
 import math
+import numbers
 import os
 
 import numpy as np
@@ -102,7 +103,7 @@ class Scenario:
             if key not in DEFAULT_VEHICLE:
                 raise ParameterError(f"{self.name}.params.{key}", v, "a scenario's car takes "
                                      f"{', '.join(DEFAULT_VEHICLE)} (the strut is the design)")
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
+            if isinstance(v, bool) or not isinstance(v, numbers.Real) or not (
                     math.isfinite(v) and v > 0):
                 raise ParameterError(f"{self.name}.params.{key}", v, "must be a finite number > 0")
             params[key] = float(v)
@@ -110,7 +111,7 @@ class Scenario:
         road = RoadModel() if self.road is None else _road(self.road, f"{self.name}.road")
         object.__setattr__(self, "road", road)
         weight = self.weight
-        if isinstance(weight, bool) or not isinstance(weight, (int, float)):
+        if isinstance(weight, bool) or not isinstance(weight, numbers.Real):
             raise ParameterTypeError(f"{self.name}.weight", weight, "must be a number >= 0")
         object.__setattr__(self, "weight", float(check_nonnegative(f"{self.name}.weight", weight)))
 
