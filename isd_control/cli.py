@@ -127,15 +127,15 @@ def to_json(obj):
     return json.dumps(clean(obj), allow_nan=False)
 
 
-def _parse_set(items):
+def _parse_set(items, option="--set", example="c=1317"):
     params = {}
     for item in items or []:
         if "=" not in item:
-            raise ParameterError("--set", item, "takes KEY=VALUE pairs, e.g. --set c=1317")
+            raise ParameterError(option, item, f"takes KEY=VALUE pairs, e.g. {option} {example}")
         key, value = item.split("=", 1)
         key = key.strip()
         if key in params:
-            raise ParameterError(key, value, f"is given twice in --set (first {key}={params[key]:g})")
+            raise ParameterError(key, value, f"is given twice in {option} (first {key}={params[key]:g})")
         try:
             params[key] = float(value)
         except ValueError:
@@ -528,7 +528,7 @@ def _cmd_envelope(args):
                                  "line; with a FILE, the file holds the scenarios")
         env = Envelope.from_file(args.file)
     else:
-        loads = _parse_set(args.loads) if args.loads else None
+        loads = _parse_set(args.loads, "--loads", "loaded=420") if args.loads else None
         env = Envelope.grid(loads=loads, speeds=tuple(args.speeds or (20.0,)),
                             road_classes=tuple(args.road_class or ("C",)))
     res = optimize_envelope(args.layout, env, kind=args.kind,

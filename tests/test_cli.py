@@ -536,6 +536,7 @@ def test_envelope_from_a_file_is_the_api_result(run, tmp_path):
     assert [row["design"] for row in data["table"]] == ["robust (worst)", "own optimum of town",
                                                         "own optimum of loaded"]
     for bad, words in ((["--vary", "b=50"], "--vary"), ([str(tmp_path / "no.toml")], "read"),
-                       ([str(path), "--loads", "a=300"], "--loads")):
+                       ([str(path), "--loads", "a=300"], "--loads"),
+                       (["--loads", "loaded"], "--loads loaded=420")):
         r = run("envelope", *bad)
         assert r.returncode == 2 and words in r.stderr and len(r.stderr.splitlines()) == 1, r.stderr
