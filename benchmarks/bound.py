@@ -32,14 +32,6 @@ import isd_control as isd  # noqa: E402
 from isd_control.optimization.atlas import optimize_structure  # noqa: E402
 
 
-def _structure(name):
-    for n in range(1, 5):
-        for s in isd.enumerate_networks(n):
-            if s.name == name:
-                return s
-    raise KeyError(name)
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="degree 1 only, a short search (a smoke run)")
@@ -51,7 +43,7 @@ def main(argv=None):
         rows = []
         for name in ("k ∥ (b — c)", "k ∥ (b — (c1 ∥ (c2 — k1)))"):
             t0 = time.perf_counter()
-            e = optimize_structure(_structure(name))
+            e = optimize_structure(isd.Structure.named(name))
             rows.append((name, e.objective, time.perf_counter() - t0))
         base_time = rows[-1][2]
         print("| strut | J (eq. 11) | feasible | best found from | global search minus best "

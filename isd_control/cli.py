@@ -547,9 +547,8 @@ def _cmd_envelope(args):
         state = "" if res.feasible[n] else "  (worse than passive)"
         print(f"  {n:30s} J = {res.per_scenario[n]:9.5f}   own optimum "
               f"{res.own[n][1]:9.5f}   regret {res.regret[n]:8.5f}{state}")
-    worse = sum(r["worst"] >= 100.0 for r in rows[1:])
-    print(f"  {worse} of the {len(env.scenarios)} scenarios' own optima are worse than passive "
-          "in another scenario")
+    print(f"  {len(res.broken_elsewhere)} of the {len(env.scenarios)} scenarios' own optima are "
+          "worse than passive in another scenario")
 
 
 def _vehicle_and_road(args):

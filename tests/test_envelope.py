@@ -72,6 +72,9 @@ def test_the_worst_case_optimum_is_below_every_own_optimum_used_for_all(envelope
         assert robust["worst"] <= row["worst"] + 1e-8, row["design"]
     for name, r in worst.regret.items():
         assert r >= -1e-8, name
+    # the own optima broken elsewhere are those with a punished J in the table
+    assert worst.broken_elsewhere == tuple(
+        r["design"].removeprefix("own optimum of ") for r in rows[1:] if r["worst"] >= 100.0)
     # the worst case is at least the largest of the scenarios' own optima (a lower bound)
     assert worst.objective >= max(j for _, j in worst.own.values()) - 1e-8
     assert all(worst.feasible.values())

@@ -18,7 +18,7 @@ import os
 import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError, check_mapping, check_positive, check_seed
-from ..networks.structures import enumerate_networks
+from ..networks.structures import Structure
 from ..optimization.atlas import optimize_structure
 from ..optimization.envelope import Envelope, Scenario
 
@@ -41,15 +41,6 @@ LITERATURE_STRUCTURES = (CONVENTIONAL, "k ∥ c ∥ b", "k ∥ (b — c)", "k �
 #: damping up to 4000 N s/m, inertance from 87.7 kg, where the literature's optima reach
 #: 7,470 N s/m and 2.6 kg).
 WIDE_BOUNDS = {"b": (0.1, 2e4), "c": (0.0, 3e4), "k": (1e2, 1e7)}
-
-
-def _structure(name):
-    for n in range(1, 5):
-        for s in enumerate_networks(n):
-            if s.name == name:
-                return s
-    raise ParameterError("structures", name, "is not a structure of up to four elements "
-                         "(names as isd_control.atlas writes them, e.g. 'k ∥ (b — c)')")
 
 
 @dataclass(frozen=True)
@@ -152,7 +143,12 @@ def stiffness_study(stiffnesses, *, scenario=None, structures=LITERATURE_STRUCTU
     if isinstance(structures, (str, bytes)) or not hasattr(structures, "__iter__"):
         raise ParameterTypeError("structures", structures, "must be a sequence of structure names")
     names = tuple(dict.fromkeys((CONVENTIONAL,) + tuple(structures)))
-    found = {n: _structure(n) for n in names}
+    found = {}
+    for n in names:
+        try:
+            found[n] = Structure.named(n)
+        except ParameterError as exc:
+            raise ParameterError("structures", n, exc.allowed) from None
     if isinstance(indices, (str, bytes)) or not hasattr(indices, "__iter__"):
         raise ParameterTypeError("indices", indices, f"must be a sequence of {', '.join(LITERATURE_INDICES)}")
     for i in indices:

@@ -190,6 +190,24 @@ class Structure:
         params = tuple(el.symbol for el in X.elements())
         return cls(tree, X, strut, compact_name(strut), params)
 
+    @classmethod
+    def named(cls, name, max_elements=4):
+        """The structure of the atlas with this compact name (of up to `max_elements`
+        elements, at most one inerter, as :func:`isd_control.atlas` enumerates them).
+
+        Examples
+        --------
+        >>> Structure.named("k ∥ (b — c)").parameters
+        ('b', 'c')
+        """
+        for n in range(1, check_count("max_elements", max_elements, 1) + 1):
+            for s in enumerate_networks(n):
+                if s.name == name:
+                    return s
+        raise ParameterError("name", name, f"is not a structure of up to {max_elements} "
+                             "elements (names as isd_control.atlas writes them, e.g. "
+                             "'k ∥ (b — c)')")
+
     @property
     def n_elements(self):
         """int: elements of X (the strut has one more, the main spring)."""

@@ -646,7 +646,7 @@ def _atlas_starts(space, atlas, max_elements, objective, vehicle, road, seed, we
         try:
             return space.parameters(structure.network, values), ""
         except ParameterError as exc:
-            return None, str(exc).split(": ", 1)[-1]
+            return None, exc.allowed
         except RuntimeError as exc:
             # an element at a zero bound to rounding (c2 = 7.8e-13 beside k1 = 8.4e5 on the
             # paper car) leaves a nearly cancelled pole-zero pair the construction cannot

@@ -31,6 +31,7 @@ from ..errors import (MAX_GENERATIONS, ParameterError, ParameterTypeError, check
                       check_count, check_mapping, check_nonnegative, check_seed)
 from ..models.quarter_car import DEFAULT_VEHICLE
 from ..models.road import RoadModel
+from ..paper_data import PUNISHMENT
 from .ga import MAX_POPULATION
 from .objective import UnifiedObjective
 
@@ -356,6 +357,12 @@ class EnvelopeDesign:
     own: dict
     cross: np.ndarray = field(repr=False)
     evaluations: int = 0
+
+    @property
+    def broken_elsewhere(self):
+        """tuple of str: the scenarios whose own optimum is worse than passive (punished)
+        in some other scenario."""
+        return tuple(n for n, row in zip(self.own, self.cross) if np.any(row >= PUNISHMENT))
 
     @property
     def regret(self):

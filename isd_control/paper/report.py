@@ -646,7 +646,7 @@ def _envelope_section(study, F):
     rows = regret_table(res)
     F.table("envelope_regret", rows)
     names = list(res.envelope.names)
-    broken = sum(r["worst"] >= PUNISHMENT for r in rows[1:])
+    broken = len(res.broken_elsewhere)
     where = max(res.regret, key=res.regret.get)
     return ["## One strut for the envelope (beyond the paper)", "",
             "The series layout (its inertance b and damping c) for Table 1's car empty, at its "
